@@ -1,0 +1,189 @@
+"""Command line: parse the arguments, load the scenario, run, print a summary.
+
+Exit codes: 0 success, 1 the run failed, 2 bad input (one line on stderr naming the file and
+the field).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from collections.abc import Callable, Sequence
+from pathlib import Path
+from typing import Any, NoReturn
+
+from rich.console import Console
+from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
+from rich.table import Table
+
+from cosim import __version__
+from cosim.errors import InputError, RunError
+
+EXIT_OK, EXIT_FAILURE, EXIT_BAD_INPUT = 0, 1, 2
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse that reports a usage error on one line (exit code 2)."""
+
+    def error(self, message: str) -> NoReturn:
+        raise InputError(f"{message} (see '{self.prog} --help')")
+
+
+def _positive_float(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
+    if not value > 0:
+        raise argparse.ArgumentTypeError(f"expected a positive number, got {text!r}")
+    return value
+
+
+def _seed(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected an integer seed, got {text!r}") from None
+    if not 0 <= value < 2**31:
+        raise argparse.ArgumentTypeError(f"seed must be in [0, 2^31), got {text!r}")
+    return value
+
+
+def _build_parser() -> _Parser:
+    parser = _Parser(prog="cosim", description="Co-simulation of cybercars with SUMO.")
+    parser.add_argument("--version", action="version", version=f"cosim {__version__}")
+    sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+
+    run = sub.add_parser("run", help="run a scenario file")
+    run.add_argument("scenario", type=Path, help="scenario YAML file")
+    run.add_argument("--out", type=Path, help="run directory (default: runs/NAME-sSEED)")
+    run.add_argument("--seed", type=_seed, help="override the scenario's seed")
+    run.add_argument("--duration", type=_positive_float, metavar="S",
+                     help="override the scenario's duration [s]")
+    run.add_argument("--quiet", action="store_true", help="print nothing but errors")
+    run.set_defaults(handler=_cmd_run)
+
+    validate = sub.add_parser("validate", help="check a scenario file against its network")
+    validate.add_argument("scenario", type=Path)
+    validate.set_defaults(handler=_cmd_validate)
+
+    schema = sub.add_parser("schema", help="print the JSON Schema of scenario files")
+    schema.set_defaults(handler=_cmd_schema)
+    return parser
+
+
+def _overrides(args: argparse.Namespace) -> dict[str, Any]:
+    out: dict[str, Any] = {}
+    if getattr(args, "seed", None) is not None:
+        out["seed"] = args.seed
+    if getattr(args, "duration", None) is not None:
+        out["duration_s"] = args.duration
+    return out
+
+
+def _cmd_run(args: argparse.Namespace, console: Console) -> int:
+    from cosim.scenario import load_scenario
+    from cosim.simulation import Simulation
+
+    scenario = load_scenario(args.scenario, _overrides(args))
+    run_dir = args.out or Path("runs") / f"{scenario.name}-s{scenario.seed}"
+    simulation = Simulation(scenario, run_dir, source=args.scenario)
+    show_progress = not args.quiet and console.is_terminal
+    if show_progress:
+        with Progress(TextColumn("[bold]{task.description}"), BarColumn(),
+                      TextColumn("{task.completed:>7.1f}/{task.total:.0f} s"),
+                      TimeRemainingColumn(), console=console, transient=True) as bar:
+            task = bar.add_task(scenario.name, total=scenario.duration_s)
+            simulation.progress = _progress_to(bar, task)
+            summary = simulation.run()
+    else:
+        summary = simulation.run()
+    if not args.quiet:
+        _print_summary(console, summary, run_dir)
+    return EXIT_OK
+
+
+def _progress_to(bar: Progress, task: Any) -> Callable[[float, float], None]:
+    last = [0.0]
+
+    def update(sim_s: float, total_s: float) -> None:
+        if sim_s - last[0] >= 1.0 or sim_s >= total_s:
+            last[0] = sim_s
+            bar.update(task, completed=sim_s)
+
+    return update
+
+
+def _fmt(value: Any, digits: int = 2) -> str:
+    if value is None:
+        return "-"
+    if isinstance(value, bool):
+        return "yes" if value else "no"
+    if isinstance(value, float):
+        return f"{value:.{digits}f}"
+    return str(value)
+
+
+def _print_summary(console: Console, summary: dict[str, Any], run_dir: Path) -> None:
+    console.print(
+        f"[bold]{summary['scenario']}[/] seed {summary['seed']}: "
+        f"{summary['sim_time_s']:.0f} s simulated in {summary['wall_time_s']:.1f} s "
+        f"(x{summary['real_time_factor']:.1f} real time); up to "
+        f"{summary['sumo']['max_persons']} persons and {summary['sumo']['max_vehicles']} "
+        "vehicles in SUMO")
+    table = Table(show_edge=False, header_style="bold")
+    for column in ("cybercar", "completed", "distance m", "mean speed m/s",
+                   "lateral err RMS m", "lateral err max m", "collisions"):
+        table.add_column(column, justify="left" if column == "cybercar" else "right")
+    for car_id, m in summary["cybercars"].items():
+        table.add_row(car_id, _fmt(m["completed"]), _fmt(m["distance_m"], 1),
+                      _fmt(m["mean_speed_mps"]), _fmt(m["path_lateral_error_rms_m"], 3),
+                      _fmt(m["path_lateral_error_max_m"], 3), _fmt(m["collisions"]))
+    console.print(table)
+    console.print(f"outputs in {run_dir}")
+
+
+def _cmd_validate(args: argparse.Namespace, console: Console) -> int:
+    from cosim.scenario import load_scenario
+    from cosim.simulation import plan_cybercars
+    from cosim.world.network import load_network
+
+    scenario = load_scenario(args.scenario)
+    network = load_network(scenario.network)
+    planned = plan_cybercars(scenario, network, args.scenario)
+    lengths = ", ".join(f"{car.id} {p.message.length_m:.0f} m"
+                        for car, p in zip(scenario.cybercars, planned, strict=True))
+    console.print(f"{args.scenario}: valid; {len(planned)} cybercar(s)"
+                  + (f": {lengths}" if lengths else ""))
+    return EXIT_OK
+
+
+def _cmd_schema(args: argparse.Namespace, console: Console) -> int:
+    from cosim.scenario import scenario_json_schema
+
+    sys.stdout.write(json.dumps(scenario_json_schema(), indent=2) + "\n")
+    return EXIT_OK
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point of the `cosim` command; returns the exit code."""
+    console = Console(highlight=False)
+    errors = Console(stderr=True, highlight=False, soft_wrap=True)
+    try:
+        args = _build_parser().parse_args(argv)
+        handler: Callable[[argparse.Namespace, Console], int] = args.handler
+        return handler(args, console)
+    except InputError as exc:
+        errors.print(f"error: {exc.one_line()}", markup=False)
+        return EXIT_BAD_INPUT
+    except RunError as exc:
+        errors.print(f"run failed: {' '.join(str(exc).split())}", markup=False)
+        return EXIT_FAILURE
+    except KeyboardInterrupt:
+        errors.print("interrupted", markup=False)
+        return EXIT_FAILURE
+
+
+if __name__ == "__main__":
+    sys.exit(main())

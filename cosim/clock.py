@@ -1,0 +1,96 @@
+"""The one clock of a run: a base rate and integer rate dividers.
+
+Every time in the co-simulation is an integer number of base ticks; seconds are derived
+from ticks, never accumulated, so that no rounding drift can creep in over long runs.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+BASE_RATE_HZ = 30
+"""Base rate of the onboard computer [Hz]: odometry, gyro, heading filter, tracking, PI."""
+
+_TOLERANCE = 1e-9
+
+
+def ticks_per_step(step_length_s: float, base_rate_hz: int = BASE_RATE_HZ) -> int:
+    """Number of base ticks in one SUMO step.
+
+    Raises:
+        ValueError: if the step is not a positive whole number of base ticks.
+    """
+    ticks = step_length_s * base_rate_hz
+    whole = round(ticks)
+    if whole < 1 or abs(ticks - whole) > _TOLERANCE * max(1.0, ticks):
+        raise ValueError(
+            f"step length {step_length_s} s is not a whole number of base ticks "
+            f"(1/{base_rate_hz} s); use a multiple such as {1 / base_rate_hz:.4f} or "
+            f"{3 / base_rate_hz:.1f} s"
+        )
+    return int(whole)
+
+
+@dataclass(frozen=True, slots=True)
+class Clock:
+    """Base-rate clock of one run.
+
+    Attributes:
+        base_rate_hz: base tick rate [Hz].
+        ticks_per_step: base ticks per SUMO step.
+    """
+
+    base_rate_hz: int
+    ticks_per_step: int
+
+    @classmethod
+    def for_step(cls, step_length_s: float, base_rate_hz: int = BASE_RATE_HZ) -> Clock:
+        """Clock whose SUMO step is `step_length_s` [s]."""
+        return cls(base_rate_hz, ticks_per_step(step_length_s, base_rate_hz))
+
+    @property
+    def dt_s(self) -> float:
+        """Base tick period [s]."""
+        return 1.0 / self.base_rate_hz
+
+    @property
+    def step_length_s(self) -> float:
+        """SUMO step length [s]."""
+        return self.ticks_per_step / self.base_rate_hz
+
+    def time_s(self, tick: int) -> float:
+        """Time of base tick `tick` [s]."""
+        return tick / self.base_rate_hz
+
+    def tick_at(self, time_s: float) -> int:
+        """First base tick at or after `time_s` [s]."""
+        ticks = time_s * self.base_rate_hz
+        whole = round(ticks)
+        return whole if abs(ticks - whole) < 1e-6 else int(ticks) + 1
+
+
+@dataclass(frozen=True, slots=True)
+class Rate:
+    """A task rate as an integer divider of the base rate.
+
+    Attributes:
+        divider: the task runs every `divider` base ticks.
+        phase: base tick offset of the first run, in [0, divider).
+    """
+
+    divider: int
+    phase: int = 0
+
+    def __post_init__(self) -> None:
+        if self.divider < 1:
+            raise ValueError(f"rate divider must be >= 1, got {self.divider}")
+        if not 0 <= self.phase < self.divider:
+            raise ValueError(f"rate phase must be in [0, {self.divider}), got {self.phase}")
+
+    def due(self, tick: int) -> bool:
+        """True when the task runs at base tick `tick`."""
+        return tick % self.divider == self.phase
+
+    def period_s(self, base_rate_hz: int = BASE_RATE_HZ) -> float:
+        """Task period [s]."""
+        return self.divider / base_rate_hz

@@ -1,0 +1,106 @@
+"""Target planning (10 Hz): where on the path the vehicle should aim, and how fast.
+
+The planner projects the estimated pose on the path (a local search around the last foot
+point), then picks the target pose one lookahead distance further along the path:
+lookahead = max(lookahead_min, lookahead_time * v). The target carries the speed allowed
+there (`v_max` of eq. 11), taken from the path's speed profile a little ahead of the vehicle
+so that the speed loop's lag does not carry it into a bend too fast. Past the end of an open
+path the target slides along the tangent of the last pose, and the allowed speed falls to
+zero exactly at the end.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from cosim.geometry import PolylineCursor
+from cosim.messages import PathMessage
+from cosim.onboard.localisation import PoseEstimate
+
+
+@dataclass(frozen=True, slots=True)
+class PlannerConfig:
+    """Target-planning parameters."""
+
+    lookahead_min_m: float
+    """Shortest lookahead [m]."""
+    lookahead_time_s: float
+    """Lookahead per unit of speed [s]."""
+    speed_preview_s: float = 0.5
+    """How far ahead (in time at the current speed) the allowed speed is read [s]."""
+    arrival_tolerance_m: float = 0.05
+    """Distance to the end of an open path under which the path counts as done [m]."""
+
+
+@dataclass(frozen=True, slots=True)
+class Target:
+    """The target pose of eq. 10 and the speed allowed there.
+
+    Attributes:
+        t_s: planning time [s].
+        x_m, y_m, heading_rad: target pose on the path (net frame).
+        speed_mps: allowed speed v_max [m/s].
+        lookahead_m: distance along the path from the vehicle's foot point [m].
+        progress_m: arc length of the vehicle's foot point [m].
+        finished: True once the end of an open path is reached.
+    """
+
+    t_s: float
+    x_m: float
+    y_m: float
+    heading_rad: float
+    speed_mps: float
+    lookahead_m: float
+    progress_m: float
+    finished: bool
+
+
+class TargetPlanner:
+    """Plans targets along one path."""
+
+    def __init__(self, path: PathMessage, config: PlannerConfig) -> None:
+        self.path = path
+        self.config = config
+        self._cursor = PolylineCursor(path.x_m, path.y_m, path.s_m, path.loop)
+        self._heading = np.unwrap(path.heading_rad)
+
+    def plan(self, t_s: float, pose: PoseEstimate, speed_mps: float) -> Target:
+        """Target for the vehicle at `pose` moving at `speed_mps`."""
+        cfg = self.config
+        path = self.path
+        s, _ = self._cursor.locate(pose.x_m, pose.y_m)
+        lookahead = max(cfg.lookahead_min_m, cfg.lookahead_time_s * speed_mps)
+        x, y, heading = self._pose_at(s + lookahead)
+        if path.loop:
+            speed = self._speed_ahead(s, cfg.speed_preview_s * speed_mps)
+            return Target(t_s, x, y, heading, speed, lookahead, s, False)
+        remaining = path.length_m - s
+        finished = remaining <= cfg.arrival_tolerance_m
+        # Reading the profile half-way to the end makes the speed vanish exactly there.
+        preview = min(cfg.speed_preview_s * speed_mps, 0.5 * max(remaining, 0.0))
+        speed = 0.0 if finished else self._speed_ahead(s, preview)
+        return Target(t_s, x, y, heading, speed, lookahead, s, finished)
+
+    def _pose_at(self, s_m: float) -> tuple[float, float, float]:
+        path = self.path
+        if path.loop:
+            s_m %= path.length_m
+        elif s_m > path.length_m:
+            extra = s_m - path.length_m
+            h = float(path.heading_rad[-1])
+            return (float(path.x_m[-1]) + extra * math.cos(h),
+                    float(path.y_m[-1]) + extra * math.sin(h), h)
+        return (float(np.interp(s_m, path.s_m, path.x_m)),
+                float(np.interp(s_m, path.s_m, path.y_m)),
+                float(np.interp(s_m, path.s_m, self._heading)))
+
+    def _speed_ahead(self, s_m: float, preview_m: float) -> float:
+        """The lower of the allowed speeds here and `preview_m` further on [m/s]."""
+        path = self.path
+        here, ahead = s_m, s_m + preview_m
+        if path.loop:
+            here, ahead = here % path.length_m, ahead % path.length_m
+        return float(np.interp([here, ahead], path.s_m, path.speed_mps).min())

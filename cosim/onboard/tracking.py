@@ -1,0 +1,116 @@
+"""Trajectory following: the tracking law of eq. 10-11 and the PI loops of eq. 12 (30 Hz).
+
+High level (eq. 10-11, after Kanayama et al. 1991). The target pose expressed in the vehicle
+frame gives the errors (e_x, e_y, e_psi), and
+
+    omega_c = v_max (K_xy e_y / e_x + K_psi sin e_psi),      v_c = v_max cos e_psi.
+
+We read the left-hand side of eq. 11 as Kanayama's *yaw-rate* command omega_c. (Taken
+literally as a steering-rate command d(phi_c)/dt, the law feeds back only lateral and
+heading errors and no steering term: the linearised closed loop y''' + a1 y' + a0 y = 0 has
+no damping term and is unstable.) As omega_c = v_max kappa_c, the law commands the curvature
+
+    kappa_c = K_xy e_y / e_x + K_psi sin e_psi,      phi_c = atan(d kappa_c),
+
+which does not depend on speed. With the gains written relative to the lookahead L
+(K_xy = k_xy / L, K_psi = k_psi / L), a vehicle on a circular arc of curvature kappa sees
+e_y / e_x ~ kappa L / 2 and e_psi ~ kappa L, so the law returns kappa exactly when
+k_xy / 2 + k_psi = 1: no steady offset in bends. On a straight path the lateral error obeys
+y'' + v (k_xy + k_psi) / L y' + v^2 k_xy / L^2 y = 0, with damping
+zeta = (k_xy + k_psi) / (2 sqrt(k_xy)); the defaults k_xy = 1.6, k_psi = 0.2 give 0.71.
+
+Low level (eq. 12). The steering PI drives the steering motor (a rate command) from the
+steering-angle error; the speed PI drives traction and brakes (an acceleration command)
+from the speed error.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from cosim.geometry import to_vehicle_frame, wrap_angle
+from cosim.messages import ActuatorCommand
+from cosim.onboard.guidance import Target
+from cosim.onboard.localisation import PoseEstimate
+from cosim.onboard.pi import PI
+
+_MIN_EX_FRACTION = 0.25
+"""e_x is floored at this fraction of the lookahead, for a target that fell beside or behind."""
+
+
+@dataclass(frozen=True, slots=True)
+class ControllerConfig:
+    """Tracking-law gains, PI gains and the limits the software drives within."""
+
+    k_xy: float
+    """Lateral gain, relative to the lookahead (K_xy L)."""
+    k_psi: float
+    """Heading gain, relative to the lookahead (K_psi L)."""
+    steer_kp_per_s: float
+    steer_ki_per_s2: float
+    speed_kp_per_s: float
+    speed_ki_per_s2: float
+    wheelbase_m: float
+    """Nominal wheelbase d [m]."""
+    max_steer_rad: float
+    max_steer_rate_radps: float
+    max_accel_mps2: float
+    max_brake_mps2: float
+    hold_brake_mps2: float = 1.0
+    """Braking command that holds the vehicle at standstill [m/s^2]."""
+
+
+@dataclass(frozen=True, slots=True)
+class TrackingCommand:
+    """Output of the high-level law."""
+
+    steering_rad: float
+    """Steering angle command phi_c [rad]."""
+    speed_mps: float
+    """Speed command v_c [m/s]."""
+
+
+def tracking_law(pose: PoseEstimate, target: Target, k_xy: float, k_psi: float,
+                 wheelbase_m: float, max_steer_rad: float) -> TrackingCommand:
+    """Eq. 10-11: steering and speed commands towards the target pose."""
+    e_x, e_y = to_vehicle_frame(pose.x_m, pose.y_m, pose.heading_rad, target.x_m, target.y_m)
+    e_psi = wrap_angle(target.heading_rad - pose.heading_rad)
+    lookahead = target.lookahead_m
+    e_x = max(e_x, _MIN_EX_FRACTION * lookahead)
+    curvature = (k_xy * e_y / e_x + k_psi * math.sin(e_psi)) / lookahead
+    steering = max(-max_steer_rad, min(max_steer_rad, math.atan(wheelbase_m * curvature)))
+    return TrackingCommand(steering, max(target.speed_mps * math.cos(e_psi), 0.0))
+
+
+class Controller:
+    """The tracking law and the two PI loops of one vehicle."""
+
+    def __init__(self, config: ControllerConfig, dt_s: float) -> None:
+        self.config = config
+        self.dt_s = dt_s
+        self.steering_pi = PI(config.steer_kp_per_s, config.steer_ki_per_s2,
+                              -config.max_steer_rate_radps, config.max_steer_rate_radps)
+        self.speed_pi = PI(config.speed_kp_per_s, config.speed_ki_per_s2,
+                           -config.max_brake_mps2, config.max_accel_mps2)
+        self.last: TrackingCommand | None = None
+
+    def command(self, t_s: float, pose: PoseEstimate, target: Target,
+                steering_rad: float, speed_mps: float) -> ActuatorCommand:
+        """Actuator command from the belief (pose, measured steering and speed)."""
+        cfg = self.config
+        law = tracking_law(pose, target, cfg.k_xy, cfg.k_psi, cfg.wheelbase_m,
+                           cfg.max_steer_rad)
+        self.last = law
+        rate = self.steering_pi.update(law.steering_rad - steering_rad, self.dt_s)
+        if target.finished or (law.speed_mps < 0.01 and speed_mps < 0.05):
+            self.speed_pi.reset()
+            return ActuatorCommand(t_s, rate, -cfg.hold_brake_mps2)
+        accel = self.speed_pi.update(law.speed_mps - speed_mps, self.dt_s)
+        return ActuatorCommand(t_s, rate, accel)
+
+    def stop(self, t_s: float) -> ActuatorCommand:
+        """Hold still with the wheels as they are (no target yet, or path done)."""
+        self.speed_pi.reset()
+        self.steering_pi.reset()
+        return ActuatorCommand(t_s, 0.0, -self.config.hold_brake_mps2)

@@ -1,0 +1,1 @@
+"""Run outputs: atomic writers for summaries, trajectories and events."""

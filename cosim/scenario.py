@@ -1,0 +1,453 @@
+"""Scenario files: the typed schema, YAML loading, path resolution and one-line errors.
+
+A scenario is a YAML file validated against `Scenario` (pydantic, unknown keys refused,
+numbers range-checked, strict types). Relative paths inside it are resolved against the
+directory of the scenario file. Angles are given in degrees in the file (`*_deg`) and
+converted to radians when the schema hands parameters to the code.
+"""
+
+from __future__ import annotations
+
+import difflib
+import hashlib
+import math
+import types
+import typing
+from collections.abc import Iterator, Mapping, Sequence
+from pathlib import Path
+from typing import Annotated, Any, Literal, Self
+
+import yaml
+from pydantic import (
+    AfterValidator,
+    BaseModel,
+    BeforeValidator,
+    ConfigDict,
+    Field,
+    ValidationError,
+    ValidationInfo,
+    field_validator,
+    model_validator,
+)
+
+from cosim.clock import BASE_RATE_HZ, ticks_per_step
+from cosim.errors import InputError
+from cosim.world.physics import VehicleParams
+
+# ----------------------------------------------------------------------------- paths
+
+
+def _resolve_path(value: object, info: ValidationInfo) -> object:
+    """Resolve a path given in a scenario file against the scenario's directory."""
+    if not isinstance(value, str | Path):
+        return value
+    path = Path(value).expanduser()
+    base = (info.context or {}).get("base_dir")
+    if not path.is_absolute() and base is not None:
+        path = Path(base) / path
+    return path.resolve()
+
+
+def _must_exist(path: Path) -> Path:
+    if not path.is_file():
+        raise ValueError(f"file not found: {path}")
+    return path
+
+
+InputFile = Annotated[Path, BeforeValidator(_resolve_path), AfterValidator(_must_exist)]
+"""A path to an existing file, relative to the scenario file."""
+
+Identifier = Annotated[str, Field(pattern=r"^[A-Za-z0-9_.\-]+$", min_length=1, max_length=64)]
+"""An id usable in SUMO and in file names: letters, digits, `_`, `.`, `-`."""
+
+EdgeId = Annotated[str, Field(min_length=1)]
+
+
+class StrictModel(BaseModel):
+    """Base of every scenario section: unknown keys refused, no type coercion."""
+
+    model_config = ConfigDict(extra="forbid", strict=True, frozen=True)
+
+
+# ----------------------------------------------------------------------------- sections
+
+
+class RouteSpec(StrictModel):
+    """The route of a cybercar: a pair of edges to route between, or an explicit edge list."""
+
+    from_edge: EdgeId | None = None
+    """Edge where the route starts (routed with SUMO's network for the cybercar class)."""
+    to_edge: EdgeId | None = None
+    """Edge where the route ends."""
+    edges: list[EdgeId] | None = Field(default=None, min_length=1)
+    """Explicit list of consecutive edges (instead of from_edge/to_edge)."""
+    loop: bool = False
+    """Drive the route again and again: its last edge must lead into its first."""
+
+    @model_validator(mode="after")
+    def _one_form(self) -> Self:
+        pair = self.from_edge is not None or self.to_edge is not None
+        if pair and self.edges is not None:
+            raise ValueError("give either from_edge/to_edge or edges, not both")
+        if not pair and self.edges is None:
+            raise ValueError("give from_edge and to_edge, or edges")
+        if pair and (self.from_edge is None or self.to_edge is None):
+            raise ValueError("from_edge and to_edge go together")
+        return self
+
+
+class LocalisationSpec(StrictModel):
+    """How the cybercar estimates its pose."""
+
+    mode: Literal["ground_truth"] = "ground_truth"
+    """`ground_truth`: a perfect pose sensor (for ablation studies)."""
+
+
+class VehicleSpec(StrictModel):
+    """True geometry and actuator limits of a cybercar (golf-cart defaults)."""
+
+    wheelbase_m: float = Field(1.65, gt=0.5, le=5.0)
+    length_m: float = Field(2.4, gt=0.5, le=10.0)
+    width_m: float = Field(1.2, gt=0.3, le=3.0)
+    rear_overhang_m: float = Field(0.35, ge=0.0, le=3.0)
+    max_steer_deg: float = Field(35.0, gt=1.0, le=60.0)
+    max_steer_rate_degps: float = Field(60.0, gt=1.0, le=720.0)
+    steer_time_constant_s: float = Field(0.08, ge=0.0, le=2.0)
+    max_accel_mps2: float = Field(1.5, gt=0.0, le=10.0)
+    max_brake_mps2: float = Field(4.0, gt=0.0, le=12.0)
+    accel_time_constant_s: float = Field(0.25, ge=0.0, le=5.0)
+    max_speed_mps: float = Field(5.0, gt=0.0, le=20.0)
+
+    @model_validator(mode="after")
+    def _fits(self) -> Self:
+        if self.rear_overhang_m + self.wheelbase_m >= self.length_m:
+            raise ValueError(
+                "rear_overhang_m + wheelbase_m must be shorter than length_m "
+                f"({self.rear_overhang_m} + {self.wheelbase_m} >= {self.length_m})"
+            )
+        return self
+
+    def to_params(self) -> VehicleParams:
+        """Physics parameters in SI units (radians)."""
+        return VehicleParams(
+            wheelbase_m=self.wheelbase_m,
+            length_m=self.length_m,
+            width_m=self.width_m,
+            rear_overhang_m=self.rear_overhang_m,
+            max_steer_rad=math.radians(self.max_steer_deg),
+            max_steer_rate_radps=math.radians(self.max_steer_rate_degps),
+            steer_time_constant_s=self.steer_time_constant_s,
+            max_accel_mps2=self.max_accel_mps2,
+            max_brake_mps2=self.max_brake_mps2,
+            accel_time_constant_s=self.accel_time_constant_s,
+            max_speed_mps=self.max_speed_mps,
+        )
+
+
+class EncoderSpec(StrictModel):
+    """Quadrature encoder on the rear differential."""
+
+    counts_per_rev: int = Field(2048, ge=16, le=1_000_000)
+    """Quadrature counts per wheel revolution (4 x the lines of the disc)."""
+    wheel_radius_m: float = Field(0.23, gt=0.05, le=1.0)
+    """Nominal rolling radius the onboard software assumes [m]."""
+    wheel_radius_true_m: float | None = Field(None, gt=0.05, le=1.0)
+    """True rolling radius [m] (tyre wear, load); default: the nominal radius."""
+
+
+class SteeringSensorSpec(StrictModel):
+    """Steering potentiometer and its ADC."""
+
+    offset_deg: float = Field(0.0, ge=-10.0, le=10.0)
+    """Constant mounting offset [deg]."""
+    noise_deg: float = Field(0.05, ge=0.0, le=5.0)
+    """Standard deviation of the white reading noise [deg]."""
+    resolution_deg: float = Field(0.07, ge=0.0, le=5.0)
+    """ADC step [deg] (0: no quantisation); 0.07 deg is 10 bits over +-35 deg."""
+
+
+class SensorsSpec(StrictModel):
+    """The cybercar's sensors (each with its own random generator)."""
+
+    encoder: EncoderSpec = EncoderSpec()
+    steering: SteeringSensorSpec = SteeringSensorSpec()
+
+
+class GuidanceSpec(StrictModel):
+    """Target planning (10 Hz), tracking law (eq. 10-11) and PI loops (eq. 12, 30 Hz)."""
+
+    lookahead_min_m: float = Field(1.5, gt=0.2, le=20.0)
+    """Shortest distance from the vehicle to the target pose along the path [m]."""
+    lookahead_time_s: float = Field(0.55, ge=0.0, le=5.0)
+    """Lookahead distance per unit of speed [s]: lookahead = max(min, time * v)."""
+    k_xy: float = Field(1.6, ge=0.0, le=2.0)
+    """Lateral gain of the tracking law, normalised by the lookahead (K_xy * lookahead)."""
+    k_psi: float = Field(0.2, ge=0.0, le=1.0)
+    """Heading gain of the tracking law, normalised by the lookahead (K_psi * lookahead)."""
+    steer_kp_per_s: float = Field(8.0, gt=0.0, le=100.0)
+    """Proportional gain of the steering PI [1/s]."""
+    steer_ki_per_s2: float = Field(4.0, ge=0.0, le=100.0)
+    """Integral gain of the steering PI [1/s^2]."""
+    speed_kp_per_s: float = Field(1.2, gt=0.0, le=20.0)
+    """Proportional gain of the speed PI [1/s]."""
+    speed_ki_per_s2: float = Field(0.3, ge=0.0, le=20.0)
+    """Integral gain of the speed PI [1/s^2]."""
+    lateral_accel_max_mps2: float = Field(1.0, gt=0.05, le=5.0)
+    """Largest lateral acceleration the speed profile allows in curves [m/s^2]."""
+    accel_comfort_mps2: float = Field(0.8, gt=0.05, le=5.0)
+    """Largest acceleration the speed loop asks for [m/s^2]."""
+    decel_comfort_mps2: float = Field(1.0, gt=0.05, le=5.0)
+    """Deceleration the speed profile plans with (curves, end of path) [m/s^2]."""
+
+    @model_validator(mode="after")
+    def _arc_exact(self) -> Self:
+        if not 0.5 <= 0.5 * self.k_xy + self.k_psi <= 1.5:
+            raise ValueError(
+                "k_xy / 2 + k_psi must be close to 1 (between 0.5 and 1.5) for the law to "
+                f"hold a constant-curvature path; got {0.5 * self.k_xy + self.k_psi:.2f}"
+            )
+        return self
+
+
+class CybercarSpec(StrictModel):
+    """One automated vehicle."""
+
+    id: Identifier
+    """Vehicle id, also its SUMO vehicle id."""
+    route: RouteSpec
+    depart_s: float = Field(0.0, ge=0.0)
+    """Departure time [s]."""
+    cruise_speed_mps: float = Field(4.0, gt=0.0, le=20.0)
+    """Speed the cybercar drives at where the path allows it [m/s]."""
+    localisation: LocalisationSpec = LocalisationSpec()
+    vehicle: VehicleSpec = VehicleSpec()
+    sensors: SensorsSpec = SensorsSpec()
+    guidance: GuidanceSpec = GuidanceSpec()
+
+    @model_validator(mode="after")
+    def _cruise_within_top_speed(self) -> Self:
+        if self.cruise_speed_mps > self.vehicle.max_speed_mps:
+            raise ValueError(
+                f"cruise_speed_mps {self.cruise_speed_mps} exceeds the vehicle's "
+                f"max_speed_mps {self.vehicle.max_speed_mps}"
+            )
+        return self
+
+
+class DemandSpec(StrictModel):
+    """SUMO background traffic, generated reproducibly from the scenario seed."""
+
+    pedestrians_per_hour: float = Field(0.0, ge=0.0, le=100_000.0)
+    vehicles_per_hour: float = Field(0.0, ge=0.0, le=50_000.0)
+    bicycles_per_hour: float = Field(0.0, ge=0.0, le=50_000.0)
+    route_files: list[InputFile] = []
+    """Extra SUMO route files, loaded as they are."""
+
+
+class Scenario(StrictModel):
+    """A co-simulation scenario."""
+
+    name: Identifier
+    network: InputFile
+    """The SUMO network (.net.xml), relative to the scenario file."""
+    duration_s: float = Field(600.0, gt=0.0, le=7 * 86_400.0)
+    """Simulated time [s]."""
+    seed: int = Field(1, ge=0, le=2**31 - 1)
+    """Seed of every random generator of the run, SUMO's included."""
+    step_length_s: float = Field(0.1, gt=0.0, le=1.0)
+    """SUMO step [s]: a whole number of 1/30 s base ticks."""
+    demand: DemandSpec = DemandSpec()
+    cybercars: list[CybercarSpec] = Field(default_factory=list, max_length=500)
+
+    @field_validator("step_length_s")
+    @classmethod
+    def _whole_ticks(cls, value: float) -> float:
+        ticks_per_step(value, BASE_RATE_HZ)
+        return value
+
+    @field_validator("cybercars")
+    @classmethod
+    def _distinct_and_in_time(
+        cls, cars: list[CybercarSpec], info: ValidationInfo
+    ) -> list[CybercarSpec]:
+        duration = info.data.get("duration_s")
+        seen: set[str] = set()
+        for i, car in enumerate(cars):
+            if car.id in seen:
+                raise ValueError(f"cybercars[{i}]: id {car.id!r} is used twice")
+            seen.add(car.id)
+            if duration is not None and car.depart_s >= duration:
+                raise ValueError(
+                    f"cybercars[{i}].depart_s: {car.id!r} departs at {car.depart_s} s, not "
+                    f"before the end of the run (duration_s {duration} s)"
+                )
+        return cars
+
+
+# ----------------------------------------------------------------------------- loading
+
+
+class _UniqueKeyLoader(yaml.SafeLoader):
+    """Safe YAML loader that refuses a key given twice in one mapping."""
+
+    def construct_mapping(self, node: yaml.MappingNode, deep: bool = False) -> dict[Any, Any]:
+        seen: set[object] = set()
+        for key_node, _ in node.value:
+            key = self.construct_object(key_node, deep=deep)
+            if key in seen:
+                raise yaml.constructor.ConstructorError(
+                    None, None, f"key {key!r} is given twice", key_node.start_mark
+                )
+            seen.add(key)
+        return super().construct_mapping(node, deep=deep)
+
+
+def _read_yaml(path: Path) -> tuple[Any, yaml.Node | None]:
+    try:
+        text = path.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise InputError("file not found", source=path) from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise InputError(f"cannot read the file ({exc})", source=path) from None
+    try:
+        data = yaml.load(text, Loader=_UniqueKeyLoader)
+        node = yaml.compose(text, Loader=yaml.SafeLoader)
+    except yaml.MarkedYAMLError as exc:
+        mark = exc.problem_mark or exc.context_mark
+        line = mark.line + 1 if mark is not None else None
+        raise InputError(f"YAML syntax error: {exc.problem or exc}", source=path,
+                         line=line) from None
+    except yaml.YAMLError as exc:
+        raise InputError(f"YAML error: {exc}", source=path) from None
+    return data, node
+
+
+def _line_of(node: yaml.Node | None, loc: Sequence[int | str]) -> int | None:
+    """1-based line of the YAML node at `loc`, or of the deepest ancestor found."""
+    line = node.start_mark.line + 1 if node is not None else None
+    for key in loc:
+        if isinstance(node, yaml.MappingNode):
+            match = [v for k, v in node.value if k.value == key]
+            if not match:
+                keys = [k for k, _ in node.value if k.value == key]
+                return keys[0].start_mark.line + 1 if keys else line
+            node = match[0]
+        elif isinstance(node, yaml.SequenceNode) and isinstance(key, int):
+            if key >= len(node.value):
+                return line
+            node = node.value[key]
+        else:
+            return line
+        line = node.start_mark.line + 1
+    return line
+
+
+def _field_path(loc: Sequence[int | str]) -> str:
+    out = ""
+    for key in loc:
+        out += f"[{key}]" if isinstance(key, int) else (f".{key}" if out else str(key))
+    return out
+
+
+def _model_at(loc: Sequence[int | str]) -> type[BaseModel] | None:
+    """The schema section that holds the field at `loc` (for "did you mean" hints)."""
+    model: type[BaseModel] = Scenario
+    for key in loc[:-1]:
+        if isinstance(key, int):
+            continue
+        field = model.model_fields.get(key)
+        if field is None:
+            return None
+        inner = _section_of(field.annotation)
+        if inner is None:
+            return None
+        model = inner
+    return model
+
+
+def _section_of(annotation: object) -> type[BaseModel] | None:
+    if isinstance(annotation, type) and issubclass(annotation, BaseModel):
+        return annotation
+    origin = typing.get_origin(annotation)
+    if origin in (list, typing.Union, types.UnionType, Annotated):
+        for arg in typing.get_args(annotation):
+            found = _section_of(arg)
+            if found is not None:
+                return found
+    return None
+
+
+def _describe(error: Mapping[str, Any]) -> str:
+    loc = [k for k in error["loc"] if isinstance(k, int | str)]
+    kind = error["type"]
+    if kind == "extra_forbidden":
+        model = _model_at(loc)
+        known = sorted(model.model_fields) if model is not None else []
+        close = difflib.get_close_matches(str(loc[-1]), known, n=1, cutoff=0.6)
+        hint = f" (did you mean {close[0]!r}?)" if close else ""
+        return f"unknown key{hint}; expected one of: {', '.join(known)}"
+    message = str(error["msg"])
+    if message.startswith("Value error, "):
+        message = message[len("Value error, "):]
+    if kind == "missing":
+        return "required field is missing"
+    if "input" in error and kind not in ("model_type", "dict_type"):
+        value = error["input"]
+        shown = repr(value) if not isinstance(value, dict | list) else type(value).__name__
+        if len(shown) <= 60:
+            message += f" (got {shown})"
+    return message
+
+
+def _validation_to_input_error(
+    exc: ValidationError, path: Path, node: yaml.Node | None
+) -> InputError:
+    errors = exc.errors()
+    first = errors[0]
+    loc = [k for k in first["loc"] if isinstance(k, int | str)]
+    more = f" [+{len(errors) - 1} more]" if len(errors) > 1 else ""
+    return InputError(_describe(first) + more, source=path, field=_field_path(loc) or None,
+                      line=_line_of(node, loc))
+
+
+def load_scenario(path: str | Path, overrides: Mapping[str, Any] | None = None) -> Scenario:
+    """Read and validate a scenario file.
+
+    Args:
+        path: the YAML file.
+        overrides: top-level fields replacing those of the file (e.g. ``seed``), validated
+            like the file's own.
+
+    Raises:
+        InputError: naming the file, the line and the field, for any bad input.
+    """
+    path = Path(path)
+    data, node = _read_yaml(path)
+    if not isinstance(data, dict):
+        raise InputError("a scenario file must be a YAML mapping (key: value lines)",
+                         source=path, line=1)
+    data = {**data, **(overrides or {})}
+    try:
+        return Scenario.model_validate(data, context={"base_dir": path.parent.resolve()})
+    except ValidationError as exc:
+        raise _validation_to_input_error(exc, path, node) from None
+
+
+def scenario_json_schema() -> dict[str, Any]:
+    """JSON Schema of scenario files."""
+    return Scenario.model_json_schema()
+
+
+def input_files(scenario: Scenario) -> Iterator[Path]:
+    """Every file a scenario reads."""
+    yield scenario.network
+    yield from scenario.demand.route_files
+
+
+def file_sha256(path: Path) -> str:
+    """Hex SHA-256 of a file's bytes."""
+    digest = hashlib.sha256()
+    with path.open("rb") as stream:
+        for chunk in iter(lambda: stream.read(1 << 20), b""):
+            digest.update(chunk)
+    return digest.hexdigest()

@@ -1,0 +1,1 @@
+"""The world: ground truth (SUMO, vehicle physics, scripted actors) and the sensors."""

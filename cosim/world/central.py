@@ -1,0 +1,349 @@
+"""Central management: turns a cybercar's route into the path it is sent, and follows it.
+
+The path is a list of poses (x, y, psi) every `spacing_m` along the lanes the cybercar will
+drive, junction internal lanes included, with the speed allowed at each pose: the least of
+the cruise speed, the lane's speed limit and the curvature limit, made feasible with the
+planning acceleration and deceleration (so that the cybercar slows down *before* a bend and
+stops at the end of its path).
+
+On the world side the planned path also remembers which SUMO edge and lane each pose lies on,
+so that the SUMO bridge can keep the vehicle's SUMO route equal to its remaining path and
+give SUMO lane hints when it maps the vehicle.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from cosim.errors import InputError
+from cosim.geometry import FloatArray, PolylineCursor, polyline_lengths, wrap_angles
+from cosim.messages import PathMessage
+from cosim.scenario import CybercarSpec, RouteSpec
+from cosim.world.network import CYBERCAR_VCLASS, RoadNetwork
+
+PATH_SPACING_M = 0.5
+"""Distance between consecutive path poses [m]."""
+_SMOOTHING_SIGMA_M = 0.6
+"""Gaussian smoothing of the lane polylines, removing the kinks where lanes join [m]."""
+_END_MARGIN_M = 1.0
+"""Gap left between the front bumper and the end of the last lane at the end of the path [m]."""
+_LANE_CHANGE_LENGTH_M = 20.0
+"""Length over which the path shifts to an adjacent lane when the route needs it [m]."""
+
+
+@dataclass(frozen=True)
+class _Piece:
+    """A stretch of lane geometry belonging to one route edge."""
+
+    lane_id: str
+    edge_index: int
+    x: FloatArray
+    y: FloatArray
+    speed_limit_mps: float
+
+
+@dataclass(frozen=True, eq=False)
+class PlannedPath:
+    """A path with its SUMO bookkeeping.
+
+    Attributes:
+        message: the path as sent to the cybercar.
+        route_edges: the normal edges of one pass (one lap for a loop), in order.
+        edge_index: for each pose, the index in `route_edges` of the edge SUMO counts the
+            vehicle on (for a junction internal lane, the edge before the junction).
+        lane_ids: the lane ids that poses lie on.
+        lane_index: for each pose, the index in `lane_ids` of its lane.
+    """
+
+    message: PathMessage
+    route_edges: tuple[str, ...]
+    edge_index: NDArray[np.int64]
+    lane_ids: tuple[str, ...]
+    lane_index: NDArray[np.int64]
+
+    @property
+    def loop(self) -> bool:
+        """True when the path is closed."""
+        return self.message.loop
+
+
+def route_edges(route: RouteSpec, network: RoadNetwork, *, source: Path | None,
+                field: str) -> list[str]:
+    """The edge ids of a route spec, checked against the network.
+
+    Raises:
+        InputError: bad edge, broken chain, unreachable destination.
+    """
+    if route.edges is not None:
+        network.check_chain(route.edges, loop=route.loop, source=source, field=field)
+        return list(route.edges)
+    assert route.from_edge is not None
+    assert route.to_edge is not None
+    edges = network.shortest_route(route.from_edge, route.to_edge, source=source, field=field)
+    if route.loop:
+        network.check_chain(edges, loop=True, source=source, field=field)
+    return edges
+
+
+def _connections(network: RoadNetwork, a: str, b: str) -> list[Any]:
+    net = network.net
+    return [c for c in net.getEdge(a).getConnections(net.getEdge(b))
+            if c.allows(CYBERCAR_VCLASS) and c.getFromLane().allows(CYBERCAR_VCLASS)
+            and c.getToLane().allows(CYBERCAR_VCLASS)]
+
+
+def _choose_connections(network: RoadNetwork, edges: Sequence[str], loop: bool,
+                        first_lane: int | None) -> tuple[list[Any], int]:
+    """Connections along the route, preferring to stay in lane; returns (conns, first lane)."""
+    pairs = list(itertools.pairwise(edges)) + ([(edges[-1], edges[0])] if loop else [])
+    if not pairs:
+        lanes = [ln.getIndex() for ln in network.net.getEdge(edges[0]).getLanes()
+                 if ln.allows(CYBERCAR_VCLASS)]
+        return [], lanes[0]
+    chosen: list[Any] = []
+    entry = first_lane
+    for a, b in pairs:
+        options = _connections(network, a, b)
+        if entry is None:
+            entry = min(c.getFromLane().getIndex() for c in options)
+        conn = min(options, key=lambda c: _lane_preference(c, entry))
+        chosen.append(conn)
+        if first_lane is None:
+            first_lane = entry
+        entry = conn.getToLane().getIndex()
+    assert first_lane is not None
+    return chosen, first_lane
+
+
+def _lane_preference(conn: Any, entry: int | None) -> tuple[int, int, int]:
+    """Sort key of connections: stay in the entry lane, else the nearest, rightmost first."""
+    start = conn.getFromLane().getIndex()
+    return abs(start - (entry or 0)), start, conn.getToLane().getIndex()
+
+
+def _via_chain(network: RoadNetwork, conn: Any) -> list[Any]:
+    """The internal lanes a connection runs through, in order."""
+    lanes = []
+    target = conn.getToLane().getID()
+    via = conn.getViaLaneID()
+    while via:
+        lane = network.net.getLane(via)
+        lanes.append(lane)
+        nxt = [c for c in lane.getOutgoing() if c.getToLane().getID() == target]
+        via = nxt[0].getViaLaneID() if nxt else ""
+    return lanes
+
+
+def _shape(lane: Any) -> tuple[FloatArray, FloatArray]:
+    pts = np.asarray(lane.getShape(), dtype=np.float64)
+    return pts[:, 0].copy(), pts[:, 1].copy()
+
+
+def _resample(x: FloatArray, y: FloatArray, s_new: FloatArray) -> tuple[FloatArray, FloatArray]:
+    s = polyline_lengths(x, y)
+    return np.interp(s_new, s, x), np.interp(s_new, s, y)
+
+
+def _lane_change(entry: Any, exit_: Any) -> tuple[FloatArray, FloatArray]:
+    """Geometry that starts on `entry` and ends on `exit_` (two lanes of one edge)."""
+    xa, ya = _shape(entry)
+    xb, yb = _shape(exit_)
+    length = float(polyline_lengths(xa, ya)[-1])
+    n = max(int(length / 0.25), 2)
+    frac = np.linspace(0.0, 1.0, n)
+    xa, ya = _resample(xa, ya, frac * polyline_lengths(xa, ya)[-1])
+    xb, yb = _resample(xb, yb, frac * polyline_lengths(xb, yb)[-1])
+    span = min(_LANE_CHANGE_LENGTH_M, 0.8 * length) / length
+    u = np.clip((frac - 0.5 + 0.5 * span) / span, 0.0, 1.0)
+    w = u * u * (3.0 - 2.0 * u)
+    return (1 - w) * xa + w * xb, (1 - w) * ya + w * yb
+
+
+def _pieces(network: RoadNetwork, edges: Sequence[str], loop: bool) -> list[_Piece]:
+    conns, first_lane = _choose_connections(network, edges, loop, None)
+    if loop:
+        # Start the lap on the lane the closing connection arrives on, so the lap closes.
+        conns, first_lane = _choose_connections(network, edges, loop,
+                                                conns[-1].getToLane().getIndex())
+    net = network.net
+    pieces: list[_Piece] = []
+    entry_lane = net.getEdge(edges[0]).getLane(first_lane)
+    for i in range(len(edges)):
+        conn = conns[i] if i < len(conns) else None
+        exit_lane = conn.getFromLane() if conn is not None else entry_lane
+        if exit_lane.getID() == entry_lane.getID():
+            x, y = _shape(entry_lane)
+        else:
+            x, y = _lane_change(entry_lane, exit_lane)
+        speed = min(entry_lane.getSpeed(), exit_lane.getSpeed())
+        pieces.append(_Piece(entry_lane.getID(), i, x, y, speed))
+        if conn is None:
+            break
+        for lane in _via_chain(network, conn):
+            vx, vy = _shape(lane)
+            pieces.append(_Piece(lane.getID(), i, vx, vy, lane.getSpeed()))
+        entry_lane = conn.getToLane()
+    return pieces
+
+
+def _gaussian_smooth(values: FloatArray, sigma_samples: float, closed: bool) -> FloatArray:
+    half = max(int(3 * sigma_samples), 1)
+    k = np.exp(-0.5 * (np.arange(-half, half + 1) / sigma_samples) ** 2)
+    k /= k.sum()
+    if closed:
+        padded = np.concatenate([values[-half:], values, values[:half]])
+    else:
+        # Odd reflection about the end points keeps them in place and the ends straight.
+        head = 2 * values[0] - values[half:0:-1]
+        tail = 2 * values[-1] - values[-2:-half - 2:-1]
+        padded = np.concatenate([head, values, tail])
+    return np.convolve(padded, k, mode="valid")
+
+
+def _speed_profile(limit: FloatArray, ds: float, decel: float, loop: bool) -> FloatArray:
+    """Largest speeds under `limit` from which every later limit can be met with `decel`."""
+    v = limit.copy()
+    for _ in range(2 if loop else 1):
+        for i in range(len(v) - 2, -1, -1):
+            v[i] = min(v[i], math.sqrt(v[i + 1] ** 2 + 2.0 * decel * ds))
+        if loop:
+            v[-1] = v[0] = min(v[0], v[-1])
+    return v
+
+
+def plan_path(spec: CybercarSpec, network: RoadNetwork, *, t_s: float = 0.0,
+              source: Path | None = None, field: str = "cybercar") -> PlannedPath:
+    """Plan the path of one cybercar along its route.
+
+    Raises:
+        InputError: bad route, or a route too short to drive.
+    """
+    loop = spec.route.loop
+    edges = route_edges(spec.route, network, source=source, field=f"{field}.route")
+    pieces = _pieces(network, edges, loop)
+    xs: list[FloatArray] = []
+    ys: list[FloatArray] = []
+    lane_of_pt: list[NDArray[np.int64]] = []
+    edge_of_pt: list[NDArray[np.int64]] = []
+    speed_of_pt: list[FloatArray] = []
+    lane_ids = tuple(dict.fromkeys(p.lane_id for p in pieces))
+    lane_number = {lane: k for k, lane in enumerate(lane_ids)}
+    for p in pieces:
+        keep = np.ones(len(p.x), dtype=bool)
+        if xs:
+            keep[0] = math.hypot(p.x[0] - xs[-1][-1], p.y[0] - ys[-1][-1]) > 1e-3
+        xs.append(p.x[keep])
+        ys.append(p.y[keep])
+        count = int(keep.sum())
+        lane_of_pt.append(np.full(count, lane_number[p.lane_id]))
+        edge_of_pt.append(np.full(count, p.edge_index))
+        speed_of_pt.append(np.full(count, p.speed_limit_mps))
+    x, y = np.concatenate(xs), np.concatenate(ys)
+    s_raw = polyline_lengths(x, y)
+    length = float(s_raw[-1])
+    params = spec.vehicle.to_params()
+    if loop:
+        length += math.hypot(x[0] - x[-1], y[0] - y[-1])
+        end = length
+    else:
+        end = length - params.rear_axle_to_front_m - _END_MARGIN_M
+    if end < 4 * PATH_SPACING_M:
+        raise InputError(f"the route is too short to drive ({length:.1f} m)", source=source,
+                         field=f"{field}.route")
+    n = round(end / PATH_SPACING_M)
+    s = np.linspace(0.0, end, n + 1)
+    if loop:
+        s_closed = np.concatenate([s_raw, [length]])
+        x_closed, y_closed = np.concatenate([x, x[:1]]), np.concatenate([y, y[:1]])
+        px, py = np.interp(s, s_closed, x_closed), np.interp(s, s_closed, y_closed)
+    else:
+        px, py = np.interp(s, s_raw, x), np.interp(s, s_raw, y)
+    nearest = np.clip(np.searchsorted(s_raw, s, side="right") - 1, 0, len(s_raw) - 1)
+    sigma = _SMOOTHING_SIGMA_M / PATH_SPACING_M
+    if loop:
+        sx = _gaussian_smooth(px[:-1], sigma, closed=True)
+        sy = _gaussian_smooth(py[:-1], sigma, closed=True)
+        px, py = np.concatenate([sx, sx[:1]]), np.concatenate([sy, sy[:1]])
+    else:
+        px, py = _gaussian_smooth(px, sigma, False), _gaussian_smooth(py, sigma, False)
+    s_m = polyline_lengths(px, py)
+    heading = _headings(px, py, loop)
+    curvature = _curvature(heading, s_m, loop)
+    spec_g = spec.guidance
+    limit = np.minimum(np.concatenate(speed_of_pt)[nearest], spec.cruise_speed_mps)
+    limit = np.minimum(limit, np.sqrt(spec_g.lateral_accel_max_mps2
+                                      / np.maximum(np.abs(curvature), 1e-6)))
+    if not loop:
+        limit[-1] = 0.0
+    ds = float(np.mean(np.diff(s_m)))
+    speed = _speed_profile(limit, ds, spec_g.decel_comfort_mps2, loop)
+    message = PathMessage(t_s, s_m, px, py, heading, curvature, speed, loop)
+    edge_index = np.concatenate(edge_of_pt)[nearest]
+    lane_index = np.concatenate(lane_of_pt)[nearest]
+    return PlannedPath(message, tuple(edges), edge_index.astype(np.int64), lane_ids,
+                       lane_index.astype(np.int64))
+
+
+def _headings(x: FloatArray, y: FloatArray, loop: bool) -> FloatArray:
+    if loop:
+        dx = np.roll(x[:-1], -1) - np.roll(x[:-1], 1)
+        dy = np.roll(y[:-1], -1) - np.roll(y[:-1], 1)
+        h = np.arctan2(dy, dx)
+        return np.concatenate([h, h[:1]])
+    return np.arctan2(np.gradient(y), np.gradient(x))
+
+
+def _curvature(heading: FloatArray, s: FloatArray, loop: bool) -> FloatArray:
+    if loop:
+        h = heading[:-1]
+        ds = np.diff(s)
+        dh = wrap_angles(np.roll(h, -1) - np.roll(h, 1))
+        span = ds + np.roll(ds, 1)
+        k = dh / span
+        return np.concatenate([k, k[:1]])
+    unwrapped = np.unwrap(heading)
+    return np.gradient(unwrapped, s)
+
+
+class PathFollower:
+    """Where a vehicle truly is along its planned path (world side, from the true pose)."""
+
+    def __init__(self, path: PlannedPath) -> None:
+        self.path = path
+        msg = path.message
+        self.cursor = PolylineCursor(msg.x_m, msg.y_m, msg.s_m, msg.loop)
+
+    def update(self, x_m: float, y_m: float) -> float:
+        """Locate the true position on the path; returns the lateral offset [m], left > 0."""
+        return self.cursor.locate(x_m, y_m)[1]
+
+    @property
+    def edge_index(self) -> int:
+        """Index in the route of the edge SUMO counts the vehicle on."""
+        return int(self.path.edge_index[self.cursor.index])
+
+    @property
+    def lane_id(self) -> str:
+        """Lane the vehicle's path runs on here."""
+        return self.path.lane_ids[int(self.path.lane_index[self.cursor.index])]
+
+    def remaining_route(self) -> list[str]:
+        """The SUMO route from the current edge on (for a loop, with the next lap too)."""
+        edges = list(self.path.route_edges)
+        rest = edges[self.edge_index:]
+        return rest + edges if self.path.loop else rest
+
+    def at_end(self, x_m: float, y_m: float, tolerance_m: float) -> bool:
+        """True when the vehicle is within `tolerance_m` of the end of an open path."""
+        msg = self.path.message
+        if msg.loop or self.cursor.index < len(msg.s_m) - 1 - PolylineCursor.AHEAD:
+            return False
+        return math.hypot(msg.x_m[-1] - x_m, msg.y_m[-1] - y_m) <= tolerance_m

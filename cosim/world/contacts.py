@@ -1,0 +1,75 @@
+"""True footprint contacts between a cybercar and the road users around it.
+
+SUMO's own collision check does not see our vehicles' real footprints, so contacts are
+computed here, geometrically, from the true pose of the cybercar and SUMO's state of the
+others: the cybercar and vehicles are oriented rectangles, persons are circles. A contact
+is reported once, when it begins.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from cosim.geometry import (
+    FloatArray,
+    rectangle_circle_distance,
+    rectangle_corners,
+    rectangles_overlap,
+)
+from cosim.world.physics import VehicleParams, VehicleState
+from cosim.world.sumo_bridge import RoadUsers
+
+
+@dataclass(frozen=True, slots=True)
+class Contact:
+    """A footprint overlap that has just begun."""
+
+    other_id: str
+    kind: str
+    """``pedestrian`` or the SUMO vehicle class of the other vehicle."""
+    cybercar_speed_mps: float
+    other_speed_mps: float
+
+
+def footprint(state: VehicleState, params: VehicleParams) -> FloatArray:
+    """Corners of a cybercar's true footprint, shape (4, 2)."""
+    c = params.rear_axle_to_centre_m
+    cx = state.x_m + c * np.cos(state.heading_rad)
+    cy = state.y_m + c * np.sin(state.heading_rad)
+    corners = rectangle_corners(np.array([cx]), np.array([cy]), np.array([state.heading_rad]),
+                                np.array([params.length_m]), np.array([params.width_m]))
+    return np.asarray(corners[0], dtype=np.float64)
+
+
+@dataclass
+class ContactMonitor:
+    """Remembers which road users touch a cybercar, to report each contact once."""
+
+    touching: set[str] = field(default_factory=set)
+    total: int = 0
+
+    def update(self, state: VehicleState, params: VehicleParams, users: RoadUsers
+               ) -> list[Contact]:
+        """Contacts that begin now."""
+        corners = footprint(state, params)
+        now: dict[str, Contact] = {}
+        if users.vehicle_ids:
+            others = rectangle_corners(users.vehicle_x_m, users.vehicle_y_m,
+                                       users.vehicle_heading_rad, users.vehicle_length_m,
+                                       users.vehicle_width_m)
+            for i in np.flatnonzero(rectangles_overlap(corners, others)):
+                vid = users.vehicle_ids[i]
+                now[vid] = Contact(vid, users.vehicle_class[i], state.speed_mps,
+                                   float(users.vehicle_speed_mps[i]))
+        if users.person_ids:
+            gap = rectangle_circle_distance(corners, users.person_x_m, users.person_y_m)
+            for i in np.flatnonzero(gap < users.person_radius_m):
+                pid = users.person_ids[i]
+                now[pid] = Contact(pid, "pedestrian", state.speed_mps,
+                                   float(users.person_speed_mps[i]))
+        new = [c for oid, c in now.items() if oid not in self.touching]
+        self.touching = set(now)
+        self.total += len(new)
+        return new

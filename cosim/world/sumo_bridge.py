@@ -1,0 +1,365 @@
+"""The SUMO bridge: the only module that talks to SUMO (through libsumo, in process).
+
+Frames. cosim works at the middle of the rear axle M, heading psi in radians
+counter-clockwise from east. SUMO places a vehicle by the centre of its *front bumper* and
+gives its angle in degrees clockwise from north. The conversions live here and nowhere else.
+
+One step of the co-simulation, as the simulation loop drives the bridge:
+
+1. after `step()` SUMO is at time t: `neighbours()` returns the persons and vehicles around
+   each cybercar from context subscriptions (one call per cybercar);
+2. the cybercars run their base ticks from t to t + step;
+3. `place()` writes each cybercar's pose and speed at t + step (moveToXY + setSpeed), and
+   `keep_route()` keeps its SUMO route equal to its remaining path;
+4. `step()` advances SUMO to t + step. SUMO applies moveToXY after its own vehicles have
+   moved, so at t + step the cybercars stand exactly where they were put, and SUMO's
+   traffic has reacted to where they stood at t (one step of reaction delay, as for any
+   SUMO driver).
+"""
+
+from __future__ import annotations
+
+import contextlib
+import math
+import os
+import sys
+from collections.abc import Iterator, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import IO, Any
+
+import libsumo
+import numpy as np
+from libsumo import constants as tc
+
+from cosim.geometry import FloatArray
+from cosim.world.network import CYBERCAR_VCLASS
+from cosim.world.physics import VehicleParams
+
+CYBERCAR_TYPE = "cybercar"
+"""SUMO vType id of the cybercars."""
+
+_SPEED_MODE_NO_CHECKS = 32
+"""setSpeedMode bitset: all of SUMO's safety checks off for an externally driven vehicle."""
+_LANE_CHANGE_MODE_OFF = 0
+_KEEP_ROUTE_EXACT = 2
+"""moveToXY keepRoute: exact position (lateral offset included), any lane of the network."""
+_PERSON_VARS = (tc.VAR_POSITION, tc.VAR_ANGLE, tc.VAR_SPEED, tc.VAR_TYPE)
+_VEHICLE_VARS = (tc.VAR_POSITION, tc.VAR_ANGLE, tc.VAR_SPEED, tc.VAR_LENGTH, tc.VAR_WIDTH,
+                 tc.VAR_VEHICLECLASS)
+
+
+class SumoError(RuntimeError):
+    """SUMO refused a command or failed; the message is SUMO's, on one line."""
+
+
+def sumo_version() -> str:
+    """Version of the SUMO library in use, e.g. ``SUMO 1.28.0``."""
+    return str(libsumo.__version__) if hasattr(libsumo, "__version__") else "unknown"
+
+
+def compass_deg(heading_rad: float) -> float:
+    """SUMO angle [deg, clockwise from north] of a heading [rad, counter-clockwise from east]."""
+    return (90.0 - math.degrees(heading_rad)) % 360.0
+
+
+def heading_rad(compass_angle_deg: float) -> float:
+    """Heading [rad, counter-clockwise from east, in [-pi, pi)] of a SUMO angle [deg]."""
+    return math.remainder(math.radians(90.0 - compass_angle_deg), 2.0 * math.pi)
+
+
+def front_bumper(x_m: float, y_m: float, heading: float, params: VehicleParams
+                 ) -> tuple[float, float]:
+    """SUMO's reference point (front bumper centre) of a vehicle whose M is at (x, y)."""
+    a = params.rear_axle_to_front_m
+    return x_m + a * math.cos(heading), y_m + a * math.sin(heading)
+
+
+def rear_axle(x_front_m: float, y_front_m: float, heading: float, params: VehicleParams
+              ) -> tuple[float, float]:
+    """M of a vehicle whose front bumper centre is at (x, y): the inverse of `front_bumper`."""
+    a = params.rear_axle_to_front_m
+    return x_front_m - a * math.cos(heading), y_front_m - a * math.sin(heading)
+
+
+@dataclass(frozen=True, slots=True, eq=False)
+class RoadUsers:
+    """Road users near a cybercar at one instant, as footprints in the net frame.
+
+    Vehicles are oriented rectangles; persons are circles. All arrays have one entry per
+    road user of that kind.
+    """
+
+    vehicle_ids: tuple[str, ...]
+    vehicle_x_m: FloatArray
+    """Footprint centre, east [m]."""
+    vehicle_y_m: FloatArray
+    vehicle_heading_rad: FloatArray
+    vehicle_length_m: FloatArray
+    vehicle_width_m: FloatArray
+    vehicle_speed_mps: FloatArray
+    vehicle_class: tuple[str, ...]
+    person_ids: tuple[str, ...]
+    person_x_m: FloatArray
+    person_y_m: FloatArray
+    person_heading_rad: FloatArray
+    person_radius_m: FloatArray
+    person_speed_mps: FloatArray
+
+
+@contextlib.contextmanager
+def _native_output_to(log_path: Path) -> Iterator[None]:
+    """Send what SUMO's C++ code prints to the console into `log_path` instead.
+
+    SUMO writes warnings to the process's standard streams; they would interleave with our
+    progress bar. The file descriptors 1 and 2 are pointed at the log for the duration, and
+    Python's own streams are re-opened on copies of the original descriptors.
+    """
+    for stream in (sys.stdout, sys.stderr):
+        with contextlib.suppress(Exception):
+            stream.flush()
+    try:
+        saved = [os.dup(1), os.dup(2)]
+    except OSError:
+        yield
+        return
+    old_streams = sys.stdout, sys.stderr
+    log_fd = os.open(log_path, os.O_WRONLY | os.O_CREAT | os.O_APPEND, 0o644)
+    py_streams: list[IO[str]] = []
+    try:
+        py_streams = [os.fdopen(os.dup(fd), "w", buffering=1, encoding="utf-8",
+                                errors="replace") for fd in saved]
+        os.dup2(log_fd, 1)
+        os.dup2(log_fd, 2)
+        sys.stdout, sys.stderr = py_streams[0], py_streams[1]
+        yield
+    finally:
+        for stream in py_streams:
+            with contextlib.suppress(Exception):
+                stream.flush()
+        sys.stdout, sys.stderr = old_streams
+        os.dup2(saved[0], 1)
+        os.dup2(saved[1], 2)
+        for fd in (*saved, log_fd):
+            os.close(fd)
+        for stream in py_streams:
+            with contextlib.suppress(Exception):
+                stream.close()
+
+
+class SumoBridge:
+    """A running SUMO simulation, seen through the cybercars' needs."""
+
+    def __init__(self) -> None:
+        self._running = False
+        self._exit_stack = contextlib.ExitStack()
+        self._routes: dict[str, tuple[str, ...]] = {}
+        self._person_radius: dict[str, float] = {}
+        self._radius_m: dict[str, float] = {}
+        self._params: dict[str, VehicleParams] = {}
+
+    # ------------------------------------------------------------------ lifecycle
+
+    def start(self, net_file: Path, route_files: Sequence[Path], *, step_length_s: float,
+              seed: int, log_file: Path, extra_args: Sequence[str] = ()) -> None:
+        """Start SUMO on a network with background demand.
+
+        Raises:
+            SumoError: SUMO refused to start (its message on one line).
+        """
+        args = [
+            "sumo", "--net-file", str(net_file),
+            "--step-length", repr(step_length_s),
+            "--seed", str(seed),
+            "--collision.action", "warn",
+            "--collision.check-junctions", "true",
+            "--no-step-log", "true",
+            "--duration-log.disable", "true",
+            "--log", str(log_file),
+            "--begin", "0",
+        ]
+        if route_files:
+            args += ["--route-files", ",".join(str(p) for p in route_files)]
+        args += list(extra_args)
+        self._exit_stack.enter_context(_native_output_to(log_file))
+        try:
+            libsumo.start(args)
+        except libsumo.TraCIException as exc:
+            self._exit_stack.close()
+            raise SumoError(_one_line(exc)) from None
+        self._running = True
+        libsumo.vehicletype.copy("DEFAULT_VEHTYPE", CYBERCAR_TYPE)
+        libsumo.vehicletype.setVehicleClass(CYBERCAR_TYPE, CYBERCAR_VCLASS)
+        libsumo.vehicletype.setColor(CYBERCAR_TYPE, (255, 40, 200, 255))
+
+    def close(self) -> None:
+        """Stop SUMO (idempotent)."""
+        if self._running:
+            self._running = False
+            with contextlib.suppress(libsumo.TraCIException):
+                libsumo.close()
+        self._exit_stack.close()
+
+    def __enter__(self) -> SumoBridge:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+    @property
+    def time_s(self) -> float:
+        """SUMO's current time [s]."""
+        return float(libsumo.simulation.getTime())
+
+    def step(self) -> None:
+        """Advance SUMO by one step.
+
+        Raises:
+            SumoError: SUMO failed during the step.
+        """
+        try:
+            libsumo.simulationStep()
+        except libsumo.TraCIException as exc:
+            raise SumoError(_one_line(exc)) from None
+
+    def counts(self) -> tuple[int, int]:
+        """Persons and vehicles currently in the simulation (cybercars included)."""
+        return int(libsumo.person.getIDCount()), int(libsumo.vehicle.getIDCount())
+
+    # ------------------------------------------------------------------ cybercars
+
+    def insert(self, car_id: str, route: Sequence[str], x_m: float, y_m: float,
+               heading: float, speed_mps: float, params: VehicleParams,
+               sensing_radius_m: float) -> None:
+        """Put a cybercar into SUMO at the pose of its M, now.
+
+        Raises:
+            SumoError: SUMO refused the vehicle.
+        """
+        route_id = f"{car_id}@route"
+        try:
+            libsumo.route.add(route_id, list(route))
+            libsumo.vehicle.add(car_id, route_id, CYBERCAR_TYPE, depart="now",
+                                departSpeed="0")
+            libsumo.vehicle.setLength(car_id, params.length_m)
+            libsumo.vehicle.setWidth(car_id, params.width_m)
+            libsumo.vehicle.setMaxSpeed(car_id, max(params.max_speed_mps, 0.1))
+            libsumo.vehicle.setSpeedMode(car_id, _SPEED_MODE_NO_CHECKS)
+            libsumo.vehicle.setLaneChangeMode(car_id, _LANE_CHANGE_MODE_OFF)
+        except libsumo.TraCIException as exc:
+            raise SumoError(_one_line(exc)) from None
+        self._routes[car_id] = tuple(route)
+        self._params[car_id] = params
+        self._radius_m[car_id] = sensing_radius_m
+        self.place(car_id, x_m, y_m, heading, speed_mps)
+        libsumo.vehicle.subscribeContext(car_id, tc.CMD_GET_PERSON_VARIABLE, sensing_radius_m,
+                                         list(_PERSON_VARS))
+        libsumo.vehicle.subscribeContext(car_id, tc.CMD_GET_VEHICLE_VARIABLE,
+                                         sensing_radius_m, list(_VEHICLE_VARS))
+
+    def place(self, car_id: str, x_m: float, y_m: float, heading: float, speed_mps: float,
+              lane_hint: str = "") -> None:
+        """Write a cybercar's true pose (at M) and speed into SUMO, for the coming step.
+
+        Args:
+            lane_hint: lane the path runs on here, to resolve overlapping junction lanes.
+        """
+        params = self._params[car_id]
+        xf, yf = front_bumper(x_m, y_m, heading, params)
+        edge, index = "", -1
+        if lane_hint:
+            edge, _, idx = lane_hint.rpartition("_")
+            index = int(idx)
+        try:
+            libsumo.vehicle.moveToXY(car_id, edge, index, xf, yf, compass_deg(heading),
+                                     keepRoute=_KEEP_ROUTE_EXACT)
+            libsumo.vehicle.setSpeed(car_id, speed_mps)
+        except libsumo.TraCIException as exc:
+            raise SumoError(_one_line(exc)) from None
+
+    def keep_route(self, car_id: str, remaining: Sequence[str]) -> None:
+        """Make the cybercar's SUMO route its remaining path edges, when it is on one.
+
+        SUMO's traffic yields to a vehicle at a junction only if that vehicle's route goes
+        through the junction, so the route must follow the path. SUMO accepts a new route
+        only while the vehicle is on a normal edge that the new route starts with.
+        """
+        wanted = tuple(remaining)
+        if not wanted or self._routes.get(car_id) == wanted:
+            return
+        if libsumo.vehicle.getRoadID(car_id) != wanted[0]:
+            return
+        try:
+            libsumo.vehicle.setRoute(car_id, list(wanted))
+        except libsumo.TraCIException:
+            return
+        self._routes[car_id] = wanted
+
+    def reported_pose(self, car_id: str) -> tuple[float, float, float, str]:
+        """Where SUMO has the cybercar: (x of M, y of M, heading, lane id)."""
+        xf, yf = libsumo.vehicle.getPosition(car_id)
+        heading = heading_rad(libsumo.vehicle.getAngle(car_id))
+        x, y = rear_axle(xf, yf, heading, self._params[car_id])
+        return x, y, heading, str(libsumo.vehicle.getLaneID(car_id))
+
+    def route_of(self, car_id: str) -> tuple[str, ...]:
+        """The cybercar's current SUMO route."""
+        return tuple(libsumo.vehicle.getRoute(car_id))
+
+    def remove(self, car_id: str) -> None:
+        """Take a cybercar out of SUMO (end of its path)."""
+        if self._routes.pop(car_id, None) is None:
+            return
+        self._params.pop(car_id, None)
+        self._radius_m.pop(car_id, None)
+        with contextlib.suppress(libsumo.TraCIException):
+            libsumo.vehicle.unsubscribeContext(car_id, tc.CMD_GET_PERSON_VARIABLE, 0.0)
+            libsumo.vehicle.unsubscribeContext(car_id, tc.CMD_GET_VEHICLE_VARIABLE, 0.0)
+            libsumo.vehicle.remove(car_id, tc.REMOVE_ARRIVED)
+
+    # ------------------------------------------------------------------ surroundings
+
+    def neighbours(self, car_id: str) -> RoadUsers:
+        """Persons and vehicles within the sensing radius of a cybercar (itself excluded)."""
+        results: dict[str, dict[int, Any]] = libsumo.vehicle.getContextSubscriptionResults(
+            car_id)
+        vids: list[str] = []
+        vrows: list[tuple[float, float, float, float, float, float]] = []
+        vclass: list[str] = []
+        pids: list[str] = []
+        prows: list[tuple[float, float, float, float, float]] = []
+        for oid, values in results.items():
+            if oid == car_id:
+                continue
+            if tc.VAR_VEHICLECLASS in values:
+                xf, yf = values[tc.VAR_POSITION]
+                h = heading_rad(values[tc.VAR_ANGLE])
+                length = float(values[tc.VAR_LENGTH])
+                cx, cy = xf - 0.5 * length * math.cos(h), yf - 0.5 * length * math.sin(h)
+                vids.append(oid)
+                vrows.append((cx, cy, h, length, float(values[tc.VAR_WIDTH]),
+                              float(values[tc.VAR_SPEED])))
+                vclass.append(str(values[tc.VAR_VEHICLECLASS]))
+            elif tc.VAR_TYPE in values:
+                x, y = values[tc.VAR_POSITION]
+                pids.append(oid)
+                prows.append((x, y, heading_rad(values[tc.VAR_ANGLE]),
+                              self._radius_of_person_type(values[tc.VAR_TYPE]),
+                              float(values[tc.VAR_SPEED])))
+        v = np.array(vrows, dtype=np.float64).reshape(-1, 6)
+        p = np.array(prows, dtype=np.float64).reshape(-1, 5)
+        return RoadUsers(tuple(vids), v[:, 0], v[:, 1], v[:, 2], v[:, 3], v[:, 4], v[:, 5],
+                         tuple(vclass), tuple(pids), p[:, 0], p[:, 1], p[:, 2], p[:, 3],
+                         p[:, 4])
+
+    def _radius_of_person_type(self, type_id: str) -> float:
+        radius = self._person_radius.get(type_id)
+        if radius is None:
+            radius = 0.5 * max(libsumo.vehicletype.getWidth(type_id),
+                               libsumo.vehicletype.getLength(type_id))
+            self._person_radius[type_id] = radius
+        return radius
+
+
+def _one_line(exc: BaseException) -> str:
+    return " ".join(str(exc).split()) or type(exc).__name__
