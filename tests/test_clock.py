@@ -1,0 +1,38 @@
+"""The clock: integer ticks, rate dividers, and step lengths that must be whole ticks."""
+
+import pytest
+
+from cosim.clock import Clock, Rate, ticks_per_step
+
+
+@pytest.mark.parametrize(("step", "ticks"), [(0.1, 3), (1 / 30, 1), (0.2, 6), (1.0, 30)])
+def test_whole_ticks_per_step(step: float, ticks: int) -> None:
+    assert ticks_per_step(step) == ticks
+
+
+@pytest.mark.parametrize("step", [0.05, 0.01, 0.125, 0.0])
+def test_step_that_is_not_whole_ticks_is_refused(step: float) -> None:
+    with pytest.raises(ValueError, match="whole number of base ticks"):
+        ticks_per_step(step)
+
+
+def test_time_is_derived_from_ticks_without_drift() -> None:
+    clock = Clock.for_step(0.1)
+    assert clock.time_s(30 * 3600 * 10) == 36000.0
+    assert clock.tick_at(5.0) == 150
+    assert clock.tick_at(5.01) == 151
+    assert clock.step_length_s == pytest.approx(0.1)
+
+
+def test_rate_dividers() -> None:
+    ten_hz = Rate(3)
+    one_hz = Rate(30, phase=5)
+    due10 = [t for t in range(90) if ten_hz.due(t)]
+    due1 = [t for t in range(90) if one_hz.due(t)]
+    assert len(due10) == 30 and due10[:3] == [0, 3, 6]
+    assert due1 == [5, 35, 65]
+    assert ten_hz.period_s() == pytest.approx(0.1)
+    with pytest.raises(ValueError, match="divider"):
+        Rate(0)
+    with pytest.raises(ValueError, match="phase"):
+        Rate(3, phase=3)

@@ -1,0 +1,81 @@
+"""The cybercar alone (no SUMO): onboard software driving the true physics along a path."""
+
+import math
+
+import numpy as np
+import pytest
+
+from cosim.clock import Clock
+from cosim.geometry import PolylineCursor, polyline_lengths, wrap_angles
+from cosim.messages import PathMessage
+from cosim.onboard.cybercar import OnboardComputer
+from cosim.scenario import CybercarSpec
+from cosim.simulation import onboard_config
+from cosim.world.physics import VehicleState
+from cosim.world.vehicle import CybercarBody
+
+CLOCK = Clock.for_step(0.1)
+
+
+def corner_path(radius: float, straight: float = 30.0, cruise: float = 4.0,
+                lateral_accel: float = 1.0, decel: float = 1.0) -> PathMessage:
+    """Straight, a left quarter circle of `radius`, straight; 0.5 m spacing, feasible speeds."""
+    a = np.linspace(0.0, straight, int(straight / 0.5) + 1)
+    arc = np.linspace(0.0, math.pi / 2, int(radius * math.pi / 2 / 0.5) + 1)[1:]
+    x = np.concatenate([a, straight + radius * np.sin(arc), np.full(len(a) - 1,
+                                                                      straight + radius)])
+    y = np.concatenate([np.zeros_like(a), radius * (1 - np.cos(arc)), radius + a[1:]])
+    s = polyline_lengths(x, y)
+    heading = np.unwrap(np.arctan2(np.gradient(y), np.gradient(x)))
+    curvature = np.gradient(heading, s)
+    limit = np.minimum(cruise, np.sqrt(lateral_accel / np.maximum(np.abs(curvature), 1e-6)))
+    limit[-1] = 0.0
+    for i in range(len(limit) - 2, -1, -1):
+        limit[i] = min(limit[i], math.sqrt(limit[i + 1] ** 2 + 2 * decel * (s[i + 1] - s[i])))
+    return PathMessage(0.0, s, x, y, wrap_angles(heading), curvature, limit, False)
+
+
+def drive(path: PathMessage, seconds: float, start: VehicleState | None = None,
+          **spec_fields: object) -> tuple[np.ndarray, CybercarBody]:
+    spec = CybercarSpec.model_validate({"id": "cc", "route": {"edges": ["x"]}, **spec_fields})
+    body = CybercarBody(spec, start or VehicleState(0.0, 0.0, 0.0), seed=7)
+    onboard = OnboardComputer(onboard_config(spec, CLOCK))
+    onboard.receive(path)
+    cursor = PolylineCursor(path.x_m, path.y_m, path.s_m, path.loop)
+    offsets = []
+    for tick in range(round(seconds * CLOCK.base_rate_hz)):
+        for message in body.sense(CLOCK.time_s(tick)):
+            onboard.receive(message)
+        command = onboard.tick(tick)
+        offsets.append(cursor.locate(body.state.x_m, body.state.y_m)[1])
+        body.actuate(command, CLOCK.dt_s)
+    return np.abs(np.array(offsets)), body
+
+
+@pytest.mark.parametrize("radius", [5.0, 8.0, 15.0])
+def test_tracks_a_corner_and_stops_at_the_end(radius: float) -> None:
+    path = corner_path(radius)
+    offsets, body = drive(path, 60.0)
+    assert math.sqrt(np.mean(offsets**2)) < 0.02
+    assert offsets.max() < 0.08
+    end = math.hypot(body.state.x_m - path.x_m[-1], body.state.y_m - path.y_m[-1])
+    assert end < 0.1
+    assert body.state.speed_mps == 0.0
+    assert body.odometer_m == pytest.approx(path.length_m, abs=0.2)
+
+
+def test_reaches_the_cruise_speed_on_the_straight() -> None:
+    path = corner_path(8.0, straight=60.0)
+    spec_speed = 4.0
+    _, body = drive(path, 12.0, cruise_speed_mps=spec_speed)
+    assert body.state.speed_mps == pytest.approx(spec_speed, abs=0.1)
+
+
+def test_recovers_from_an_initial_lateral_offset_without_overshooting_much() -> None:
+    path = corner_path(8.0, straight=80.0)
+    offsets, _ = drive(path, 15.0, start=VehicleState(0.0, 0.6, 0.0))
+    assert offsets[0] == pytest.approx(0.6)
+    settled = offsets[round(8.0 * 30):]  # after 8 s
+    assert settled.max() < 0.05
+    crossing = np.argmax(offsets < 0.02)
+    assert offsets[crossing:round(8.0 * 30)].max() < 0.15  # overshoot below 25 %
