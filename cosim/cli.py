@@ -133,8 +133,8 @@ def _print_summary(console: Console, summary: dict[str, Any], run_dir: Path) -> 
         f"{summary['sumo']['max_persons']} persons and {summary['sumo']['max_vehicles']} "
         "vehicles in SUMO")
     table = Table(show_edge=False, header_style="bold")
-    for column in ("cybercar", "completed", "distance m", "mean speed m/s",
-                   "lateral err RMS m", "lateral err max m", "collisions"):
+    for column in ("cybercar", "completed", "dist m", "v mean m/s", "lat RMS m", "lat max m",
+                   "collisions"):
         table.add_column(column, justify="left" if column == "cybercar" else "right")
     for car_id, m in summary["cybercars"].items():
         table.add_row(car_id, _fmt(m["completed"]), _fmt(m["distance_m"], 1),

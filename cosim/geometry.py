@@ -143,7 +143,9 @@ class PolylineCursor:
 
     The search for the foot point is limited to a window around the last one, so a path
     that passes the same place twice is not confused, and the cost does not grow with the
-    length of the path. A closed polyline (`loop`) repeats its first vertex at the end.
+    length of the path. The first search, and any search whose local foot point lies more
+    than `relocate_m` away, covers the whole polyline. A closed polyline (`loop`) repeats
+    its first vertex at the end.
 
     Attributes:
         index: segment of the last foot point.
@@ -153,16 +155,22 @@ class PolylineCursor:
     BEHIND = 4
     AHEAD = 40
 
-    def __init__(self, x_m: FloatArray, y_m: FloatArray, s_m: FloatArray, loop: bool) -> None:
+    def __init__(self, x_m: FloatArray, y_m: FloatArray, s_m: FloatArray, loop: bool,
+                 relocate_m: float = 3.0) -> None:
         self.x_m, self.y_m, self.s_m, self.loop = x_m, y_m, s_m, loop
+        self.relocate_m = relocate_m
         self.index = 0
         self.laps = 0
+        self._located = False
 
     def locate(self, px_m: float, py_m: float) -> tuple[float, float]:
         """Foot point of (px, py) near the last one: (arc length [m], lateral offset [m]).
 
         The offset is positive to the left of the direction of travel.
         """
+        if not self._located:
+            self._located = True
+            return self._global(px_m, py_m)
         last = len(self.s_m) - 1
         lo = max(self.index - self.BEHIND, 0)
         hi = self.index + self.AHEAD
@@ -173,5 +181,11 @@ class PolylineCursor:
             if abs(offset2) < abs(offset) and j < i:
                 self.laps += 1
                 s, offset, i = s2, offset2, j
+        if abs(offset) > self.relocate_m:
+            return self._global(px_m, py_m)
         self.index = i
+        return s, offset
+
+    def _global(self, px_m: float, py_m: float) -> tuple[float, float]:
+        s, offset, self.index = project_on_polyline(self.x_m, self.y_m, self.s_m, px_m, py_m)
         return s, offset

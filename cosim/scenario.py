@@ -402,7 +402,8 @@ def _describe(error: Mapping[str, Any]) -> str:
 def _validation_to_input_error(
     exc: ValidationError, path: Path, node: yaml.Node | None
 ) -> InputError:
-    errors = exc.errors()
+    # An unknown key first: it is usually the misspelling of the field reported missing.
+    errors = sorted(exc.errors(), key=lambda e: e["type"] != "extra_forbidden")
     first = errors[0]
     loc = [k for k in first["loc"] if isinstance(k, int | str)]
     more = f" [+{len(errors) - 1} more]" if len(errors) > 1 else ""

@@ -110,13 +110,12 @@ class OnboardComputer:
     # ------------------------------------------------------------------ tasks
 
     def _localisation(self, tick: int, t_s: float) -> None:
+        self.steering_box.clear()
         steering = self.steering_box.latest
         for reading in self.encoder_box.drain():
             self.increment = self.odometry.update(
                 reading.count, steering.angle_rad if steering else 0.0)
             self.localiser.on_odometry(reading.t_s, self.increment)
-        for _ in self.steering_box.drain():
-            pass
         for fix in self.pose_fix_box.drain():
             self.localiser.on_pose_fix(fix)
         self.pose = self.localiser.estimate()

@@ -45,6 +45,10 @@ class Mailbox(Generic[T]):
         while self._queue:
             yield self._queue.popleft()
 
+    def clear(self) -> None:
+        """Drop every waiting message (`latest` is kept)."""
+        self._queue.clear()
+
     @property
     def latest(self) -> T | None:
         """The last message ever posted (kept after it was drained), or None."""

@@ -317,6 +317,41 @@ class SumoBridge:
             libsumo.vehicle.unsubscribeContext(car_id, tc.CMD_GET_VEHICLE_VARIABLE, 0.0)
             libsumo.vehicle.remove(car_id, tc.REMOVE_ARRIVED)
 
+    # ------------------------------------------------------------------ SUMO's own vehicles
+
+    def add_vehicle(self, vehicle_id: str, route: Sequence[str], *, type_id: str | None = None,
+                    vclass: str = "passenger", depart_pos_m: float = 0.0,
+                    depart_speed_mps: float = 0.0) -> None:
+        """Add a vehicle that SUMO drives itself (scripted traffic), departing now.
+
+        Raises:
+            SumoError: SUMO refused the vehicle.
+        """
+        try:
+            if type_id is None:
+                type_id = f"cosim_{vclass}"
+                if type_id not in libsumo.vehicletype.getIDList():
+                    libsumo.vehicletype.copy("DEFAULT_VEHTYPE", type_id)
+                    libsumo.vehicletype.setVehicleClass(type_id, vclass)
+            route_id = f"{vehicle_id}@route"
+            libsumo.route.add(route_id, list(route))
+            libsumo.vehicle.add(vehicle_id, route_id, type_id, depart="now",
+                                departPos=repr(depart_pos_m), departSpeed=repr(depart_speed_mps))
+        except libsumo.TraCIException as exc:
+            raise SumoError(_one_line(exc)) from None
+
+    def vehicle_footprint(self, vehicle_id: str) -> tuple[float, float, float, float, float]:
+        """A SUMO vehicle's (centre x, centre y, heading, speed, length) now."""
+        xf, yf = libsumo.vehicle.getPosition(vehicle_id)
+        h = heading_rad(libsumo.vehicle.getAngle(vehicle_id))
+        length = float(libsumo.vehicle.getLength(vehicle_id))
+        return (xf - 0.5 * length * math.cos(h), yf - 0.5 * length * math.sin(h), h,
+                float(libsumo.vehicle.getSpeed(vehicle_id)), length)
+
+    def vehicle_ids(self) -> tuple[str, ...]:
+        """Ids of every vehicle in SUMO now (cybercars included)."""
+        return tuple(libsumo.vehicle.getIDList())
+
     # ------------------------------------------------------------------ surroundings
 
     def neighbours(self, car_id: str) -> RoadUsers:

@@ -1,0 +1,34 @@
+# cosim: the two commands of the README's Quick start, and a few more for developers.
+PYTHON ?= $(shell command -v python3.11 || command -v python3)
+VENV := .venv
+BIN := $(VENV)/bin
+INSTALLED := $(VENV)/.installed
+
+.PHONY: demo test lint unit networks clean
+
+$(INSTALLED): pyproject.toml
+	$(PYTHON) -m venv $(VENV)
+	$(BIN)/python -m pip install --quiet --upgrade pip
+	$(BIN)/python -m pip install --quiet -e ".[dev]"
+	touch $@
+
+## make demo: install everything and run the default scenario
+demo: $(INSTALLED)
+	$(BIN)/cosim run scenarios/demo.yaml --out runs/demo
+
+## make test: install what the tests need, check style and types, run the test suite
+test: lint unit
+
+lint: $(INSTALLED)
+	$(BIN)/ruff check cosim poles_gis tests benchmarks networks
+	$(BIN)/mypy
+
+unit: $(INSTALLED)
+	$(BIN)/pytest
+
+## make networks: rebuild the .net.xml files from their plain-XML sources
+networks: $(INSTALLED)
+	$(BIN)/python networks/build.py
+
+clean:
+	rm -rf $(VENV) runs .pytest_cache .mypy_cache .ruff_cache
