@@ -1,5 +1,6 @@
 """The true vehicle model: bicycle kinematics at the rear axle, actuators and their limits."""
 
+import itertools
 import math
 
 import pytest
@@ -73,7 +74,7 @@ def test_steering_rate_limit_is_respected() -> None:
         state = step(state, 100.0, 0.0, PARAMS, DT).state
         angles.append(state.steering_rad)
         assert abs(state.steering_rate_radps) <= PARAMS.max_steer_rate_radps + 1e-12
-    rates = [(b - a) / DT for a, b in zip(angles, angles[1:], strict=False)]
+    rates = [(b - a) / DT for a, b in itertools.pairwise(angles)]
     assert max(rates) <= PARAMS.max_steer_rate_radps + 1e-9
     # the lag lets it reach the limit rate after a few time constants
     assert max(rates) == pytest.approx(PARAMS.max_steer_rate_radps, rel=0.01)
@@ -104,7 +105,7 @@ def test_traction_and_brake_limits_and_no_reverse() -> None:
         state = step(state, 0.0, 50.0, PARAMS, DT).state
         speeds.append(state.speed_mps)
         assert state.accel_mps2 <= PARAMS.max_accel_mps2 + 1e-12
-    accels = [(b - a) / DT for a, b in zip(speeds, speeds[1:], strict=False)]
+    accels = [(b - a) / DT for a, b in itertools.pairwise(speeds)]
     assert max(accels) <= PARAMS.max_accel_mps2 + 1e-9
     assert state.speed_mps == pytest.approx(PARAMS.max_speed_mps)  # top speed held
     for _ in range(150):
@@ -112,7 +113,7 @@ def test_traction_and_brake_limits_and_no_reverse() -> None:
         speeds.append(state.speed_mps)
         assert state.accel_mps2 >= -PARAMS.max_brake_mps2 - 1e-12
         assert state.speed_mps >= 0.0
-    decels = [(a - b) / DT for a, b in zip(speeds[151:], speeds[152:], strict=False)]
+    decels = [(a - b) / DT for a, b in itertools.pairwise(speeds[151:])]
     assert max(decels) <= PARAMS.max_brake_mps2 + 1e-9
     assert state.speed_mps == 0.0
 
