@@ -96,6 +96,8 @@ def _cmd_run(args: argparse.Namespace, console: Console) -> int:
                       TimeRemainingColumn(), console=console, transient=True) as bar:
             task = bar.add_task(scenario.name, total=scenario.duration_s)
             simulation.progress = _progress_to(bar, task)
+            simulation.phase = lambda what: bar.update(
+                task, description=f"{scenario.name}: {what}")
             summary = simulation.run()
     else:
         summary = simulation.run()

@@ -377,14 +377,25 @@ def _section_of(annotation: object) -> type[BaseModel] | None:
     return None
 
 
+def _closest(key: str, known: Sequence[str]) -> str | None:
+    """The known field most like `key`, whole or by one of its words (`sped` -> speed)."""
+
+    def score(name: str) -> float:
+        parts = [name, *name.split("_")]
+        return max(difflib.SequenceMatcher(None, key, part).ratio() for part in parts)
+
+    best = max(known, key=score, default=None)
+    return best if best is not None and score(best) >= 0.75 else None
+
+
 def _describe(error: Mapping[str, Any]) -> str:
     loc = [k for k in error["loc"] if isinstance(k, int | str)]
     kind = error["type"]
     if kind == "extra_forbidden":
         model = _model_at(loc)
         known = sorted(model.model_fields) if model is not None else []
-        close = difflib.get_close_matches(str(loc[-1]), known, n=1, cutoff=0.6)
-        hint = f" (did you mean {close[0]!r}?)" if close else ""
+        close = _closest(str(loc[-1]), known)
+        hint = f" (did you mean {close!r}?)" if close else ""
         return f"unknown key{hint}; expected one of: {', '.join(known)}"
     message = str(error["msg"])
     if message.startswith("Value error, "):

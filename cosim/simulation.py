@@ -139,17 +139,21 @@ def plan_cybercars(scenario: Scenario, network: RoadNetwork, source: Path | None
 
 ProgressCallback = Callable[[float, float], None]
 """Called with (simulated time, duration) [s] as the run advances."""
+PhaseCallback = Callable[[str], None]
+"""Called with a short description of what the run is doing, when that changes."""
 
 
 class Simulation:
     """A run of one scenario into one run directory."""
 
     def __init__(self, scenario: Scenario, run_dir: Path, *, source: Path | None = None,
-                 progress: ProgressCallback | None = None) -> None:
+                 progress: ProgressCallback | None = None,
+                 phase: PhaseCallback | None = None) -> None:
         self.scenario = scenario
         self.run_dir = run_dir
         self.source = source
         self.progress = progress
+        self.phase = phase
         self.clock = Clock.for_step(scenario.step_length_s)
         self.network = load_network(scenario.network)
         planned = plan_cybercars(scenario, self.network, source)
@@ -177,6 +181,7 @@ class Simulation:
             stale.unlink()
         scenario = self.scenario
         wall_start = time.perf_counter()
+        self._announce("generating demand")
         routes = generate_demand(scenario.demand, scenario.network, scenario.duration_s,
                                  scenario.seed, self.run_dir / "demand", self.source)
         self._write_paths()
@@ -184,8 +189,10 @@ class Simulation:
         events = JsonlWriter(self.run_dir / "events.jsonl")
         steps = round(scenario.duration_s / scenario.step_length_s)
         try:
+            self._announce("starting SUMO")
             self.bridge.start(scenario.network, routes, step_length_s=scenario.step_length_s,
                               seed=scenario.seed, log_file=self.run_dir / "sumo.log")
+            self._announce("running")
             for step in range(steps):
                 self._step(step, trajectories, events)
                 if self.progress is not None:
@@ -197,9 +204,14 @@ class Simulation:
             trajectories.close()
             events.close()
         wall = time.perf_counter() - wall_start
+        self._announce("writing the summary")
         summary = self._summary(steps * scenario.step_length_s, wall)
         write_json(self.run_dir / "summary.json", summary)
         return summary
+
+    def _announce(self, what: str) -> None:
+        if self.phase is not None:
+            self.phase(what)
 
     def _step(self, step: int, trajectories: ColumnWriter, events: JsonlWriter) -> None:
         clock = self.clock

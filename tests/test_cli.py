@@ -1,0 +1,112 @@
+"""The command line: exit codes 0/1/2 and one-line errors naming the file and the field."""
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from tests.conftest import OLD_TOWN_NET, SCENARIOS, TINY_NET
+
+
+def cosim(*args: str, cwd: Path | None = None) -> subprocess.CompletedProcess[str]:
+    return subprocess.run([sys.executable, "-m", "cosim.cli", *args], capture_output=True,
+                          text=True, cwd=cwd, check=False, timeout=300)
+
+
+def one_error_line(done: subprocess.CompletedProcess[str]) -> str:
+    assert done.returncode == 2, done.stderr
+    lines = done.stderr.strip().splitlines()
+    assert len(lines) == 1, done.stderr
+    assert "Traceback" not in done.stderr
+    assert lines[0].startswith("error: ")
+    return lines[0]
+
+
+def scenario(tmp_path: Path, body: str, network: Path = TINY_NET) -> Path:
+    path = tmp_path / "s.yaml"
+    path.write_text(f"name: t\nnetwork: {network}\nduration_s: 30\n{body}")
+    return path
+
+
+def test_validate_the_demo() -> None:
+    done = cosim("validate", str(SCENARIOS / "demo.yaml"))
+    assert done.returncode == 0, done.stderr
+    assert "valid; 2 cybercar(s)" in done.stdout
+
+
+def test_schema_is_json_schema() -> None:
+    done = cosim("schema")
+    assert done.returncode == 0
+    schema = json.loads(done.stdout)
+    assert schema["title"] == "Scenario"
+    assert "cybercars" in schema["properties"]
+
+
+@pytest.mark.parametrize(("body", "network", "expected"), [
+    ("cybercars:\n  - id: a\n    route: {edges: [w2c, nowhere]}\n", TINY_NET,
+     "cybercars[0].route.edges[1]: edge 'nowhere' does not exist in tiny.net.xml"),
+    ("cybercars:\n  - id: a\n    route: {edges: [w2cc]}\n", TINY_NET, "did you mean 'w2c'"),
+    ("cybercars:\n  - id: a\n    route: {edges: [w2c, n2p]}\n", TINY_NET,
+     "cybercars[0].route.edges[0]: edge 'w2c' does not lead into 'n2p'"),
+    ("cybercars:\n  - id: a\n    route: {edges: [w2c, c2e], loop: true}\n", TINY_NET,
+     "cybercars[0].route.loop: edge 'c2e' does not lead into 'w2c'"),
+    ("cybercars:\n  - id: a\n    route: {from_edge: allee_Marceau_NE, to_edge: rue_Muret}\n",
+     OLD_TOWN_NET, "cybercars[0].route.from_edge: edge 'allee_Marceau_NE' does not allow the "
+     "vehicle class 'custom1'"),
+    ("cybercars:\n  - id: a\n    route: {edges: [w2c]}\n    sped: 3\n", TINY_NET,
+     "cybercars[0].sped: unknown key (did you mean 'cruise_speed_mps'?)"),
+])
+def test_bad_routes_and_keys_exit_2_with_one_line(tmp_path: Path, body: str, network: Path,
+                                                   expected: str) -> None:
+    line = one_error_line(cosim("validate", str(scenario(tmp_path, body, network))))
+    assert str(tmp_path / "s.yaml") in line
+    assert expected in line
+
+
+def test_a_network_that_is_not_a_sumo_network(tmp_path: Path) -> None:
+    fake = tmp_path / "fake.net.xml"
+    fake.write_text("<routes/>")
+    line = one_error_line(cosim("validate", str(scenario(tmp_path, "", fake))))
+    assert "fake.net.xml" in line
+    assert "not a SUMO network" in line
+
+
+def test_a_network_that_is_not_xml(tmp_path: Path) -> None:
+    fake = tmp_path / "fake.net.xml"
+    fake.write_text("this is not xml")
+    assert "not a readable SUMO network" in one_error_line(
+        cosim("validate", str(scenario(tmp_path, "", fake))))
+
+
+@pytest.mark.parametrize(("args", "expected"), [
+    (("run", "missing.yaml"), "missing.yaml: file not found"),
+    (("run", "x.yaml", "--duration", "-5"), "expected a positive number"),
+    (("run", "x.yaml", "--seed", "abc"), "expected an integer seed"),
+    (("frobnicate",), "invalid choice"),
+    ((), "required"),
+])
+def test_bad_command_lines(tmp_path: Path, args: tuple[str, ...], expected: str) -> None:
+    assert expected in one_error_line(cosim(*args, cwd=tmp_path))
+
+
+def test_run_quiet_prints_nothing_and_writes_the_run(tmp_path: Path) -> None:
+    body = "cybercars:\n  - id: a\n    route: {edges: [w2c, c2e]}\n"
+    out = tmp_path / "run"
+    done = cosim("run", str(scenario(tmp_path, body)), "--out", str(out), "--quiet",
+                 "--duration", "10")
+    assert done.returncode == 0, done.stderr
+    assert done.stdout == ""
+    assert done.stderr == ""
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["sim_time_s"] == pytest.approx(10.0)
+
+
+def test_run_prints_a_summary_table(tmp_path: Path) -> None:
+    body = "cybercars:\n  - id: a\n    route: {edges: [w2c, c2e]}\n"
+    done = cosim("run", str(scenario(tmp_path, body)), "--out", str(tmp_path / "r"), "--seed",
+                 "5")
+    assert done.returncode == 0, done.stderr
+    assert "t seed 5: 30 s simulated" in done.stdout
+    assert "lat RMS m" in done.stdout

@@ -1,0 +1,105 @@
+"""Whole runs on the tiny network: outputs, arrival and removal, determinism."""
+
+import json
+from pathlib import Path
+
+import pyarrow.parquet as pq
+import pytest
+
+from cosim.scenario import load_scenario
+from cosim.simulation import TRAJECTORY_SCHEMA, WALL_CLOCK_FIELDS, run_scenario
+
+
+@pytest.fixture(scope="module")
+def tiny_run(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    directory = tmp_path_factory.mktemp("scenario")
+    from tests.conftest import TINY_NET
+
+    path = directory / "tiny.yaml"
+    path.write_text(f"""\
+name: tiny
+network: {TINY_NET}
+duration_s: 90
+seed: 3
+demand: {{pedestrians_per_hour: 600, vehicles_per_hour: 200, bicycles_per_hour: 60}}
+cybercars:
+  - id: cc0
+    route: {{edges: [w2c, c2e, e2x]}}
+    depart_s: 2
+  - id: cc1
+    route: {{edges: [n2p, p2q, q2r, r2n], loop: true}}
+    depart_s: 4
+    cruise_speed_mps: 3.0
+""")
+    run_dir = directory / "run"
+    run_scenario(load_scenario(path), run_dir, source=path)
+    return run_dir
+
+
+def test_run_directory_holds_the_outputs_and_no_temporary_files(tiny_run: Path) -> None:
+    names = {p.name for p in tiny_run.iterdir()}
+    assert {"summary.json", "trajectories.parquet", "events.jsonl", "paths.parquet",
+            "sumo.log", "demand"} <= names
+    assert not [p for p in tiny_run.rglob("*.tmp")]
+
+
+def test_summary_fields(tiny_run: Path) -> None:
+    summary = json.loads((tiny_run / "summary.json").read_text())
+    assert summary["complete"] is True
+    assert summary["scenario"] == "tiny"
+    assert summary["sim_time_s"] == pytest.approx(90.0)
+    assert summary["sumo"]["max_persons"] > 0
+    assert summary["sumo"]["max_vehicles"] >= 2
+    cc0 = summary["cybercars"]["cc0"]
+    assert cc0["completed"] is True
+    assert cc0["distance_m"] == pytest.approx(cc0["path_length_m"], abs=0.5)
+    assert cc0["path_lateral_error_rms_m"] < 0.05
+    assert cc0["path_lateral_error_max_m"] < 0.15
+    cc1 = summary["cybercars"]["cc1"]
+    assert cc1["completed"] is False  # a loop never ends
+    assert cc1["distance_m"] > 100.0
+
+
+def test_a_finished_cybercar_leaves_sumo_and_the_records(tiny_run: Path) -> None:
+    events = [json.loads(line) for line in (tiny_run / "events.jsonl").read_text().splitlines()]
+    arrivals = [e for e in events if e["type"] == "arrival"]
+    assert [e["cybercar"] for e in arrivals] == ["cc0"]
+    table = pq.read_table(tiny_run / "trajectories.parquet").to_pandas()
+    cc0 = table[table.cybercar == "cc0"]
+    assert cc0.t.max() < arrivals[0]["t"]
+    assert cc0.speed.iloc[-1] < 0.05
+    assert table.t.max() > arrivals[0]["t"] + 10.0  # the run went on without it
+
+
+def test_trajectory_columns_and_rates(tiny_run: Path) -> None:
+    table = pq.read_table(tiny_run / "trajectories.parquet")
+    assert table.schema.names == TRAJECTORY_SCHEMA.names
+    cc1 = table.to_pandas().query("cybercar == 'cc1'")
+    dt = cc1.t.diff().dropna()
+    assert dt.min() == pytest.approx(1 / 30)
+    assert dt.max() == pytest.approx(1 / 30)
+    assert cc1.t.iloc[0] == pytest.approx(4.0)
+
+
+def test_same_scenario_and_seed_give_identical_outputs(tiny_run: Path, tmp_path: Path) -> None:
+    scenario_file = tiny_run.parent / "tiny.yaml"
+    again = tmp_path / "again"
+    run_scenario(load_scenario(scenario_file), again, source=scenario_file)
+    for name in ("trajectories.parquet", "events.jsonl", "paths.parquet"):
+        assert (again / name).read_bytes() == (tiny_run / name).read_bytes(), name
+    for demand in (tiny_run / "demand").iterdir():
+        assert (again / "demand" / demand.name).read_bytes() == demand.read_bytes()
+    first = json.loads((tiny_run / "summary.json").read_text())
+    second = json.loads((again / "summary.json").read_text())
+    for key in WALL_CLOCK_FIELDS:
+        first.pop(key)
+        second.pop(key)
+    assert first == second
+
+
+def test_another_seed_gives_other_traffic(tiny_run: Path, tmp_path: Path) -> None:
+    scenario_file = tiny_run.parent / "tiny.yaml"
+    other = tmp_path / "other"
+    run_scenario(load_scenario(scenario_file, {"seed": 4}), other, source=scenario_file)
+    assert ((other / "demand" / "pedestrians.rou.xml").read_bytes()
+            != (tiny_run / "demand" / "pedestrians.rou.xml").read_bytes())

@@ -1,0 +1,166 @@
+"""The SUMO bridge: frames, and SUMO's traffic reacting to cybercars (SUMO-backed)."""
+
+import math
+from collections.abc import Iterator
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from cosim.geometry import rectangle_corners, rectangles_overlap
+from cosim.scenario import CybercarSpec
+from cosim.world.central import PathFollower, plan_path
+from cosim.world.network import load_network
+from cosim.world.physics import VehicleParams
+from cosim.world.sumo_bridge import SumoBridge, compass_deg, front_bumper, heading_rad
+from tests.conftest import TINY_NET
+
+PARAMS = VehicleParams()
+
+
+@pytest.fixture
+def bridge(tmp_path: Path) -> Iterator[SumoBridge]:
+    sumo = SumoBridge()
+    sumo.start(TINY_NET, [], step_length_s=0.1, seed=1, log_file=tmp_path / "sumo.log")
+    yield sumo
+    sumo.close()
+
+
+def test_angle_conversions() -> None:
+    assert compass_deg(0.0) == pytest.approx(90.0)  # east
+    assert compass_deg(math.pi / 2) == pytest.approx(0.0)  # north
+    assert compass_deg(math.pi) == pytest.approx(270.0)  # west
+    assert compass_deg(-math.pi / 2) == pytest.approx(180.0)  # south
+    for h in np.linspace(-math.pi, math.pi, 37)[:-1]:
+        assert heading_rad(compass_deg(h)) == pytest.approx(h, abs=1e-12)
+    assert front_bumper(0.0, 0.0, math.pi / 2, PARAMS) == pytest.approx((0.0, 2.05))
+
+
+@pytest.mark.parametrize(("x", "y", "heading_deg"), [
+    (150.0, 198.4, 0.0),      # on the eastbound lane of the main road
+    (150.0, 198.1, 4.0),      # 30 cm off the lane centre, slanted
+    (240.0, 201.6, 180.0),    # westbound
+    (198.4, 150.0, 90.0),     # northbound on s2c
+])
+def test_a_cybercar_is_reported_where_it_was_put(bridge: SumoBridge, x: float, y: float,
+                                                 heading_deg: float) -> None:
+    heading = math.radians(heading_deg)
+    route = {0.0: ["w2c"], 4.0: ["w2c"], 180.0: ["e2c"], 90.0: ["s2c"]}[heading_deg]
+    bridge.insert("cc", route, x, y, heading, 0.0, PARAMS, 30.0)
+    for k in range(5):
+        bridge.place("cc", x + 0.2 * k * math.cos(heading), y + 0.2 * k * math.sin(heading),
+                     heading, 2.0)
+        bridge.step()
+        rx, ry, rh, _ = bridge.reported_pose("cc")
+        assert math.hypot(rx - (x + 0.2 * k * math.cos(heading)),
+                          ry - (y + 0.2 * k * math.sin(heading))) < 0.01
+        assert abs(math.degrees(math.remainder(rh - heading, 2 * math.pi))) < 0.1
+
+
+def test_poses_through_a_junction_are_reported_on_the_right_internal_lane(
+        bridge: SumoBridge) -> None:
+    network = load_network(TINY_NET)
+    spec = CybercarSpec.model_validate({"id": "cc", "route": {"edges": ["s2c", "c2e"]}})
+    planned = plan_path(spec, network)
+    follower = PathFollower(planned)
+    path = planned.message
+    bridge.insert("cc", follower.remaining_route(), float(path.x_m[0]), float(path.y_m[0]),
+                  float(path.heading_rad[0]), 0.0, PARAMS, 30.0)
+    internal_seen = set()
+    for i in range(0, len(path.s_m), 4):
+        x, y, h = float(path.x_m[i]), float(path.y_m[i]), float(path.heading_rad[i])
+        follower.update(x, y)
+        bridge.place("cc", x, y, h, 3.0, follower.lane_id)
+        bridge.keep_route("cc", follower.remaining_route())
+        bridge.step()
+        rx, ry, rh, lane = bridge.reported_pose("cc")
+        assert math.hypot(rx - x, ry - y) < 0.01
+        assert abs(math.degrees(math.remainder(rh - h, 2 * math.pi))) < 0.1
+        if lane.startswith(":C"):
+            internal_seen.add(lane)
+    # the front bumper went through the right-turn lane of C only
+    assert internal_seen
+    turn_lanes = {ln for ln in planned.lane_ids if ln.startswith(":C")}
+    assert internal_seen <= turn_lanes
+    assert bridge.route_of("cc")[-1] == "c2e"
+
+
+def footprint_gap(bridge: SumoBridge, vehicle: str, x: float, y: float, heading: float
+                  ) -> tuple[bool, float]:
+    """(overlap, distance between centres) of a SUMO vehicle and the cybercar at (x, y)."""
+    cx, cy, h, _, length = bridge.vehicle_footprint(vehicle)
+    car = rectangle_corners(np.array([cx]), np.array([cy]), np.array([h]), np.array([length]),
+                            np.array([1.8]))
+    c = PARAMS.rear_axle_to_centre_m
+    ours = rectangle_corners(np.array([x + c * math.cos(heading)]),
+                             np.array([y + c * math.sin(heading)]), np.array([heading]),
+                             np.array([PARAMS.length_m]), np.array([PARAMS.width_m]))[0]
+    return bool(rectangles_overlap(ours, car)[0]), math.hypot(cx - x, cy - y)
+
+
+def test_a_sumo_car_following_a_cybercar_that_stops_stops_behind_it(
+        bridge: SumoBridge) -> None:
+    # the cybercar drives east at 4 m/s from x = 150 and brakes at 1 m/s2 to stop 7.8 m further
+    x, v, heading = 150.0, 4.0, 0.0
+    bridge.insert("cc", ["w2c", "c2e", "e2x"], x, 198.4, heading, v, PARAMS, 30.0)
+    bridge.add_vehicle("car", ["w2c", "c2e", "e2x"], depart_pos_m=5.0, depart_speed_mps=13.0)
+    speeds = []
+    gaps = []
+    for _ in range(300):
+        v = max(v - 0.1, 0.0)
+        x += v * 0.1
+        bridge.place("cc", x, 198.4, heading, v)
+        bridge.step()
+        overlap, _ = footprint_gap(bridge, "car", x, 198.4, heading)
+        assert not overlap
+        car_x, _, _, car_speed, length = bridge.vehicle_footprint("car")
+        gaps.append((x - PARAMS.rear_overhang_m) - (car_x + 0.5 * length))
+        speeds.append(car_speed)
+    assert x == pytest.approx(150.0 + 0.1 * sum(0.1 * k for k in range(40)))
+    assert speeds[-1] == 0.0
+    assert min(gaps) > 2.0
+    assert gaps[-1] == pytest.approx(2.5, abs=0.2)  # queued at SUMO's default minGap
+
+
+def test_a_sumo_car_does_not_drive_through_a_cybercar_standing_in_a_junction(
+        bridge: SumoBridge) -> None:
+    network = load_network(TINY_NET)
+    spec = CybercarSpec.model_validate({"id": "cc", "route": {"edges": ["s2c", "c2n"]}})
+    planned = plan_path(spec, network)
+    follower = PathFollower(planned)
+    path = planned.message
+    # the pose where M stands in the middle of the crossroads, on the main road's lanes
+    i = int(np.argmin(np.hypot(path.x_m - 198.5, path.y_m - 198.0)))
+    x, y, h = float(path.x_m[i]), float(path.y_m[i]), float(path.heading_rad[i])
+    follower.update(x, y)
+    bridge.insert("cc", follower.remaining_route(), x, y, h, 0.0, PARAMS, 30.0)
+    bridge.add_vehicle("car", ["w2c", "c2e", "e2x"], depart_pos_m=20.0, depart_speed_mps=13.0)
+    passed = False
+    for _ in range(200):
+        bridge.place("cc", x, y, h, 0.0, follower.lane_id)
+        bridge.step()
+        overlap, _ = footprint_gap(bridge, "car", x, y, h)
+        assert not overlap
+        car_x, _, _, car_speed, _ = bridge.vehicle_footprint("car")
+        passed = passed or car_x > 200.0
+    assert not passed
+    assert car_speed == 0.0
+    # once the cybercar has left the junction, the car goes on
+    bridge.remove("cc")
+    for _ in range(100):
+        bridge.step()
+    assert "car" not in bridge.vehicle_ids() or bridge.vehicle_footprint("car")[0] > 200.0
+
+
+def test_a_removed_cybercar_is_gone_and_others_carry_on(bridge: SumoBridge) -> None:
+    bridge.insert("cc", ["w2c"], 150.0, 198.4, 0.0, 0.0, PARAMS, 30.0)
+    bridge.insert("cc2", ["e2c"], 250.0, 201.6, math.pi, 0.0, PARAMS, 30.0)
+    bridge.step()
+    assert {"cc", "cc2"} <= set(bridge.vehicle_ids())
+    bridge.remove("cc")
+    for _ in range(3):
+        bridge.place("cc2", 250.0, 201.6, math.pi, 0.0)
+        bridge.step()
+    assert "cc" not in bridge.vehicle_ids()
+    assert "cc2" in bridge.vehicle_ids()
+    bridge.remove("cc")  # idempotent
