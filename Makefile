@@ -4,7 +4,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 INSTALLED := $(VENV)/.installed
 
-.PHONY: demo test lint unit networks clean
+.PHONY: demo test lint unit networks docs clean
 
 $(INSTALLED): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -32,3 +32,7 @@ networks: $(INSTALLED)
 
 clean:
 	rm -rf $(VENV) runs .pytest_cache .mypy_cache .ruff_cache
+
+## make docs: regenerate the scenario reference in the README from the schema
+docs: $(INSTALLED)
+	$(BIN)/python -c "from pathlib import Path; from cosim.schema_doc import update_readme; update_readme(Path('README.md'))"

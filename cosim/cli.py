@@ -69,6 +69,8 @@ def _build_parser() -> _Parser:
     validate.set_defaults(handler=_cmd_validate)
 
     schema = sub.add_parser("schema", help="print the JSON Schema of scenario files")
+    schema.add_argument("--markdown", action="store_true",
+                        help="print the field reference as Markdown tables instead")
     schema.set_defaults(handler=_cmd_schema)
     return parser
 
@@ -163,8 +165,12 @@ def _cmd_validate(args: argparse.Namespace, console: Console) -> int:
 
 def _cmd_schema(args: argparse.Namespace, console: Console) -> int:
     from cosim.scenario import scenario_json_schema
+    from cosim.schema_doc import scenario_reference_markdown
 
-    sys.stdout.write(json.dumps(scenario_json_schema(), indent=2) + "\n")
+    if args.markdown:
+        sys.stdout.write(scenario_reference_markdown())
+    else:
+        sys.stdout.write(json.dumps(scenario_json_schema(), indent=2) + "\n")
     return EXIT_OK
 
 

@@ -66,7 +66,8 @@ EdgeId = Annotated[str, Field(min_length=1)]
 class StrictModel(BaseModel):
     """Base of every scenario section: unknown keys refused, no type coercion."""
 
-    model_config = ConfigDict(extra="forbid", strict=True, frozen=True)
+    model_config = ConfigDict(extra="forbid", strict=True, frozen=True,
+                              use_attribute_docstrings=True)
 
 
 # ----------------------------------------------------------------------------- sections
@@ -107,16 +108,27 @@ class VehicleSpec(StrictModel):
     """True geometry and actuator limits of a cybercar (golf-cart defaults)."""
 
     wheelbase_m: float = Field(1.65, gt=0.5, le=5.0)
+    """Distance from the rear axle to the front axle [m]."""
     length_m: float = Field(2.4, gt=0.5, le=10.0)
+    """Overall length [m]."""
     width_m: float = Field(1.2, gt=0.3, le=3.0)
+    """Overall width [m]."""
     rear_overhang_m: float = Field(0.35, ge=0.0, le=3.0)
+    """Rear bumper to rear axle [m]."""
     max_steer_deg: float = Field(35.0, gt=1.0, le=60.0)
+    """Steering limit either side [deg]."""
     max_steer_rate_degps: float = Field(60.0, gt=1.0, le=720.0)
+    """Steering motor rate limit [deg/s]."""
     steer_time_constant_s: float = Field(0.08, ge=0.0, le=2.0)
+    """First-order lag of the steering motor [s]."""
     max_accel_mps2: float = Field(1.5, gt=0.0, le=10.0)
+    """Traction limit [m/s^2]."""
     max_brake_mps2: float = Field(4.0, gt=0.0, le=12.0)
+    """Braking limit [m/s^2]."""
     accel_time_constant_s: float = Field(0.25, ge=0.0, le=5.0)
+    """First-order lag of traction and brakes [s]."""
     max_speed_mps: float = Field(5.0, gt=0.0, le=20.0)
+    """Top speed [m/s]."""
 
     @model_validator(mode="after")
     def _fits(self) -> Self:
@@ -170,7 +182,9 @@ class SensorsSpec(StrictModel):
     """The cybercar's sensors (each with its own random generator)."""
 
     encoder: EncoderSpec = EncoderSpec()
+    """Rear-differential encoder."""
     steering: SteeringSensorSpec = SteeringSensorSpec()
+    """Steering potentiometer."""
 
 
 class GuidanceSpec(StrictModel):
@@ -185,11 +199,11 @@ class GuidanceSpec(StrictModel):
     k_psi: float = Field(0.2, ge=0.0, le=1.0)
     """Heading gain of the tracking law, normalised by the lookahead (K_psi * lookahead)."""
     steer_kp_per_s: float = Field(8.0, gt=0.0, le=100.0)
-    """Proportional gain of the steering PI [1/s]."""
+    """Proportional gain of the steering PI: steering rate per steering error [1/s]."""
     steer_ki_per_s2: float = Field(4.0, ge=0.0, le=100.0)
     """Integral gain of the steering PI [1/s^2]."""
     speed_kp_per_s: float = Field(1.2, gt=0.0, le=20.0)
-    """Proportional gain of the speed PI [1/s]."""
+    """Proportional gain of the speed PI: acceleration per speed error [1/s]."""
     speed_ki_per_s2: float = Field(0.3, ge=0.0, le=20.0)
     """Integral gain of the speed PI [1/s^2]."""
     lateral_accel_max_mps2: float = Field(1.0, gt=0.05, le=5.0)
@@ -215,14 +229,19 @@ class CybercarSpec(StrictModel):
     id: Identifier
     """Vehicle id, also its SUMO vehicle id."""
     route: RouteSpec
+    """Where it drives."""
     depart_s: float = Field(0.0, ge=0.0)
     """Departure time [s]."""
     cruise_speed_mps: float = Field(4.0, gt=0.0, le=20.0)
     """Speed the cybercar drives at where the path allows it [m/s]."""
     localisation: LocalisationSpec = LocalisationSpec()
+    """How it estimates its pose."""
     vehicle: VehicleSpec = VehicleSpec()
+    """Its true geometry and actuators."""
     sensors: SensorsSpec = SensorsSpec()
+    """Its sensors."""
     guidance: GuidanceSpec = GuidanceSpec()
+    """Its guidance and control gains."""
 
     @model_validator(mode="after")
     def _cruise_within_top_speed(self) -> Self:
@@ -238,8 +257,11 @@ class DemandSpec(StrictModel):
     """SUMO background traffic, generated reproducibly from the scenario seed."""
 
     pedestrians_per_hour: float = Field(0.0, ge=0.0, le=100_000.0)
+    """Pedestrians starting a walk per hour, between random sidewalk edges."""
     vehicles_per_hour: float = Field(0.0, ge=0.0, le=50_000.0)
+    """Cars (`passenger` class) departing per hour, on random routable trips."""
     bicycles_per_hour: float = Field(0.0, ge=0.0, le=50_000.0)
+    """Bicycles departing per hour, on random routable trips."""
     route_files: list[InputFile] = []
     """Extra SUMO route files, loaded as they are."""
 
@@ -248,6 +270,7 @@ class Scenario(StrictModel):
     """A co-simulation scenario."""
 
     name: Identifier
+    """Name of the scenario (letters, digits, `_ . -`); names the default run directory."""
     network: InputFile
     """The SUMO network (.net.xml), relative to the scenario file."""
     duration_s: float = Field(600.0, gt=0.0, le=7 * 86_400.0)
@@ -257,7 +280,9 @@ class Scenario(StrictModel):
     step_length_s: float = Field(0.1, gt=0.0, le=1.0)
     """SUMO step [s]: a whole number of 1/30 s base ticks."""
     demand: DemandSpec = DemandSpec()
+    """Background traffic."""
     cybercars: list[CybercarSpec] = Field(default_factory=list, max_length=500)
+    """The automated vehicles."""
 
     @field_validator("step_length_s")
     @classmethod
