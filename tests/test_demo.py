@@ -1,0 +1,56 @@
+"""The default scenario: both cybercars cross the old town through the pedestrian zone."""
+
+import json
+from pathlib import Path
+from typing import Any
+
+import pytest
+
+from cosim.scenario import load_scenario
+from cosim.simulation import run_scenario
+from cosim.world.network import CYBERCAR_VCLASS, load_network
+from tests.conftest import SCENARIOS
+
+
+@pytest.fixture(scope="module")
+def demo_run(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    path = SCENARIOS / "demo.yaml"
+    run_dir = tmp_path_factory.mktemp("demo")
+    run_scenario(load_scenario(path), run_dir, source=path)
+    return run_dir
+
+
+def summary_of(run_dir: Path) -> dict[str, Any]:
+    return json.loads((run_dir / "summary.json").read_text())
+
+
+def test_demo_has_cybercars_among_pedestrians_cars_and_bicycles(demo_run: Path) -> None:
+    summary = summary_of(demo_run)
+    assert len(summary["cybercars"]) >= 2
+    assert summary["sumo"]["max_persons"] > 100
+    assert summary["sumo"]["max_vehicles"] > 10
+    demand = {p.name for p in (demo_run / "demand").iterdir()}
+    assert demand == {"pedestrians.rou.xml", "vehicles.rou.xml", "bicycles.rou.xml"}
+
+
+def test_demo_cybercars_cross_the_pedestrian_zone_and_complete(demo_run: Path) -> None:
+    net = load_network(load_scenario(SCENARIOS / "demo.yaml").network).net
+    summary = summary_of(demo_run)
+    events = [json.loads(line) for line in (demo_run / "events.jsonl").read_text().splitlines()]
+    departures = {e["cybercar"]: e["route"] for e in events if e["type"] == "departure"}
+    assert set(departures) == set(summary["cybercars"])
+    for car, route in departures.items():
+        shared = [e for e in route if net.getEdge(e).allows("pedestrian")
+                  and net.getEdge(e).allows(CYBERCAR_VCLASS)
+                  and not net.getEdge(e).allows("passenger")]
+        assert shared, f"{car} does not go through the pedestrian zone"
+        metrics = summary["cybercars"][car]
+        assert metrics["completed"], car
+        assert metrics["distance_m"] == pytest.approx(metrics["path_length_m"], abs=1.0)
+
+
+@pytest.mark.parametrize("car", ["cc0", "cc1"])
+def test_demo_path_tracking_with_ground_truth_pose(demo_run: Path, car: str) -> None:
+    metrics = summary_of(demo_run)["cybercars"][car]
+    assert metrics["path_lateral_error_rms_m"] <= 0.10
+    assert metrics["path_lateral_error_max_m"] <= 0.30
