@@ -137,8 +137,8 @@ def _print_summary(console: Console, summary: dict[str, Any], run_dir: Path) -> 
         f"{summary['sumo']['max_persons']} persons and {summary['sumo']['max_vehicles']} "
         "vehicles in SUMO")
     table = Table(show_edge=False, header_style="bold")
-    for column in ("cybercar", "completed", "dist m", "v mean m/s", "lat RMS m", "lat max m",
-                   "collisions"):
+    for column in ("cybercar", "completed", "distance m", "mean speed m/s",
+                   "lateral error RMS m", "lateral error max m", "collisions"):
         table.add_column(column, justify="left" if column == "cybercar" else "right")
     for car_id, m in summary["cybercars"].items():
         table.add_row(car_id, _fmt(m["completed"]), _fmt(m["distance_m"], 1),
@@ -177,6 +177,8 @@ def _cmd_schema(args: argparse.Namespace, console: Console) -> int:
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the `cosim` command; returns the exit code."""
     console = Console(highlight=False)
+    if not console.is_terminal:
+        console = Console(highlight=False, width=120)
     errors = Console(stderr=True, highlight=False, soft_wrap=True)
     try:
         args = _build_parser().parse_args(argv)
