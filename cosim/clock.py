@@ -62,11 +62,6 @@ class Clock:
         """Time of base tick `tick` [s]."""
         return tick / self.base_rate_hz
 
-    def tick_at(self, time_s: float) -> int:
-        """First base tick at or after `time_s` [s]."""
-        ticks = time_s * self.base_rate_hz
-        whole = round(ticks)
-        return whole if abs(ticks - whole) < 1e-6 else int(ticks) + 1
 
 
 @dataclass(frozen=True, slots=True)
@@ -90,7 +85,3 @@ class Rate:
     def due(self, tick: int) -> bool:
         """True when the task runs at base tick `tick`."""
         return tick % self.divider == self.phase
-
-    def period_s(self, base_rate_hz: int = BASE_RATE_HZ) -> float:
-        """Task period [s]."""
-        return self.divider / base_rate_hz

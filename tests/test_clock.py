@@ -19,8 +19,6 @@ def test_step_that_is_not_whole_ticks_is_refused(step: float) -> None:
 def test_time_is_derived_from_ticks_without_drift() -> None:
     clock = Clock.for_step(0.1)
     assert clock.time_s(30 * 3600 * 10) == 36000.0
-    assert clock.tick_at(5.0) == 150
-    assert clock.tick_at(5.01) == 151
     assert clock.step_length_s == pytest.approx(0.1)
 
 
@@ -31,7 +29,6 @@ def test_rate_dividers() -> None:
     due1 = [t for t in range(90) if one_hz.due(t)]
     assert len(due10) == 30 and due10[:3] == [0, 3, 6]
     assert due1 == [5, 35, 65]
-    assert ten_hz.period_s() == pytest.approx(0.1)
     with pytest.raises(ValueError, match="divider"):
         Rate(0)
     with pytest.raises(ValueError, match="phase"):

@@ -52,7 +52,6 @@ class Telemetry:
     target: Target | None
     steering_cmd_rad: float
     speed_cmd_mps: float
-    finished: bool
 
 
 class OnboardComputer:
@@ -104,7 +103,6 @@ class OnboardComputer:
         return Telemetry(
             self.pose, target,
             law.steering_rad if law else 0.0, law.speed_mps if law else 0.0,
-            bool(target and target.finished),
         )
 
     # ------------------------------------------------------------------ tasks

@@ -92,8 +92,3 @@ class Scheduler:
         for task in self._tasks:
             if task.rate.due(tick):
                 task.body(tick, t_s)
-
-    @property
-    def tasks(self) -> tuple[PeriodicTask, ...]:
-        """The registered tasks, in run order."""
-        return tuple(self._tasks)

@@ -95,11 +95,6 @@ class RoadNetwork:
                     source=source, field=f"{field}.{at}",
                 )
 
-    @property
-    def has_projection(self) -> bool:
-        """True when the net carries a geographic projection (projParameter)."""
-        return bool(self.net.hasGeoProj())
-
 
 @functools.lru_cache(maxsize=4)
 def load_network(path: Path) -> RoadNetwork:

@@ -155,7 +155,6 @@ class SumoBridge:
         self._exit_stack = contextlib.ExitStack()
         self._routes: dict[str, tuple[str, ...]] = {}
         self._person_radius: dict[str, float] = {}
-        self._radius_m: dict[str, float] = {}
         self._params: dict[str, VehicleParams] = {}
 
     # ------------------------------------------------------------------ lifecycle
@@ -250,7 +249,6 @@ class SumoBridge:
             raise SumoError(_one_line(exc)) from None
         self._routes[car_id] = tuple(route)
         self._params[car_id] = params
-        self._radius_m[car_id] = sensing_radius_m
         self.place(car_id, x_m, y_m, heading, speed_mps)
         libsumo.vehicle.subscribeContext(car_id, tc.CMD_GET_PERSON_VARIABLE, sensing_radius_m,
                                          list(_PERSON_VARS))
@@ -311,7 +309,6 @@ class SumoBridge:
         if self._routes.pop(car_id, None) is None:
             return
         self._params.pop(car_id, None)
-        self._radius_m.pop(car_id, None)
         with contextlib.suppress(libsumo.TraCIException):
             libsumo.vehicle.unsubscribeContext(car_id, tc.CMD_GET_PERSON_VARIABLE, 0.0)
             libsumo.vehicle.unsubscribeContext(car_id, tc.CMD_GET_VEHICLE_VARIABLE, 0.0)

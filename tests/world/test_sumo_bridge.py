@@ -57,12 +57,16 @@ def test_a_cybercar_is_reported_where_it_was_put(bridge: SumoBridge, x: float, y
         assert abs(math.degrees(math.remainder(rh - heading, 2 * math.pi))) < 0.1
 
 
+def planned_follower(*edges: str) -> PathFollower:
+    """The path of a cybercar along `edges` of the tiny network, followed from its start."""
+    spec = CybercarSpec.model_validate({"id": "cc", "route": {"edges": list(edges)}})
+    return PathFollower(plan_path(spec, load_network(TINY_NET)))
+
+
 def test_poses_through_a_junction_are_reported_on_the_right_internal_lane(
         bridge: SumoBridge) -> None:
-    network = load_network(TINY_NET)
-    spec = CybercarSpec.model_validate({"id": "cc", "route": {"edges": ["s2c", "c2e"]}})
-    planned = plan_path(spec, network)
-    follower = PathFollower(planned)
+    follower = planned_follower("s2c", "c2e")
+    planned = follower.path
     path = planned.message
     bridge.insert("cc", follower.remaining_route(), float(path.x_m[0]), float(path.y_m[0]),
                   float(path.heading_rad[0]), 0.0, PARAMS, 30.0)
@@ -124,11 +128,8 @@ def test_a_sumo_car_following_a_cybercar_that_stops_stops_behind_it(
 
 def test_a_sumo_car_does_not_drive_through_a_cybercar_standing_in_a_junction(
         bridge: SumoBridge) -> None:
-    network = load_network(TINY_NET)
-    spec = CybercarSpec.model_validate({"id": "cc", "route": {"edges": ["s2c", "c2n"]}})
-    planned = plan_path(spec, network)
-    follower = PathFollower(planned)
-    path = planned.message
+    follower = planned_follower("s2c", "c2n")
+    path = follower.path.message
     # the pose where M stands in the middle of the crossroads, on the main road's lanes
     i = int(np.argmin(np.hypot(path.x_m - 198.5, path.y_m - 198.0)))
     x, y, h = float(path.x_m[i]), float(path.y_m[i]), float(path.heading_rad[i])
