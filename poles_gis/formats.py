@@ -1,0 +1,368 @@
+"""Pole layout files: GeoJSON (RFC 7946), CSV, and SUMO additional files of POIs.
+
+Frames and units: ``x``/``y``/``x_net``/``y_net`` are net coordinates in metres (see
+`poles_gis.network`); ``lon``/``lat`` and GeoJSON coordinates are WGS84 degrees, longitude first.
+
+* GeoJSON: a FeatureCollection of Point features with properties ``id``, ``edge``, ``side``,
+  ``offset_m``, ``x_net``, ``y_net``, ``diameter_m``. When the network has no geo projection the
+  coordinates are net coordinates, and the top-level member ``crs_note`` says so.
+* CSV: a header line, then one pole per line; columns ``id,x,y`` (net coordinates) or
+  ``id,lon,lat`` (WGS84, needs the network), an optional ``diameter_m``; other columns ignored.
+* SUMO additional file: one ``<poi type="reflective_pole">`` per pole, for sumo-gui.
+
+Files are written atomically (to ``NAME.tmp``, then renamed). Readers raise PoleInputError with
+a one-line message naming the file and the feature or line at fault.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import itertools
+import json
+import math
+import os
+import xml.etree.ElementTree as ET
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any, cast
+
+import numpy as np
+from numpy.typing import NDArray
+
+from poles_gis.errors import PoleInputError
+from poles_gis.layout import Pole, Side
+from poles_gis.network import Network
+
+CRS_NOTE = "net coordinates (metres), not WGS84: the network has no projection"
+"""Value of the top-level ``crs_note`` of a GeoJSON written for a network without projection."""
+DEFAULT_DIAMETER_M = 0.05
+NET_DECIMALS = 4  # 0.1 mm
+GEO_DECIMALS = 9  # about 0.1 mm
+BOUNDS_MARGIN_M = 50.0
+
+
+def write_geojson(path: Path | str, poles: Sequence[Pole], net: Network) -> bool:
+    """Write `poles` as a GeoJSON FeatureCollection of Points.
+
+    Returns:
+        True if the coordinates are WGS84 (lon, lat); False if the network has no projection and
+        net coordinates were written instead (the file's ``crs_note`` says so).
+    """
+    xy = np.array([(p.x, p.y) for p in poles], dtype=np.float64).reshape(-1, 2)
+    if net.projection is None:
+        coordinates = xy
+    else:
+        lon, lat = net.projection.to_lonlat(xy[:, 0], xy[:, 1])
+        coordinates = np.column_stack([lon, lat])
+    decimals = NET_DECIMALS if net.projection is None else GEO_DECIMALS
+    features = [
+        {
+            "type": "Feature",
+            "id": pole.id,
+            "geometry": {"type": "Point",
+                         "coordinates": [round(float(c), decimals) for c in point]},
+            "properties": {
+                "id": pole.id, "edge": pole.edge, "side": pole.side, "offset_m": pole.offset_m,
+                "x_net": round(pole.x, NET_DECIMALS), "y_net": round(pole.y, NET_DECIMALS),
+                "diameter_m": pole.diameter_m,
+            },
+        }
+        for pole, point in zip(poles, coordinates, strict=True)
+    ]
+    collection: dict[str, Any] = {"type": "FeatureCollection"}
+    if net.projection is None:
+        collection["crs_note"] = CRS_NOTE
+    collection["features"] = features
+    _write_atomically(Path(path), json.dumps(collection, indent=1, ensure_ascii=False) + "\n")
+    return net.projection is not None
+
+
+def read_geojson(path: Path | str, net: Network | None = None) -> list[Pole]:
+    """Poles from a GeoJSON FeatureCollection of Points.
+
+    Positions come from the ``x_net``/``y_net`` properties when present; else from the
+    coordinates: net coordinates if the file has our ``crs_note``, otherwise WGS84 lon/lat
+    converted with `net`'s projection (so `net` is then required). Ids come from the ``id``
+    property or the feature's ``id``, else ``P0001``... by feature order; they must be unique.
+    """
+    path = Path(path)
+    document = _read_json(path)
+    features = _feature_list(path, document)
+    in_net = "crs_note" in document
+    xy = np.full((len(features), 2), np.nan)
+    geo: list[int] = []
+    records: list[dict[str, Any]] = []
+    for i, feature in enumerate(features):
+        where = f"features[{i}]"
+        point, props = _point_and_properties(feature, path, where)
+        record = _pole_properties(props, feature.get("id"), path, where)
+        if "x_net" in props and "y_net" in props:
+            xy[i] = [_number(props[k], k, path, where) for k in ("x_net", "y_net")]
+        elif in_net:
+            xy[i] = point
+        else:
+            _check_lonlat(point, path, where)
+            xy[i] = point
+            geo.append(i)
+        records.append(record)
+    if geo:
+        if net is None:
+            raise PoleInputError(
+                "positions are longitude/latitude: the network is needed to convert them",
+                path, f"features[{geo[0]}]",
+            )
+        projection = net.require_projection(f"place the WGS84 poles of {path}")
+        xy[geo, 0], xy[geo, 1] = projection.from_lonlat(xy[geo, 0], xy[geo, 1])
+    return _poles(records, xy, path, [f"features[{i}]" for i in range(len(features))])
+
+
+def write_csv(
+    path: Path | str, poles: Sequence[Pole], *, net: Network | None = None, lonlat: bool = False
+) -> None:
+    """Write `poles` as CSV: ``id,x,y,diameter_m``, or ``id,lon,lat,diameter_m`` when `lonlat`
+    (WGS84, then `net` with a projection is required)."""
+    xy = np.array([(p.x, p.y) for p in poles], dtype=np.float64).reshape(-1, 2)
+    columns, decimals = ("x", "y"), NET_DECIMALS
+    if lonlat:
+        if net is None:
+            raise PoleInputError("writing longitude/latitude needs the network", path)
+        lon, lat = net.require_projection("write longitude/latitude").to_lonlat(
+            xy[:, 0], xy[:, 1])
+        xy, columns, decimals = np.column_stack([lon, lat]), ("lon", "lat"), GEO_DECIMALS
+    out = io.StringIO()
+    writer = csv.writer(out, lineterminator="\n")
+    writer.writerow(["id", *columns, "diameter_m"])
+    for pole, (a, b) in zip(poles, xy, strict=True):
+        writer.writerow([pole.id, f"{a:.{decimals}f}", f"{b:.{decimals}f}", f"{pole.diameter_m:g}"])
+    _write_atomically(Path(path), out.getvalue())
+
+
+def read_csv(path: Path | str, net: Network | None = None) -> list[Pole]:
+    """Poles from a CSV with columns ``id,x,y`` or ``id,lon,lat`` (needs `net`), optional
+    ``diameter_m`` (default 0.05 m). Blank lines are skipped."""
+    path = Path(path)
+    rows, lines = _csv_rows(path)
+    header = [name.strip() for name in rows[0]] if rows else []
+    if "id" in header and {"x", "y"} <= set(header):
+        columns = ("x", "y")
+    elif "id" in header and {"lon", "lat"} <= set(header):
+        columns = ("lon", "lat")
+    else:
+        raise PoleInputError(
+            f"header {','.join(header)!r}: expected columns id,x,y or id,lon,lat", path, "line 1"
+        )
+    records: list[dict[str, Any]] = []
+    xy = np.full((len(rows) - 1, 2), np.nan)
+    wheres = [f"line {n}" for n in lines[1:]]
+    for k, (row, where) in enumerate(zip(rows[1:], wheres, strict=True)):
+        if len(row) != len(header):
+            raise PoleInputError(f"expected {len(header)} fields, found {len(row)}", path, where)
+        cells = dict(zip(header, (cell.strip() for cell in row), strict=True))
+        if not cells["id"]:
+            raise PoleInputError("empty id", path, where)
+        xy[k] = [_number_text(cells[c], c, path, where) for c in columns]
+        diameter = cells.get("diameter_m") or str(DEFAULT_DIAMETER_M)
+        records.append({"id": cells["id"], "diameter_m": _number_text(
+            diameter, "diameter_m", path, where)})
+        if columns == ("lon", "lat"):
+            _check_lonlat(xy[k], path, where)
+    if columns == ("lon", "lat") and len(xy):
+        if net is None:
+            raise PoleInputError("columns lon,lat: the network is needed to convert them", path)
+        projection = net.require_projection(f"place the WGS84 poles of {path}")
+        xy[:, 0], xy[:, 1] = projection.from_lonlat(xy[:, 0], xy[:, 1])
+    return _poles(records, xy, path, wheres)
+
+
+def write_poi_file(path: Path | str, poles: Sequence[Pole], *, color: str = "255,128,0") -> None:
+    """Write a SUMO additional file with one ``<poi type="reflective_pole">`` per pole (net
+    coordinates, width and height = diameter), so that sumo-gui shows the layout."""
+    root = ET.Element("additional")
+    for pole in poles:
+        ET.SubElement(root, "poi", {
+            "id": pole.id, "x": f"{pole.x:.{NET_DECIMALS}f}", "y": f"{pole.y:.{NET_DECIMALS}f}",
+            "color": color, "type": "reflective_pole", "layer": "10",
+            "width": f"{pole.diameter_m:g}", "height": f"{pole.diameter_m:g}",
+        })
+    ET.indent(root, space="    ")
+    text = '<?xml version="1.0" encoding="UTF-8"?>\n' + ET.tostring(root, encoding="unicode")
+    _write_atomically(Path(path), text + "\n")
+
+
+def read_poles(path: Path | str, net: Network | None = None) -> list[Pole]:
+    """Poles from a .geojson/.json or .csv file; with `net`, also checks that they lie within
+    the network's bounding box (see `check_within_network`)."""
+    path = Path(path)
+    suffix = path.suffix.lower()
+    if suffix in (".geojson", ".json"):
+        poles = read_geojson(path, net)
+    elif suffix == ".csv":
+        poles = read_csv(path, net)
+    else:
+        raise PoleInputError(f"unknown pole file type {suffix!r}: expected .geojson or .csv", path)
+    if net is not None:
+        check_within_network(poles, net, source=path)
+    return poles
+
+
+def check_within_network(
+    poles: Sequence[Pole], net: Network, *, margin_m: float = BOUNDS_MARGIN_M,
+    source: Path | str | None = None,
+) -> None:
+    """PoleInputError ("pole layout outside the network") unless every pole lies within the
+    network's bounding box grown by `margin_m` metres."""
+    xmin, ymin, xmax, ymax = net.bounds
+    for pole in poles:
+        dx = max(xmin - pole.x, pole.x - xmax, 0.0)
+        dy = max(ymin - pole.y, pole.y - ymax, 0.0)
+        if math.hypot(dx, dy) > margin_m:
+            raise PoleInputError(
+                f"pole layout outside the network: pole {pole.id!r} at "
+                f"({pole.x:.1f}, {pole.y:.1f}) is {math.hypot(dx, dy):.0f} m from the bounding "
+                f"box of {net.source.name} ({xmin:.0f}..{xmax:.0f}, {ymin:.0f}..{ymax:.0f}); "
+                f"expected at most {margin_m:g} m",
+                source,
+            )
+
+
+def _write_atomically(path: Path, text: str) -> None:
+    """Write `text` to `path` through ``NAME.tmp`` and an atomic rename."""
+    temporary = path.with_name(path.name + ".tmp")
+    temporary.write_text(text, encoding="utf-8")
+    os.replace(temporary, path)
+
+
+def _read_text(path: Path) -> str:
+    try:
+        return path.read_text(encoding="utf-8-sig")
+    except FileNotFoundError:
+        raise PoleInputError("file not found: expected a pole layout", path) from None
+    except (OSError, UnicodeDecodeError) as error:
+        raise PoleInputError(f"cannot read it ({error})", path) from error
+
+
+def _read_json(path: Path) -> Any:
+    try:
+        return json.loads(_read_text(path))
+    except json.JSONDecodeError as error:
+        raise PoleInputError(
+            f"not JSON ({error.msg}): expected a GeoJSON FeatureCollection", path,
+            f"line {error.lineno}",
+        ) from error
+
+
+def _feature_list(path: Path, document: Any) -> list[dict[str, Any]]:
+    if not isinstance(document, dict) or document.get("type") != "FeatureCollection":
+        raise PoleInputError("expected a GeoJSON FeatureCollection of Point features", path)
+    features = document.get("features")
+    if not isinstance(features, list):
+        raise PoleInputError("expected a list of features", path, "features")
+    for i, feature in enumerate(features):
+        if not isinstance(feature, dict) or feature.get("type") != "Feature":
+            raise PoleInputError("expected a GeoJSON Feature", path, f"features[{i}]")
+    return cast(list[dict[str, Any]], features)
+
+
+def _point_and_properties(
+    feature: dict[str, Any], path: Path, where: str
+) -> tuple[list[float], dict[str, Any]]:
+    geometry = feature.get("geometry")
+    kind = geometry.get("type") if isinstance(geometry, dict) else None
+    if kind != "Point":
+        raise PoleInputError(f"geometry is {kind or 'missing'}: expected a Point", path, where)
+    assert isinstance(geometry, dict)
+    coordinates = geometry.get("coordinates")
+    if not isinstance(coordinates, list) or len(coordinates) not in (2, 3):
+        raise PoleInputError("expected coordinates [lon, lat] or [x, y]", path, where)
+    point = [_number(c, "coordinates", path, where) for c in coordinates[:2]]
+    props = feature.get("properties") or {}
+    if not isinstance(props, dict):
+        raise PoleInputError("expected properties to be an object", path, where)
+    return point, props
+
+
+def _pole_properties(
+    props: dict[str, Any], feature_id: Any, path: Path, where: str
+) -> dict[str, Any]:
+    """The optional attributes of a pole from GeoJSON properties, checked."""
+    pole_id = props.get("id", feature_id)
+    record: dict[str, Any] = {"id": None if pole_id is None else str(pole_id)}
+    edge, side = props.get("edge"), props.get("side")
+    if edge is not None and not isinstance(edge, str):
+        raise PoleInputError(f"edge {edge!r}: expected a string", path, where)
+    if side not in (None, "right", "left"):
+        raise PoleInputError(f"side {side!r}: expected 'right' or 'left'", path, where)
+    record["edge"], record["side"] = edge, cast(Side | None, side)
+    if props.get("offset_m") is not None:
+        record["offset_m"] = _number(props["offset_m"], "offset_m", path, where)
+    if props.get("diameter_m") is not None:
+        record["diameter_m"] = _number(props["diameter_m"], "diameter_m", path, where)
+    return record
+
+
+def _poles(
+    records: Sequence[dict[str, Any]], xy: NDArray[np.float64], path: Path, wheres: Sequence[str]
+) -> list[Pole]:
+    """Poles from checked records and positions; ids generated where missing, unique."""
+    taken = {r["id"] for r in records if r.get("id")}
+    generated = (f"P{n:04d}" for n in itertools.count(1))
+    first_seen: dict[str, str] = {}
+    poles = []
+    for record, (x, y), where in zip(records, xy, wheres, strict=True):
+        pole_id = record.get("id") or next(i for i in generated if i not in taken)
+        if pole_id in first_seen:
+            raise PoleInputError(
+                f"duplicate id {pole_id!r} (first at {first_seen[pole_id]})", path, where
+            )
+        first_seen[pole_id] = where
+        diameter = record.get("diameter_m", DEFAULT_DIAMETER_M)
+        if diameter <= 0:
+            raise PoleInputError(f"diameter_m {diameter!r}: expected > 0 m", path, where)
+        poles.append(Pole(
+            id=pole_id, x=float(x), y=float(y), edge=record.get("edge"),
+            side=record.get("side"), offset_m=record.get("offset_m"), diameter_m=diameter,
+        ))
+    return poles
+
+
+def _number(value: Any, name: str, path: Path, where: str) -> float:
+    """`value` as a finite float (JSON numbers only; booleans refused)."""
+    if isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(value):
+        raise PoleInputError(f"{name} {value!r}: expected a finite number", path, where)
+    return float(value)
+
+
+def _number_text(text: str, name: str, path: Path, where: str) -> float:
+    """A CSV cell as a finite float."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise PoleInputError(f"{name} {text!r}: expected a number", path, where) from None
+    if not math.isfinite(value):
+        raise PoleInputError(f"{name} {text!r}: expected a finite number", path, where)
+    return value
+
+
+def _check_lonlat(point: Sequence[float], path: Path, where: str) -> None:
+    lon, lat = point
+    if not (-180.0 <= lon <= 180.0 and -90.0 <= lat <= 90.0):
+        raise PoleInputError(
+            f"({lon}, {lat}) is not a longitude/latitude in degrees", path, where
+        )
+
+
+def _csv_rows(path: Path) -> tuple[list[list[str]], list[int]]:
+    """Non-blank CSV rows and the line number where each starts."""
+    reader = csv.reader(io.StringIO(_read_text(path), newline=""))
+    rows, lines = [], []
+    line = 1
+    try:
+        for row in reader:
+            if any(cell.strip() for cell in row):
+                rows.append(row)
+                lines.append(line)
+            line = reader.line_num + 1
+    except csv.Error as error:
+        raise PoleInputError(f"not CSV ({error})", path, f"line {reader.line_num}") from error
+    return rows, lines
