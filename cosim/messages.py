@@ -16,6 +16,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 FloatArray = NDArray[np.float64]
+BoolArray = NDArray[np.bool_]
 
 
 @dataclass(frozen=True, slots=True)
@@ -42,6 +43,71 @@ class SteeringReading:
 
     t_s: float
     angle_rad: float
+
+
+@dataclass(frozen=True, slots=True)
+class GyroReading:
+    """Yaw-rate gyro (Murata Gyrostar class), 30 Hz.
+
+    Attributes:
+        t_s: measurement time [s].
+        rate_radps: measured yaw rate [rad/s], counter-clockwise positive (bias, scale-factor
+            error and noise included).
+    """
+
+    t_s: float
+    rate_radps: float
+
+
+@dataclass(frozen=True, slots=True)
+class GpsFix:
+    """A GPS fix (Trimble Lassen SK8 class), 1 Hz, in net coordinates.
+
+    Attributes:
+        t_s: time the fix refers to [s] (earlier than its delivery when the receiver lags).
+        x_m, y_m: antenna position [m] (the antenna is above M).
+        course_rad: heading from this fix and the previous one [rad], or None when the two
+            are too close (standing or slow vehicle).
+    """
+
+    t_s: float
+    x_m: float
+    y_m: float
+    course_rad: float | None
+
+
+@dataclass(frozen=True, slots=True, eq=False)
+class LadarScan:
+    """One scan of the laser scanner (IBEO class), 10 Hz, in the scanner frame.
+
+    Beam i points at bearing ``angle_min_rad + i * angle_step_rad`` (counter-clockwise from
+    the vehicle's forward axis). Arrays are read-only.
+
+    Attributes:
+        t_s: measurement time [s].
+        angle_min_rad: bearing of the first beam [rad].
+        angle_step_rad: angular step between beams [rad].
+        ranges_m: range of each return [m]; NaN where the beam met nothing within range.
+        reflective: True where the return came from a reflective surface.
+    """
+
+    t_s: float
+    angle_min_rad: float
+    angle_step_rad: float
+    ranges_m: FloatArray
+    reflective: BoolArray
+
+    def __post_init__(self) -> None:
+        if len(self.ranges_m) != len(self.reflective):
+            raise ValueError("ranges and reflectivity flags must have the same length")
+        self.ranges_m.flags.writeable = False
+        self.reflective.flags.writeable = False
+
+    @property
+    def bearings_rad(self) -> FloatArray:
+        """Bearing of every beam [rad]."""
+        return self.angle_min_rad + self.angle_step_rad * np.arange(len(self.ranges_m),
+                                                                    dtype=np.float64)
 
 
 @dataclass(frozen=True, slots=True)

@@ -1,0 +1,131 @@
+"""The laser scanner (IBEO class): a ray caster over the true scene, 10 Hz.
+
+Beams every `step` over the field of view, centred on the vehicle's forward axis, from a
+scanner mounted `mount_x_m` ahead of M. Each beam returns the distance to the first surface
+it meets (poles, pedestrians, vehicles, other cybercars: whatever comes first occludes the
+rest), with Gaussian range noise and the scanner's range quantisation, and a reflectivity
+flag. Nothing limits the detection range of a pole but geometry: a 5 cm pole falls between
+two 0.25 deg beams beyond about 11.5 m, as on the real scanner.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from cosim.geometry import FloatArray, rectangle_corners
+from cosim.messages import BoolArray, LadarScan
+from cosim.world.raycast import NO_HIT, Scene, cast
+from cosim.world.sumo_bridge import RoadUsers
+
+
+@dataclass(frozen=True, slots=True)
+class LadarParams:
+    """Scanner geometry and errors."""
+
+    fov_rad: float = math.radians(180.0)
+    """Field of view, centred ahead [rad]."""
+    step_rad: float = math.radians(0.25)
+    """Angular step between beams [rad]."""
+    max_range_m: float = 20.0
+    """Largest range reported [m]."""
+    range_noise_m: float = 0.02
+    """Standard deviation of the range noise [m] (+-5 cm class at 2.5 sigma)."""
+    range_resolution_m: float = 0.0039
+    """Range quantisation step [m]."""
+    mount_x_m: float = 1.95
+    """Scanner position ahead of M [m]."""
+    mount_y_m: float = 0.0
+    """Scanner position left of M [m]."""
+
+    @property
+    def beam_count(self) -> int:
+        """Beams per scan (both ends of the field of view included)."""
+        return round(self.fov_rad / self.step_rad) + 1
+
+
+@dataclass(frozen=True, slots=True, eq=False)
+class TruePoles:
+    """The reflective poles as they stand in the world (net frame)."""
+
+    x_m: FloatArray
+    y_m: FloatArray
+    radius_m: FloatArray
+
+
+@dataclass(frozen=True, slots=True, eq=False)
+class ScanScene:
+    """A scene around one scanner with, per object, whether its surface is reflective."""
+
+    scene: Scene
+    reflective: BoolArray
+
+
+def _empty() -> FloatArray:
+    return np.zeros(0)
+
+
+def build_scene(x_m: float, y_m: float, radius_m: float, poles: TruePoles,
+                users: RoadUsers) -> ScanScene:
+    """The objects within `radius_m` of (x, y): poles, persons (circles), vehicles (sides).
+
+    Object indices run over the poles kept, then the persons, then the vehicles.
+    """
+    near = (poles.x_m - x_m) ** 2 + (poles.y_m - y_m) ** 2 <= radius_m * radius_m
+    px, py, pr = poles.x_m[near], poles.y_m[near], poles.radius_m[near]
+    n_poles, n_persons, n_vehicles = len(px), len(users.person_ids), len(users.vehicle_ids)
+    circle_x = np.concatenate([px, users.person_x_m])
+    circle_y = np.concatenate([py, users.person_y_m])
+    circle_r = np.concatenate([pr, users.person_radius_m])
+    if n_vehicles:
+        corners = rectangle_corners(users.vehicle_x_m, users.vehicle_y_m,
+                                    users.vehicle_heading_rad, users.vehicle_length_m,
+                                    users.vehicle_width_m)
+        a = corners.reshape(-1, 2)
+        b = np.roll(corners, -1, axis=1).reshape(-1, 2)
+        seg = (a[:, 0], a[:, 1], b[:, 0], b[:, 1])
+        seg_owner = n_poles + n_persons + np.repeat(np.arange(n_vehicles), 4)
+    else:
+        seg = (_empty(), _empty(), _empty(), _empty())
+        seg_owner = np.zeros(0, dtype=np.int64)
+    scene = Scene(circle_x, circle_y, circle_r, np.arange(n_poles + n_persons), *seg,
+                  seg_owner.astype(np.int64))
+    reflective = np.zeros(n_poles + n_persons + n_vehicles, dtype=bool)
+    reflective[:n_poles] = True
+    return ScanScene(scene, reflective)
+
+
+class Ladar:
+    """A 2-D laser scanner with its own random generator."""
+
+    def __init__(self, params: LadarParams, rng: np.random.Generator) -> None:
+        self.params = params
+        self._rng = rng
+        n = params.beam_count
+        self._bearings: FloatArray = -0.5 * params.fov_rad + params.step_rad * np.arange(
+            n, dtype=np.float64)
+
+    def origin(self, x_m: float, y_m: float, heading_rad: float) -> tuple[float, float]:
+        """Scanner position in the net frame for a vehicle pose at M."""
+        p = self.params
+        c, s = math.cos(heading_rad), math.sin(heading_rad)
+        return x_m + c * p.mount_x_m - s * p.mount_y_m, y_m + s * p.mount_x_m + c * p.mount_y_m
+
+    def scan(self, t_s: float, x_m: float, y_m: float, heading_rad: float,
+             scene: ScanScene) -> LadarScan:
+        """One scan from a vehicle at pose (x, y, heading) of M."""
+        p = self.params
+        ox, oy = self.origin(x_m, y_m, heading_rad)
+        ranges, owner = cast(ox, oy, heading_rad + self._bearings, scene.scene, p.max_range_m)
+        hit = owner != NO_HIT
+        noisy = ranges + p.range_noise_m * self._rng.standard_normal(len(ranges))
+        noisy = np.clip(noisy, 0.0, p.max_range_m)
+        if p.range_resolution_m > 0.0:
+            noisy = p.range_resolution_m * np.round(noisy / p.range_resolution_m)
+        noisy = np.where(hit, noisy, np.nan)
+        reflective: NDArray[np.bool_] = np.zeros(len(ranges), dtype=bool)
+        reflective[hit] = scene.reflective[owner[hit]]
+        return LadarScan(t_s, float(self._bearings[0]), p.step_rad, noisy, reflective)
