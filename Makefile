@@ -4,7 +4,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 INSTALLED := $(VENV)/.installed
 
-.PHONY: demo test lint unit networks docs clean
+.PHONY: demo test lint unit networks docs poles clean
 
 $(INSTALLED): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -36,3 +36,9 @@ clean:
 ## make docs: regenerate the scenario reference in the README from the schema
 docs: $(INSTALLED)
 	$(BIN)/python -c "from pathlib import Path; from cosim.schema_doc import update_readme; update_readme(Path('README.md'))"
+
+## make poles: regenerate the shipped pole layout of old_town and its coverage map
+poles: $(INSTALLED)
+	$(BIN)/cosim poles generate networks/old_town/old_town.net.xml --out networks/old_town/poles.geojson --sumo-poi networks/old_town/poles.add.xml --spacing 50 --offset 1.0 --sides right --seed 0
+	$(BIN)/cosim poles coverage networks/old_town/old_town.net.xml networks/old_town/poles.geojson --plot docs/old_town_poles.png
+	$(BIN)/cosim poles coverage networks/old_town/old_town.net.xml networks/old_town/poles.geojson --routes-from scenarios/demo.yaml

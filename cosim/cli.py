@@ -17,7 +17,7 @@ from rich.console import Console
 from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
 from rich.table import Table
 
-from cosim import __version__
+from cosim import __version__, poles_cli
 from cosim.errors import InputError, RunError
 
 EXIT_OK, EXIT_FAILURE, EXIT_BAD_INPUT = 0, 1, 2
@@ -67,6 +67,8 @@ def _build_parser() -> _Parser:
     validate = sub.add_parser("validate", help="check a scenario file against its network")
     validate.add_argument("scenario", type=Path)
     validate.set_defaults(handler=_cmd_validate)
+
+    poles_cli.add_parser(sub)
 
     schema = sub.add_parser("schema", help="print the JSON Schema of scenario files")
     schema.add_argument("--markdown", action="store_true",
@@ -152,14 +154,18 @@ def _cmd_validate(args: argparse.Namespace, console: Console) -> int:
     from cosim.scenario import load_scenario
     from cosim.simulation import plan_cybercars
     from cosim.world.network import load_network
+    from cosim.world.poles import load_layout
 
     scenario = load_scenario(args.scenario)
     network = load_network(scenario.network)
+    poles = (load_layout(scenario.poles, network, source=args.scenario)
+             if scenario.poles is not None else [])
     planned = plan_cybercars(scenario, network, args.scenario)
     lengths = ", ".join(f"{car.id} {p.message.length_m:.0f} m"
                         for car, p in zip(scenario.cybercars, planned, strict=True))
     console.print(f"{args.scenario}: valid; {len(planned)} cybercar(s)"
-                  + (f": {lengths}" if lengths else ""))
+                  + (f": {lengths}" if lengths else "")
+                  + (f"; {len(poles)} poles" if poles else ""))
     return EXIT_OK
 
 
@@ -192,6 +198,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         return EXIT_FAILURE
     except KeyboardInterrupt:
         errors.print("interrupted", markup=False)
+        return EXIT_FAILURE
+    except OSError as exc:
+        errors.print(f"error: {exc.filename or ''}: {exc.strerror or exc}", markup=False)
         return EXIT_FAILURE
 
 

@@ -273,6 +273,9 @@ class Scenario(StrictModel):
     """Name of the scenario (letters, digits, `_ . -`); names the default run directory."""
     network: InputFile
     """The SUMO network (.net.xml), relative to the scenario file."""
+    poles: InputFile | None = None
+    """Reflective-pole layout (GeoJSON or CSV, see `cosim poles`): the poles that stand in the
+    world, and the cybercars' GIS pole database."""
     duration_s: float = Field(600.0, gt=0.0, le=7 * 86_400.0)
     """Simulated time [s]."""
     seed: int = Field(1, ge=0, le=2**31 - 1)
@@ -478,6 +481,8 @@ def scenario_json_schema() -> dict[str, Any]:
 def input_files(scenario: Scenario) -> Iterator[Path]:
     """Every file a scenario reads."""
     yield scenario.network
+    if scenario.poles is not None:
+        yield scenario.poles
     yield from scenario.demand.route_files
 
 

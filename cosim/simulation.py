@@ -46,6 +46,7 @@ from cosim.world.contacts import ContactMonitor
 from cosim.world.demand import generate_demand
 from cosim.world.network import RoadNetwork, load_network
 from cosim.world.physics import VehicleState
+from cosim.world.poles import load_layout
 from cosim.world.sumo_bridge import SumoBridge, SumoError, sumo_version
 from cosim.world.vehicle import CybercarBody
 
@@ -156,6 +157,8 @@ class Simulation:
         self.phase = phase
         self.clock = Clock.for_step(scenario.step_length_s)
         self.network = load_network(scenario.network)
+        self.poles = (load_layout(scenario.poles, self.network, source=source)
+                      if scenario.poles is not None else [])
         planned = plan_cybercars(scenario, self.network, source)
         self.cars = [
             CybercarRun(spec, plan, OnboardComputer(onboard_config(spec, self.clock)),

@@ -18,6 +18,7 @@ interval (at most ``step_m``) at each end of each covered stretch.
 from __future__ import annotations
 
 import math
+import os
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -139,6 +140,32 @@ def coverage(
         seen = _seen(tree, xy, mid, heading, range_m, fov_deg)
         results.append(_lane_coverage(lane.getID(), length, seen))
     return CoverageReport(tuple(results), range_m, fov_deg, step_m)
+
+
+def visible_from(
+    points_xy: NDArray[np.float64],
+    headings_rad: NDArray[np.float64],
+    poles: PoleDatabase | Sequence[Pole],
+    *,
+    range_m: float = 12.0,
+    fov_deg: float = 180.0,
+) -> NDArray[np.bool_]:
+    """For each vehicle pose (point and heading), is a pole within range and field of view?
+
+    This is the test `coverage` applies along lanes, for any path (a cybercar's route, say).
+
+    Args:
+        points_xy: N x 2 scanner positions (net coordinates, m).
+        headings_rad: N headings (rad, counter-clockwise from east).
+        poles: the pole layout.
+        range_m: scanner range (m, > 0).
+        fov_deg: field of view centred on the heading (degrees, 0 < fov <= 360).
+    """
+    _check(range_m, fov_deg, 1.0)
+    xy = _pole_xy(poles)
+    points = np.asarray(points_xy, dtype=np.float64).reshape(-1, 2)
+    return _seen(shapely.STRtree(as_points(xy)), xy, points,
+                 np.asarray(headings_rad, dtype=np.float64), range_m, fov_deg)
 
 
 def _check(range_m: float, fov_deg: float, step_m: float) -> None:
@@ -264,7 +291,10 @@ def plot_coverage(
         f"scanner range {report.range_m:g} m, field of view {report.fov_deg:g} deg",
         fontsize="medium",
     )
-    figure.savefig(Path(path_png), format="png", bbox_inches="tight")
+    path = Path(path_png)
+    tmp = path.with_name(path.name + ".tmp")
+    figure.savefig(tmp, format="png", bbox_inches="tight")
+    os.replace(tmp, path)
 
 
 def _figure_size(bounds: tuple[float, float, float, float]) -> tuple[float, float]:

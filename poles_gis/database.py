@@ -97,8 +97,10 @@ class PoleDatabase:
 
     def within(self, x: float, y: float, radius_m: float) -> NDArray[np.intp]:
         """Indices of the poles at distance <= `radius_m` from (x, y), nearest first."""
-        candidates = self._tree.query(shapely.box(x - radius_m, y - radius_m,
-                                                  x + radius_m, y + radius_m))
+        # The box is padded so that rounding can never drop a pole whose distance, as
+        # computed below, is within the radius.
+        pad = radius_m + 1e-9 * max(1.0, abs(x), abs(y), radius_m)
+        candidates = self._tree.query(shapely.box(x - pad, y - pad, x + pad, y + pad))
         distance = np.hypot(self._xy[candidates, 0] - x, self._xy[candidates, 1] - y)
         inside = distance <= radius_m
         candidates, distance = candidates[inside], distance[inside]

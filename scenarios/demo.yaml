@@ -2,6 +2,7 @@
 # around the cathedral, among pedestrians, cars and bicycles.
 name: demo
 network: ../networks/old_town/old_town.net.xml
+poles: ../networks/old_town/poles.geojson      # 322 reflective poles, 50 m apart
 duration_s: 600
 seed: 1
 step_length_s: 0.1

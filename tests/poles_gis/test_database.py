@@ -49,6 +49,13 @@ def test_nearest_equals_brute_force(
     assert db.nearest(x, y, k).tolist() == brute_nearest(db.xy, x, y, k)
 
 
+def test_a_tie_that_rounding_creates_at_the_edge_of_the_search_box() -> None:
+    # both poles are exactly 1.0 m away once rounded, one of them a hair outside the box
+    db = database([(0.0, -2.816915280894791e-22), (0.0, 0.0)])
+    assert db.within(0.0, 1.0, 1.0).tolist() == [0, 1]
+    assert db.nearest(0.0, 1.0, 1).tolist() == [0]
+
+
 def test_queries_on_a_grid_with_ties() -> None:
     grid = [(float(i), float(j)) for i in range(5) for j in range(5)]
     db = database(grid)

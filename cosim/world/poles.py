@@ -1,0 +1,30 @@
+"""The scenario's reflective-pole layout, read with poles_gis against the scenario's network."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from cosim.errors import InputError
+from cosim.world.network import RoadNetwork
+from poles_gis.errors import PoleInputError
+from poles_gis.formats import read_poles
+from poles_gis.layout import Pole
+from poles_gis.network import Network
+
+
+def gis_network(network: RoadNetwork) -> Network:
+    """The poles_gis view of an already loaded network (no second parse)."""
+    return Network(network.net, network.path)
+
+
+def load_layout(path: Path, network: RoadNetwork, *, source: Path | None = None) -> list[Pole]:
+    """The poles of a layout file, checked to lie on the network.
+
+    Raises:
+        InputError: unreadable layout or one outside the network, naming the scenario field.
+    """
+    try:
+        return read_poles(path, gis_network(network))
+    except PoleInputError as exc:
+        raise InputError(f"{exc.source or path}: {exc.message}", source=source,
+                         field="poles") from None
