@@ -97,11 +97,65 @@ class RouteSpec(StrictModel):
         return self
 
 
+LocalisationMode = Literal["ekf", "gps_odometry", "odometry", "ground_truth"]
+
+
+class FilterModelSpec(StrictModel):
+    """What the onboard pose filter assumes about its sensors (its tuning).
+
+    The defaults describe the default sensors honestly; change them to study a filter whose
+    model does not match its sensors.
+    """
+
+    steering_noise_deg: float = Field(0.04, gt=0.0, le=5.0)
+    """Steering-reading error behind the odometric heading increment [deg]."""
+    turn_noise_fraction: float = Field(0.01, ge=0.0, le=1.0)
+    """Error of the odometric heading increment in bends, as a fraction of it."""
+    position_noise_m_per_sqrt_m: float = Field(0.001, ge=0.0, le=1.0)
+    """Odometric position error growth, along and across the path [m/sqrt(m)]."""
+    odometry_scale_std: float = Field(0.01, ge=0.0, le=0.2)
+    """Prior uncertainty of the odometric scale (wheel radius) error (fraction)."""
+    gyro_noise_degps: float = Field(0.1, gt=0.0, le=10.0)
+    """White noise of one gyro reading [deg/s]."""
+    gyro_bias_std_degps: float = Field(1.0, gt=0.0, le=10.0)
+    """Prior uncertainty of the gyro bias [deg/s]."""
+    gyro_bias_walk_degps_per_sqrt_s: float = Field(0.005, ge=0.0, le=1.0)
+    """Random walk of the gyro bias [deg/s/sqrt(s)]."""
+    gyro_scale_std: float = Field(0.005, ge=0.0, le=0.2)
+    """Prior uncertainty of the gyro's scale-factor error (fraction)."""
+    gps_bias_std_m: float = Field(2.5, gt=0.0, le=100.0)
+    """Correlated GPS error per axis, modelled as a Gauss-Markov state [m]."""
+    gps_bias_time_constant_s: float = Field(60.0, gt=0.0, le=3600.0)
+    """Correlation time of that error [s]."""
+    gps_noise_std_m: float = Field(0.4, gt=0.0, le=100.0)
+    """White GPS error per axis [m]."""
+    pole_range_std_m: float = Field(0.021, gt=0.0, le=1.0)
+    """Range error of a pole seen by one beam [m] (k beams: divided by sqrt(k))."""
+    pole_bearing_std_deg: float = Field(0.055, gt=0.0, le=5.0)
+    """Bearing error of a pole detection [deg]."""
+    gate_probability: float = Field(0.99, gt=0.5, lt=1.0)
+    """Probability of the chi-square gates of pole matching and GPS updates."""
+    relocalise_after_scans: int = Field(10, ge=1, le=1000)
+    """Scans in a row with poles seen but none matched before the filter admits it is lost
+    and widens its position uncertainty to re-acquire them."""
+
+
 class LocalisationSpec(StrictModel):
     """How the cybercar estimates its pose."""
 
-    mode: Literal["ground_truth"] = "ground_truth"
-    """`ground_truth`: a perfect pose sensor (for ablation studies)."""
+    mode: LocalisationMode = "ekf"
+    """`ekf`: odometry, gyro, GPS and pole matching; `gps_odometry`: no poles; `odometry`:
+    dead reckoning from encoder, steering and gyro; `ground_truth`: a perfect pose sensor
+    (for ablation studies)."""
+    calibration_s: float = Field(5.0, ge=0.0, le=600.0)
+    """Time the cybercar stands still after departure while the filter learns the gyro bias
+    [s]."""
+    initial_position_std_m: float = Field(0.1, gt=0.0, le=100.0)
+    """Uncertainty of the starting position the software is given [m]."""
+    initial_heading_std_deg: float = Field(0.5, gt=0.0, le=180.0)
+    """Uncertainty of the starting heading [deg]."""
+    model: FilterModelSpec = FilterModelSpec()
+    """Noise model of the pose filter."""
 
 
 class VehicleSpec(StrictModel):
@@ -129,6 +183,11 @@ class VehicleSpec(StrictModel):
     """First-order lag of traction and brakes [s]."""
     max_speed_mps: float = Field(5.0, gt=0.0, le=20.0)
     """Top speed [m/s]."""
+    placement_std_m: float = Field(0.1, ge=0.0, le=10.0)
+    """How far from the first pose of its path the vehicle truly stands at departure, per
+    axis [m]."""
+    placement_heading_std_deg: float = Field(0.5, ge=0.0, le=45.0)
+    """Heading error of that placement [deg]."""
 
     @model_validator(mode="after")
     def _fits(self) -> Self:
@@ -163,8 +222,8 @@ class EncoderSpec(StrictModel):
     """Quadrature counts per wheel revolution (4 x the lines of the disc)."""
     wheel_radius_m: float = Field(0.23, gt=0.05, le=1.0)
     """Nominal rolling radius the onboard software assumes [m]."""
-    wheel_radius_true_m: float | None = Field(None, gt=0.05, le=1.0)
-    """True rolling radius [m] (tyre wear, load); default: the nominal radius."""
+    wheel_radius_true_m: float = Field(0.231, gt=0.05, le=1.0)
+    """True rolling radius [m] (tyre wear, load): a 0.4 % odometric scale error by default."""
 
 
 class SteeringSensorSpec(StrictModel):
@@ -178,6 +237,83 @@ class SteeringSensorSpec(StrictModel):
     """ADC step [deg] (0: no quantisation); 0.07 deg is 10 bits over +-35 deg."""
 
 
+class GyroSpec(StrictModel):
+    """Yaw-rate gyro (Murata Gyrostar class), read at 30 Hz."""
+
+    turn_on_bias_std_degps: float = Field(1.0, ge=0.0, le=10.0)
+    """Standard deviation of the bias at power-on [deg/s]."""
+    bias_walk_degps_per_sqrt_s: float = Field(0.005, ge=0.0, le=1.0)
+    """Random walk of the bias [deg/s/sqrt(s)]."""
+    noise_std_degps: float = Field(0.1, ge=0.0, le=10.0)
+    """White noise of one reading [deg/s]."""
+    scale_error_std: float = Field(0.005, ge=0.0, le=0.2)
+    """Standard deviation of the scale-factor error (fraction)."""
+
+
+class TimeWindow(StrictModel):
+    """A time window [s]."""
+
+    start_s: float = Field(ge=0.0)
+    """Start [s]."""
+    end_s: float = Field(gt=0.0)
+    """End [s]."""
+
+    @model_validator(mode="after")
+    def _ordered(self) -> Self:
+        if self.end_s <= self.start_s:
+            raise ValueError(f"end_s {self.end_s} must be after start_s {self.start_s}")
+        return self
+
+
+class Zone(StrictModel):
+    """A disc in net coordinates [m]."""
+
+    x_m: float
+    """Centre, east [m]."""
+    y_m: float
+    """Centre, north [m]."""
+    radius_m: float = Field(gt=0.0, le=10_000.0)
+    """Radius [m]."""
+
+
+class GpsSpec(StrictModel):
+    """GPS receiver (Trimble Lassen SK8 class), 1 Hz."""
+
+    bias_std_m: float = Field(2.5, ge=0.0, le=100.0)
+    """Correlated (first-order Gauss-Markov) error per axis [m]."""
+    bias_time_constant_s: float = Field(60.0, gt=0.0, le=3600.0)
+    """Correlation time of that error [s]."""
+    noise_std_m: float = Field(0.4, ge=0.0, le=100.0)
+    """White error per axis [m]."""
+    latency_s: float = Field(0.0, ge=0.0, le=5.0)
+    """Delay of each fix [s]."""
+    course_min_distance_m: float = Field(1.0, gt=0.0, le=100.0)
+    """Shortest move between two fixes for the course to be reported [m]."""
+    outages: list[TimeWindow] = []
+    """Time windows without fixes."""
+    outage_zones: list[Zone] = []
+    """Places without fixes (urban canyons)."""
+
+
+class LadarSpec(StrictModel):
+    """Laser scanner (IBEO class), 10 Hz."""
+
+    fov_deg: float = Field(180.0, gt=1.0, le=360.0)
+    """Field of view, centred ahead [deg]."""
+    step_deg: float = Field(0.25, gt=0.01, le=5.0)
+    """Angle between beams [deg]."""
+    max_range_m: float = Field(20.0, gt=1.0, le=200.0)
+    """Largest range [m]."""
+    range_noise_m: float = Field(0.02, ge=0.0, le=1.0)
+    """Range noise standard deviation [m]."""
+    range_resolution_m: float = Field(0.0039, ge=0.0, le=0.5)
+    """Range quantisation [m]."""
+    mount_x_m: float = Field(1.95, ge=-5.0, le=10.0)
+    """Scanner position ahead of the rear axle [m]."""
+    mount_y_m: float = Field(0.0, ge=-3.0, le=3.0)
+    """Scanner position left of the centre line [m]."""
+
+
 class SensorsSpec(StrictModel):
     """The cybercar's sensors (each with its own random generator)."""
 
@@ -185,6 +321,12 @@ class SensorsSpec(StrictModel):
     """Rear-differential encoder."""
     steering: SteeringSensorSpec = SteeringSensorSpec()
     """Steering potentiometer."""
+    gyro: GyroSpec = GyroSpec()
+    """Yaw-rate gyro."""
+    gps: GpsSpec = GpsSpec()
+    """GPS receiver."""
+    ladar: LadarSpec = LadarSpec()
+    """Laser scanner."""
 
 
 class GuidanceSpec(StrictModel):
@@ -299,11 +441,17 @@ class Scenario(StrictModel):
         cls, cars: list[CybercarSpec], info: ValidationInfo
     ) -> list[CybercarSpec]:
         duration = info.data.get("duration_s")
+        has_poles = info.data.get("poles") is not None
         seen: set[str] = set()
         for i, car in enumerate(cars):
             if car.id in seen:
                 raise ValueError(f"cybercars[{i}]: id {car.id!r} is used twice")
             seen.add(car.id)
+            if car.localisation.mode == "ekf" and not has_poles:
+                raise ValueError(
+                    f"cybercars[{i}].localisation.mode: 'ekf' matches poles, but the scenario "
+                    "has no pole layout (give 'poles:', or use mode gps_odometry)"
+                )
             if duration is not None and car.depart_s >= duration:
                 raise ValueError(
                     f"cybercars[{i}].depart_s: {car.id!r} departs at {car.depart_s} s, not "
@@ -430,9 +578,9 @@ def _describe(error: Mapping[str, Any]) -> str:
         message = message[len("Value error, "):]
     if kind == "missing":
         return "required field is missing"
-    if "input" in error and kind not in ("model_type", "dict_type"):
-        value = error["input"]
-        shown = repr(value) if not isinstance(value, dict | list) else type(value).__name__
+    value = error.get("input")
+    if "input" in error and not isinstance(value, dict | list):
+        shown = repr(value)
         if len(shown) <= 60:
             message += f" (got {shown})"
     return message

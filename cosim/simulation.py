@@ -20,111 +20,43 @@ from __future__ import annotations
 
 import hashlib
 import json
-import math
 import time
 from collections.abc import Callable
-from dataclasses import dataclass, field
-from enum import Enum
 from pathlib import Path
 from typing import Any
 
+import numpy as np
 import pyarrow as pa
 import pyarrow.parquet as pq
 
 from cosim import __version__
+from cosim.agent import TRAJECTORY_SCHEMA, CybercarAgent, Status
 from cosim.clock import Clock
 from cosim.errors import RunError
+from cosim.metrics.localisation import localisation_metrics
 from cosim.metrics.tracking import cybercar_metrics
-from cosim.onboard.cybercar import OnboardComputer, OnboardConfig
-from cosim.onboard.guidance import PlannerConfig
-from cosim.onboard.odometry import OdometryCalibration
-from cosim.onboard.tracking import ControllerConfig
+from cosim.results.plots import plot_localisation
 from cosim.results.writer import ColumnWriter, JsonlWriter, write_json
-from cosim.scenario import CybercarSpec, Scenario, file_sha256, input_files
-from cosim.world.central import PathFollower, PlannedPath, plan_path
-from cosim.world.contacts import ContactMonitor
+from cosim.scenario import Scenario, file_sha256, input_files
+from cosim.world.central import PlannedPath, plan_path
 from cosim.world.demand import generate_demand
 from cosim.world.network import RoadNetwork, load_network
-from cosim.world.physics import VehicleState
 from cosim.world.poles import load_layout
+from cosim.world.sensors.ladar import TruePoles
 from cosim.world.sumo_bridge import SumoBridge, SumoError, sumo_version
-from cosim.world.vehicle import CybercarBody
+from poles_gis.database import PoleDatabase
+from poles_gis.layout import Pole
 
 SENSING_RADIUS_M = 30.0
 """Radius of the context subscriptions around each cybercar [m]."""
 ARRIVAL_TOLERANCE_M = 0.5
 """A cybercar at rest this close to the end of its path has completed it [m]."""
 
-TRAJECTORY_SCHEMA = pa.schema([
-    ("t", pa.float64()),
-    ("cybercar", pa.dictionary(pa.int32(), pa.string())),
-    ("x", pa.float64()),
-    ("y", pa.float64()),
-    ("heading", pa.float64()),
-    ("speed", pa.float64()),
-    ("steering", pa.float64()),
-    ("odometer", pa.float64()),
-    ("path_offset", pa.float64()),
-    ("est_x", pa.float64()),
-    ("est_y", pa.float64()),
-    ("est_heading", pa.float64()),
-    ("steering_cmd", pa.float64()),
-    ("speed_cmd", pa.float64()),
-])
-"""Columns of trajectories.parquet, one row per cybercar per base tick while it drives.
-
-SI units, net frame: x, y of M [m], heading [rad], speed [m/s], steering [rad], odometer
-(true distance since departure) [m], path_offset (true signed distance from the path, left
-positive) [m], est_* the onboard belief, *_cmd the tracking-law commands.
-"""
-
 WALL_CLOCK_FIELDS = ("wall_time_s", "real_time_factor")
 """Fields of summary.json that depend on the machine, not on the scenario and seed."""
 
-
-class Status(Enum):
-    """Life of a cybercar in a run."""
-
-    WAITING = "waiting"
-    DRIVING = "driving"
-    DONE = "done"
-
-
-@dataclass
-class CybercarRun:
-    """One cybercar in a run: world body, onboard computer and bookkeeping."""
-
-    spec: CybercarSpec
-    planned: PlannedPath
-    onboard: OnboardComputer
-    follower: PathFollower
-    body: CybercarBody | None = None
-    status: Status = Status.WAITING
-    depart_time_s: float | None = None
-    arrival_time_s: float | None = None
-    contacts: ContactMonitor = field(default_factory=ContactMonitor)
-
-
-def onboard_config(spec: CybercarSpec, clock: Clock) -> OnboardConfig:
-    """What the onboard software of a cybercar is configured with (nominal values only)."""
-    vehicle = spec.vehicle.to_params()
-    g = spec.guidance
-    return OnboardConfig(
-        localisation_mode=spec.localisation.mode,
-        odometry=OdometryCalibration(vehicle.wheelbase_m, spec.sensors.encoder.wheel_radius_m,
-                                     spec.sensors.encoder.counts_per_rev),
-        planner=PlannerConfig(g.lookahead_min_m, g.lookahead_time_s),
-        controller=ControllerConfig(
-            k_xy=g.k_xy, k_psi=g.k_psi, steer_kp_per_s=g.steer_kp_per_s,
-            steer_ki_per_s2=g.steer_ki_per_s2, speed_kp_per_s=g.speed_kp_per_s,
-            speed_ki_per_s2=g.speed_ki_per_s2, wheelbase_m=vehicle.wheelbase_m,
-            max_steer_rad=vehicle.max_steer_rad,
-            max_steer_rate_radps=vehicle.max_steer_rate_radps,
-            max_accel_mps2=min(vehicle.max_accel_mps2, g.accel_comfort_mps2),
-            max_brake_mps2=vehicle.max_brake_mps2),
-        base_rate_hz=clock.base_rate_hz,
-        planning_divider=clock.base_rate_hz // 10,
-    )
+__all__ = ["TRAJECTORY_SCHEMA", "WALL_CLOCK_FIELDS", "Simulation", "plan_cybercars",
+           "run_scenario"]
 
 
 def plan_cybercars(scenario: Scenario, network: RoadNetwork, source: Path | None
@@ -136,6 +68,13 @@ def plan_cybercars(scenario: Scenario, network: RoadNetwork, source: Path | None
     """
     return [plan_path(car, network, source=source, field=f"cybercars[{i}]")
             for i, car in enumerate(scenario.cybercars)]
+
+
+def true_poles(poles: list[Pole]) -> TruePoles:
+    """The poles as they stand in the world."""
+    xy = np.array([(p.x, p.y) for p in poles], dtype=np.float64).reshape(-1, 2)
+    radius = np.array([0.5 * p.diameter_m for p in poles], dtype=np.float64)
+    return TruePoles(xy[:, 0].copy(), xy[:, 1].copy(), radius)
 
 
 ProgressCallback = Callable[[float, float], None]
@@ -157,14 +96,13 @@ class Simulation:
         self.phase = phase
         self.clock = Clock.for_step(scenario.step_length_s)
         self.network = load_network(scenario.network)
-        self.poles = (load_layout(scenario.poles, self.network, source=source)
-                      if scenario.poles is not None else [])
+        layout = (load_layout(scenario.poles, self.network, source=source)
+                  if scenario.poles is not None else [])
+        world_poles = true_poles(layout)
+        database = PoleDatabase.from_poles(layout) if layout else None
         planned = plan_cybercars(scenario, self.network, source)
-        self.cars = [
-            CybercarRun(spec, plan, OnboardComputer(onboard_config(spec, self.clock)),
-                        PathFollower(plan))
-            for spec, plan in zip(scenario.cybercars, planned, strict=True)
-        ]
+        self.cars = [CybercarAgent(spec, plan, self.clock, scenario.seed, world_poles, database)
+                     for spec, plan in zip(scenario.cybercars, planned, strict=True)]
         self.bridge = SumoBridge()
         self.max_persons = 0
         self.max_vehicles = 0
@@ -224,55 +162,36 @@ class Simulation:
             if car.status is Status.WAITING and car.spec.depart_s <= t + 1e-9:
                 self._depart(car, t, events)
             elif car.status is Status.DRIVING:
+                car.users = self.bridge.neighbours(car.id)
                 self._check_contacts(car, t, events)
         for k in range(clock.ticks_per_step):
             tick = first_tick + k
             t_k = clock.time_s(tick)
             for car in self.cars:
                 if car.status is Status.DRIVING:
-                    self._tick(car, tick, t_k, trajectories)
+                    trajectories.append(car.tick(tick, t_k))
         t_next = clock.time_s(first_tick + clock.ticks_per_step)
         for car in self.cars:
             if car.status is Status.DRIVING:
+                _write_observations(car, events)
                 self._sync(car, t_next, events)
         self.bridge.step()
         persons, vehicles = self.bridge.counts()
         self.max_persons = max(self.max_persons, persons)
         self.max_vehicles = max(self.max_vehicles, vehicles)
 
-    def _depart(self, car: CybercarRun, t: float, events: JsonlWriter) -> None:
-        path = car.planned.message
-        start = VehicleState(float(path.x_m[0]), float(path.y_m[0]),
-                             float(path.heading_rad[0]))
-        car.body = CybercarBody(car.spec, start, self.scenario.seed)
-        car.status = Status.DRIVING
-        car.depart_time_s = t
-        car.onboard.receive(path)
-        self.bridge.insert(car.spec.id, car.follower.remaining_route(), start.x_m, start.y_m,
-                           start.heading_rad, 0.0, car.body.params, SENSING_RADIUS_M)
-        events.write({"t": t, "type": "departure", "cybercar": car.spec.id,
+    def _depart(self, car: CybercarAgent, t: float, events: JsonlWriter) -> None:
+        car.depart(t)
+        body = car.body
+        assert body is not None
+        start = body.state
+        self.bridge.insert(car.id, car.follower.remaining_route(), start.x_m, start.y_m,
+                           start.heading_rad, 0.0, body.params, SENSING_RADIUS_M)
+        events.write({"t": t, "type": "departure", "cybercar": car.id,
                       "x": start.x_m, "y": start.y_m,
                       "route": list(car.planned.route_edges)})
 
-    def _tick(self, car: CybercarRun, tick: int, t_k: float, out: ColumnWriter) -> None:
-        body = car.body
-        assert body is not None
-        for message in body.sense(t_k):
-            car.onboard.receive(message)
-        command = car.onboard.tick(tick)
-        state = body.state
-        offset = car.follower.update(state.x_m, state.y_m)
-        tel = car.onboard.telemetry()
-        pose = tel.pose
-        nan = math.nan
-        out.append((t_k, car.spec.id, state.x_m, state.y_m, state.heading_rad,
-                    state.speed_mps, state.steering_rad, body.odometer_m, offset,
-                    pose.x_m if pose else nan, pose.y_m if pose else nan,
-                    pose.heading_rad if pose else nan, tel.steering_cmd_rad,
-                    tel.speed_cmd_mps))
-        body.actuate(command, self.clock.dt_s)
-
-    def _sync(self, car: CybercarRun, t_next: float, events: JsonlWriter) -> None:
+    def _sync(self, car: CybercarAgent, t_next: float, events: JsonlWriter) -> None:
         body = car.body
         assert body is not None
         state = body.state
@@ -281,20 +200,19 @@ class Simulation:
                 and state.speed_mps < 0.05):
             car.status = Status.DONE
             car.arrival_time_s = t_next
-            self.bridge.remove(car.spec.id)
-            events.write({"t": t_next, "type": "arrival", "cybercar": car.spec.id,
+            self.bridge.remove(car.id)
+            events.write({"t": t_next, "type": "arrival", "cybercar": car.id,
                           "x": state.x_m, "y": state.y_m, "distance_m": body.odometer_m})
             return
-        self.bridge.place(car.spec.id, state.x_m, state.y_m, state.heading_rad,
+        self.bridge.place(car.id, state.x_m, state.y_m, state.heading_rad,
                           state.speed_mps, car.follower.lane_id)
-        self.bridge.keep_route(car.spec.id, car.follower.remaining_route())
+        self.bridge.keep_route(car.id, car.follower.remaining_route())
 
-    def _check_contacts(self, car: CybercarRun, t: float, events: JsonlWriter) -> None:
+    def _check_contacts(self, car: CybercarAgent, t: float, events: JsonlWriter) -> None:
         body = car.body
         assert body is not None
-        users = self.bridge.neighbours(car.spec.id)
-        for contact in car.contacts.update(body.state, body.params, users):
-            events.write({"t": t, "type": "collision", "cybercar": car.spec.id,
+        for contact in car.contacts.update(body.state, body.params, car.users):
+            events.write({"t": t, "type": "collision", "cybercar": car.id,
                           "other": contact.other_id, "kind": contact.kind,
                           "cybercar_speed_mps": contact.cybercar_speed_mps,
                           "other_speed_mps": contact.other_speed_mps,
@@ -312,22 +230,28 @@ class Simulation:
                 m = car.planned.message
                 for row in zip(m.s_m, m.x_m, m.y_m, m.heading_rad, m.curvature_1pm,
                                m.speed_mps, strict=True):
-                    writer.append((car.spec.id, *map(float, row)))
+                    writer.append((car.id, *map(float, row)))
         finally:
             writer.close()
 
     def _summary(self, sim_time_s: float, wall_s: float) -> dict[str, Any]:
         scenario = self.scenario
         table = pq.read_table(self.run_dir / "trajectories.parquet")
+        events = _read_events(self.run_dir / "events.jsonl")
         cars: dict[str, Any] = {}
         for car in self.cars:
-            metrics = cybercar_metrics(table, car.spec.id)
+            metrics = cybercar_metrics(table, car.id)
             metrics["completed"] = car.status is Status.DONE
             metrics["depart_time_s"] = car.depart_time_s
             metrics["arrival_time_s"] = car.arrival_time_s
             metrics["path_length_m"] = car.planned.message.length_m
             metrics["collisions"] = car.contacts.total
-            cars[car.spec.id] = metrics
+            metrics["localisation"] = localisation_metrics(
+                table, events, car.id, car.spec.localisation.mode)
+            cars[car.id] = metrics
+        if self.cars:
+            plot_localisation(table, self.run_dir, [c.planned for c in self.cars],
+                              [c.id for c in self.cars], true_poles_xy(self.cars[0].poles))
         scenario_json = json.dumps(scenario.model_dump(mode="json"), sort_keys=True)
         return {
             "complete": True,
@@ -345,6 +269,28 @@ class Simulation:
             "sumo": {"max_persons": self.max_persons, "max_vehicles": self.max_vehicles},
             "cybercars": cars,
         }
+
+
+def true_poles_xy(poles: TruePoles) -> np.ndarray:
+    """N x 2 positions of the poles standing in the world."""
+    return np.column_stack([poles.x_m, poles.y_m])
+
+
+def _write_observations(car: CybercarAgent, events: JsonlWriter) -> None:
+    for obs in car.observations():
+        m = obs.match
+        events.write({"t": obs.t_s, "type": "pole", "cybercar": car.id,
+                      "verdict": m.verdict.value, "pole": obs.pole_id,
+                      "range_m": m.detection.range_m,
+                      "bearing_deg": float(np.degrees(m.detection.bearing_rad)),
+                      "beams": m.detection.beams,
+                      "mahalanobis2": m.mahalanobis2 if np.isfinite(m.mahalanobis2) else None,
+                      "nis": obs.nis})
+
+
+def _read_events(path: Path) -> list[dict[str, Any]]:
+    with path.open(encoding="utf-8") as stream:
+        return [json.loads(line) for line in stream]
 
 
 def _sha256_text(text: str) -> str:

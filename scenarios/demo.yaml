@@ -16,9 +16,9 @@ cybercars:
     route: {from_edge: bd_Chasles_2, to_edge: bd_de_la_Courtille_3}
     depart_s: 20
     cruise_speed_mps: 4.0
-    localisation: {mode: ground_truth}
+    localisation: {mode: ekf}
   - id: cc1   # south to north, round Place Marceau and through the cloister
     route: {from_edge: rue_Noel_Ballay_2, to_edge: bd_Maurice_Viollette_2_r}
     depart_s: 30
     cruise_speed_mps: 4.0
-    localisation: {mode: ground_truth}
+    localisation: {mode: ekf}

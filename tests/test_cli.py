@@ -26,7 +26,9 @@ def one_error_line(done: subprocess.CompletedProcess[str]) -> str:
 
 def scenario(tmp_path: Path, body: str, network: Path = TINY_NET) -> Path:
     path = tmp_path / "s.yaml"
-    path.write_text(f"name: t\nnetwork: {network}\nduration_s: 30\n{body}")
+    poles = network.parent / "poles.geojson"
+    layout = f"poles: {poles}\n" if poles.exists() else ""
+    path.write_text(f"name: t\nnetwork: {network}\n{layout}duration_s: 30\n{body}")
     return path
 
 

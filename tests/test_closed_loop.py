@@ -5,14 +5,17 @@ import math
 import numpy as np
 import pytest
 
+from cosim.agent import EMPTY_ROAD, onboard_config
 from cosim.clock import Clock
 from cosim.geometry import PolylineCursor, polyline_lengths, wrap_angles
 from cosim.messages import PathMessage
 from cosim.onboard.cybercar import OnboardComputer
 from cosim.scenario import CybercarSpec
-from cosim.simulation import onboard_config
 from cosim.world.physics import VehicleState
+from cosim.world.sensors.ladar import TruePoles, build_scene
 from cosim.world.vehicle import CybercarBody
+
+NO_POLES = TruePoles(np.zeros(0), np.zeros(0), np.zeros(0))
 
 CLOCK = Clock.for_step(0.1)
 
@@ -37,18 +40,24 @@ def corner_path(radius: float, straight: float = 30.0, cruise: float = 4.0,
 
 def drive(path: PathMessage, seconds: float, start: VehicleState | None = None,
           **spec_fields: object) -> tuple[np.ndarray, CybercarBody]:
-    spec = CybercarSpec.model_validate({"id": "cc", "route": {"edges": ["x"]}, **spec_fields})
-    body = CybercarBody(spec, start or VehicleState(0.0, 0.0, 0.0), seed=7)
+    spec = CybercarSpec.model_validate({"id": "cc", "route": {"edges": ["x"]},
+                                        "localisation": {"mode": "ground_truth"},
+                                        **spec_fields})
+    body = CybercarBody(spec, start or VehicleState(0.0, 0.0, 0.0), 7, CLOCK.dt_s, 30)
     onboard = OnboardComputer(onboard_config(spec, CLOCK))
+
+    def scene() -> object:
+        return build_scene(body.state.x_m, body.state.y_m, 25.0, NO_POLES, EMPTY_ROAD)
+
     onboard.receive(path)
     cursor = PolylineCursor(path.x_m, path.y_m, path.s_m, path.loop)
     offsets = []
     for tick in range(round(seconds * CLOCK.base_rate_hz)):
-        for message in body.sense(CLOCK.time_s(tick)):
+        for message in body.sense(tick, CLOCK.time_s(tick), scene):
             onboard.receive(message)
         command = onboard.tick(tick)
         offsets.append(cursor.locate(body.state.x_m, body.state.y_m)[1])
-        body.actuate(command, CLOCK.dt_s)
+        body.actuate(command)
     return np.abs(np.array(offsets)), body
 
 

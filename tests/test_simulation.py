@@ -19,6 +19,7 @@ def tiny_run(tmp_path_factory: pytest.TempPathFactory) -> Path:
     path.write_text(f"""\
 name: tiny
 network: {TINY_NET}
+poles: {TINY_NET.parent / "poles.geojson"}
 duration_s: 90
 seed: 3
 demand: {{pedestrians_per_hour: 600, vehicles_per_hour: 200, bicycles_per_hour: 60}}
@@ -67,7 +68,7 @@ def test_a_finished_cybercar_leaves_sumo_and_the_records(tiny_run: Path) -> None
     table = pq.read_table(tiny_run / "trajectories.parquet").to_pandas()
     cc0 = table[table.cybercar == "cc0"]
     assert cc0.t.max() < arrivals[0]["t"]
-    assert cc0.speed.iloc[-1] < 0.05
+    assert cc0.speed.iloc[-1] < 0.1  # last row is the state one tick before it stood still
     assert table.t.max() > arrivals[0]["t"] + 10.0  # the run went on without it
 
 

@@ -2,12 +2,16 @@
 
 Tasks, in the order they run within a base tick:
 
-    localisation     30 Hz  encoder + steering -> odometry; pose fixes -> belief
+    perception       10 Hz  LADAR scan -> pole detections
+    localisation     30 Hz  encoder + steering -> odometry; gyro, GPS, pole detections
+                            (or, in `ground_truth` mode, pose fixes) -> belief
     target_planning  10 Hz  belief + path -> target pose and allowed speed
     control          30 Hz  belief + target -> tracking law -> PI loops -> actuator command
 
 Messages from the sensors and from central management are posted with `receive`; the
-actuator command of the tick is returned by `tick`.
+actuator command of the tick is returned by `tick`. On receiving its path the vehicle takes
+the path's first pose as its starting belief and stands still for the calibration time, so
+that the filter learns the gyro bias before the wheels turn.
 """
 
 from __future__ import annotations
@@ -18,30 +22,43 @@ from cosim.clock import Rate
 from cosim.messages import (
     ActuatorCommand,
     EncoderReading,
+    GpsFix,
+    GyroReading,
+    LadarScan,
     PathMessage,
     PoseFix,
     SteeringReading,
 )
 from cosim.onboard.guidance import PlannerConfig, Target, TargetPlanner
-from cosim.onboard.localisation import Localiser, PoseEstimate, make_localiser
+from cosim.onboard.localisation import (
+    LocalisationConfig,
+    Localiser,
+    PoleObservation,
+    PoseEstimate,
+    make_localiser,
+)
 from cosim.onboard.odometry import Odometry, OdometryCalibration, OdometryIncrement
+from cosim.onboard.perception import PoleDetection, pole_detections
 from cosim.onboard.rtos import Mailbox, PeriodicTask, Scheduler
 from cosim.onboard.tracking import Controller, ControllerConfig
+from poles_gis.database import PoleDatabase
 
-Message = EncoderReading | SteeringReading | PoseFix | PathMessage
+Message = (EncoderReading | SteeringReading | GyroReading | GpsFix | LadarScan | PoseFix
+           | PathMessage)
 
 
 @dataclass(frozen=True, slots=True)
 class OnboardConfig:
     """Everything the onboard software is configured with."""
 
-    localisation_mode: str
+    localisation: LocalisationConfig
+    calibration_s: float
     odometry: OdometryCalibration
     planner: PlannerConfig
     controller: ControllerConfig
     base_rate_hz: int
     planning_divider: int = 3
-    """Target planning runs every `planning_divider` base ticks (10 Hz at 30 Hz)."""
+    """Perception and target planning run every `planning_divider` ticks (10 Hz at 30 Hz)."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -57,24 +74,30 @@ class Telemetry:
 class OnboardComputer:
     """Tasks and mailboxes of one cybercar's embedded software."""
 
-    def __init__(self, config: OnboardConfig) -> None:
+    def __init__(self, config: OnboardConfig, database: PoleDatabase | None = None) -> None:
         self.config = config
         dt = 1.0 / config.base_rate_hz
-        self.localiser: Localiser = make_localiser(config.localisation_mode)
+        self.localiser: Localiser = make_localiser(config.localisation, database, dt)
         self.odometry = Odometry(config.odometry, dt)
         self.controller = Controller(config.controller, dt)
         self.encoder_box: Mailbox[EncoderReading] = Mailbox("encoder")
         self.steering_box: Mailbox[SteeringReading] = Mailbox("steering")
+        self.gyro_box: Mailbox[GyroReading] = Mailbox("gyro")
+        self.gps_box: Mailbox[GpsFix] = Mailbox("gps")
+        self.scan_box: Mailbox[LadarScan] = Mailbox("ladar", capacity=2)
+        self.pole_box: Mailbox[tuple[float, list[PoleDetection]]] = Mailbox("poles")
         self.pose_fix_box: Mailbox[PoseFix] = Mailbox("pose_fix")
         self.target_box: Mailbox[Target] = Mailbox("target", capacity=1)
         self.planner: TargetPlanner | None = None
         self.pose: PoseEstimate | None = None
         self.increment: OdometryIncrement | None = None
+        self.hold_until_s = 0.0
         self.command = ActuatorCommand(0.0, 0.0, -config.controller.hold_brake_mps2)
         self.scheduler = Scheduler(config.base_rate_hz)
+        planning = Rate(config.planning_divider)
+        self.scheduler.add(PeriodicTask("perception", planning, self._perception))
         self.scheduler.add(PeriodicTask("localisation", Rate(1), self._localisation))
-        self.scheduler.add(PeriodicTask("target_planning", Rate(config.planning_divider),
-                                        self._target_planning))
+        self.scheduler.add(PeriodicTask("target_planning", planning, self._target_planning))
         self.scheduler.add(PeriodicTask("control", Rate(1), self._control))
 
     def receive(self, message: Message) -> None:
@@ -84,12 +107,24 @@ class OnboardComputer:
                 self.encoder_box.post(message)
             case SteeringReading():
                 self.steering_box.post(message)
+            case GyroReading():
+                self.gyro_box.post(message)
+            case GpsFix():
+                self.gps_box.post(message)
+            case LadarScan():
+                self.scan_box.post(message)
             case PoseFix():
                 self.pose_fix_box.post(message)
             case PathMessage():
-                self.planner = TargetPlanner(message, self.config.planner)
+                self._take_path(message)
             case _:
                 raise TypeError(f"no mailbox for {type(message).__name__}")
+
+    def _take_path(self, path: PathMessage) -> None:
+        self.planner = TargetPlanner(path, self.config.planner)
+        self.localiser.start(path.t_s, float(path.x_m[0]), float(path.y_m[0]),
+                             float(path.heading_rad[0]))
+        self.hold_until_s = path.t_s + self.config.calibration_s
 
     def tick(self, tick: int) -> ActuatorCommand:
         """Run the tasks due at base tick `tick`; returns the actuator command."""
@@ -98,25 +133,39 @@ class OnboardComputer:
 
     def telemetry(self) -> Telemetry:
         """Current belief and intent."""
-        target = self.target_box.latest
         law = self.controller.last
-        return Telemetry(
-            self.pose, target,
-            law.steering_rad if law else 0.0, law.speed_mps if law else 0.0,
-        )
+        return Telemetry(self.pose, self.target_box.latest,
+                         law.steering_rad if law else 0.0, law.speed_mps if law else 0.0)
+
+    def drain_observations(self) -> list[PoleObservation]:
+        """Pole observations made since the last call (for the records)."""
+        return self.localiser.drain_observations()
 
     # ------------------------------------------------------------------ tasks
 
+    def _perception(self, tick: int, t_s: float) -> None:
+        radius = self.config.localisation.pole_radius_m
+        for scan in self.scan_box.drain():
+            self.pole_box.post((scan.t_s, pole_detections(scan, radius)))
+
     def _localisation(self, tick: int, t_s: float) -> None:
+        localiser = self.localiser
         self.steering_box.clear()
         steering = self.steering_box.latest
         for reading in self.encoder_box.drain():
             self.increment = self.odometry.update(
                 reading.count, steering.angle_rad if steering else 0.0)
-            self.localiser.on_odometry(reading.t_s, self.increment)
-        for fix in self.pose_fix_box.drain():
-            self.localiser.on_pose_fix(fix)
-        self.pose = self.localiser.estimate()
+            localiser.on_odometry(reading.t_s, self.increment)
+        for gyro in self.gyro_box.drain():
+            localiser.on_gyro(gyro)
+        speed = self.increment.speed_mps if self.increment else 0.0
+        for fix in self.gps_box.drain():
+            localiser.on_gps(fix, speed)
+        for scan_time, detections in self.pole_box.drain():
+            localiser.on_poles(scan_time, detections)
+        for pose_fix in self.pose_fix_box.drain():
+            localiser.on_pose_fix(pose_fix)
+        self.pose = localiser.estimate()
 
     def _target_planning(self, tick: int, t_s: float) -> None:
         if self.planner is None or self.pose is None:
@@ -126,7 +175,8 @@ class OnboardComputer:
 
     def _control(self, tick: int, t_s: float) -> None:
         target = self.target_box.latest
-        if target is None or self.pose is None or self.increment is None:
+        if (target is None or self.pose is None or self.increment is None
+                or t_s < self.hold_until_s):
             self.command = self.controller.stop(t_s)
             return
         self.command = self.controller.command(

@@ -4,7 +4,9 @@
     psi_k = psi_{k-1} + dpsi,           dpsi = dl tan(phi_k) / d
 
 dl comes from the encoder count difference and the *nominal* wheel radius, phi from the
-steering potentiometer; both are what the software believes, not the truth.
+steering potentiometer; both are what the software believes, not the truth. The steering
+angle over a tick is taken as the mean of the readings at its two ends (the paper's phi_k is
+the reading at its end): while the wheels turn, that halves the error of the increment.
 """
 
 from __future__ import annotations
@@ -53,14 +55,18 @@ class Odometry:
         self.calibration = calibration
         self.dt_s = dt_s
         self._last_count: int | None = None
+        self._last_steering: float | None = None
         self._recent: deque[float] = deque(maxlen=speed_window_ticks)
 
     def update(self, count: int, steering_rad: float) -> OdometryIncrement:
         """Increment since the previous reading (zero motion on the first one)."""
         delta = 0 if self._last_count is None else count - self._last_count
         self._last_count = count
+        previous = steering_rad if self._last_steering is None else self._last_steering
+        self._last_steering = steering_rad
         dl = delta * self.calibration.metres_per_count
         self._recent.append(dl)
         speed = sum(self._recent) / (len(self._recent) * self.dt_s)
-        dpsi = dl * math.tan(steering_rad) / self.calibration.wheelbase_m
+        mean_steering = 0.5 * (previous + steering_rad)
+        dpsi = dl * math.tan(mean_steering) / self.calibration.wheelbase_m
         return OdometryIncrement(dl, dpsi, steering_rad, speed)

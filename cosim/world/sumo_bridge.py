@@ -154,6 +154,9 @@ class SumoBridge:
         self._running = False
         self._exit_stack = contextlib.ExitStack()
         self._routes: dict[str, tuple[str, ...]] = {}
+        # Vehicles added since the last step: libsumo 1.28 crashes when their road is asked
+        # for before they have been through one simulation step.
+        self._fresh: set[str] = set()
         self._person_radius: dict[str, float] = {}
         self._params: dict[str, VehicleParams] = {}
 
@@ -220,6 +223,7 @@ class SumoBridge:
             libsumo.simulationStep()
         except libsumo.TraCIException as exc:
             raise SumoError(_one_line(exc)) from None
+        self._fresh.clear()
 
     def counts(self) -> tuple[int, int]:
         """Persons and vehicles currently in the simulation (cybercars included)."""
@@ -248,6 +252,7 @@ class SumoBridge:
         except libsumo.TraCIException as exc:
             raise SumoError(_one_line(exc)) from None
         self._routes[car_id] = tuple(route)
+        self._fresh.add(car_id)
         self._params[car_id] = params
         self.place(car_id, x_m, y_m, heading, speed_mps)
         libsumo.vehicle.subscribeContext(car_id, tc.CMD_GET_PERSON_VARIABLE, sensing_radius_m,
@@ -283,7 +288,7 @@ class SumoBridge:
         only while the vehicle is on a normal edge that the new route starts with.
         """
         wanted = tuple(remaining)
-        if not wanted or self._routes.get(car_id) == wanted:
+        if not wanted or self._routes.get(car_id) == wanted or car_id in self._fresh:
             return
         if libsumo.vehicle.getRoadID(car_id) != wanted[0]:
             return

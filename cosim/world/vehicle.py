@@ -3,16 +3,67 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 
-from cosim.messages import ActuatorCommand, EncoderReading, PoseFix, SteeringReading
+from cosim.messages import (
+    ActuatorCommand,
+    EncoderReading,
+    GpsFix,
+    GyroReading,
+    LadarScan,
+    PoseFix,
+    SteeringReading,
+)
 from cosim.scenario import CybercarSpec
 from cosim.world import physics
 from cosim.world.physics import VehicleParams, VehicleState
 from cosim.world.sensors import sensor_rng
+from cosim.world.sensors.gps import Gps, GpsParams, OutageZone
+from cosim.world.sensors.gyro import Gyro, GyroParams
+from cosim.world.sensors.ladar import Ladar, LadarParams, ScanScene
 from cosim.world.sensors.odometric import Encoder, SteeringPotentiometer
 from cosim.world.sensors.pose import PerfectPoseSensor
 
-Measurement = EncoderReading | SteeringReading | PoseFix
+Measurement = EncoderReading | SteeringReading | GyroReading | GpsFix | LadarScan | PoseFix
+
+LADAR_DIVIDER = 3
+"""The scanner runs every 3rd base tick (10 Hz)."""
+
+
+def gyro_params(spec: CybercarSpec) -> GyroParams:
+    """The gyro's error model in SI units."""
+    g = spec.sensors.gyro
+    return GyroParams(math.radians(g.turn_on_bias_std_degps),
+                      math.radians(g.bias_walk_degps_per_sqrt_s),
+                      math.radians(g.noise_std_degps), g.scale_error_std)
+
+
+def gps_params(spec: CybercarSpec) -> GpsParams:
+    """The GPS receiver's error model."""
+    g = spec.sensors.gps
+    return GpsParams(
+        bias_std_m=g.bias_std_m, bias_time_constant_s=g.bias_time_constant_s,
+        noise_std_m=g.noise_std_m, latency_s=g.latency_s,
+        course_min_distance_m=g.course_min_distance_m,
+        outages_s=tuple((w.start_s, w.end_s) for w in g.outages),
+        outage_zones=tuple(OutageZone(z.x_m, z.y_m, z.radius_m) for z in g.outage_zones))
+
+
+def ladar_params(spec: CybercarSpec) -> LadarParams:
+    """The scanner's geometry and errors in SI units."""
+    s = spec.sensors.ladar
+    return LadarParams(math.radians(s.fov_deg), math.radians(s.step_deg), s.max_range_m,
+                       s.range_noise_m, s.range_resolution_m, s.mount_x_m, s.mount_y_m)
+
+
+def placed_at_start(spec: CybercarSpec, x_m: float, y_m: float, heading_rad: float,
+                    seed: int) -> VehicleState:
+    """Where the vehicle truly stands when told it is at (x, y, heading): a small error."""
+    rng = sensor_rng(seed, spec.id, "placement")
+    v = spec.vehicle
+    dx, dy, dh = rng.standard_normal(3)
+    return VehicleState(x_m + v.placement_std_m * float(dx), y_m + v.placement_std_m * float(dy),
+                        heading_rad + math.radians(v.placement_heading_std_deg) * float(dh))
 
 
 class CybercarBody:
@@ -22,33 +73,57 @@ class CybercarBody:
         params: true geometry and actuator limits.
         state: true state now.
         odometer_m: true distance travelled since departure [m].
+        yaw_rate_radps: true mean yaw rate over the last tick [rad/s].
     """
 
-    def __init__(self, spec: CybercarSpec, start: VehicleState, seed: int) -> None:
+    def __init__(self, spec: CybercarSpec, start: VehicleState, seed: int, dt_s: float,
+                 gps_divider: int) -> None:
         self.params: VehicleParams = spec.vehicle.to_params()
         self.state = start
         self.odometer_m = 0.0
+        self.yaw_rate_radps = 0.0
+        self.dt_s = dt_s
+        self.gps_divider = gps_divider
         enc = spec.sensors.encoder
-        self.encoder = Encoder(enc.counts_per_rev, enc.wheel_radius_true_m or enc.wheel_radius_m)
+        self.encoder = Encoder(enc.counts_per_rev, enc.wheel_radius_true_m)
         pot = spec.sensors.steering
         self.steering_sensor = SteeringPotentiometer(
             math.radians(pot.offset_deg), math.radians(pot.noise_deg),
             math.radians(pot.resolution_deg), sensor_rng(seed, spec.id, "steering"))
+        self.gyro = Gyro(gyro_params(spec), dt_s, sensor_rng(seed, spec.id, "gyro"))
+        self.gps = Gps(gps_params(spec), sensor_rng(seed, spec.id, "gps"))
+        self.ladar = Ladar(ladar_params(spec), sensor_rng(seed, spec.id, "ladar"))
         self.pose_sensor = (PerfectPoseSensor() if spec.localisation.mode == "ground_truth"
                             else None)
 
-    def sense(self, t_s: float) -> list[Measurement]:
-        """The measurements of the sensors due at this base tick."""
-        out: list[Measurement] = [self.encoder.read(t_s),
-                                  self.steering_sensor.read(t_s, self.state.steering_rad)]
+    def sense(self, tick: int, t_s: float, scene: Callable[[], ScanScene]) -> list[Measurement]:
+        """The measurements of the sensors due at this base tick.
+
+        Args:
+            scene: builds what the scanner sees now; called only on scanner ticks.
+        """
+        state = self.state
+        out: list[Measurement] = [
+            self.encoder.read(t_s),
+            self.steering_sensor.read(t_s, state.steering_rad),
+            self.gyro.read(t_s, self.yaw_rate_radps),
+        ]
+        if tick % self.gps_divider == 0:
+            self.gps.measure(t_s, state.x_m, state.y_m)
+        out += self.gps.deliver(t_s)
+        if tick % LADAR_DIVIDER == 0:
+            out.append(self.ladar.scan(t_s, state.x_m, state.y_m, state.heading_rad, scene()))
         if self.pose_sensor is not None:
-            out.append(self.pose_sensor.read(t_s, self.state))
+            out.append(self.pose_sensor.read(t_s, state))
         return out
 
-    def actuate(self, command: ActuatorCommand, dt_s: float) -> None:
+    def actuate(self, command: ActuatorCommand) -> None:
         """Apply the actuator command for one base tick."""
+        before = self.state.heading_rad
         result = physics.step(self.state, command.steering_rate_radps, command.accel_mps2,
-                              self.params, dt_s)
+                              self.params, self.dt_s)
         self.state = result.state
         self.odometer_m += result.distance_m
+        self.yaw_rate_radps = math.remainder(self.state.heading_rad - before,
+                                             2.0 * math.pi) / self.dt_s
         self.encoder.advance(result.distance_m)

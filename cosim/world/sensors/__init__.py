@@ -10,7 +10,8 @@ import zlib
 
 import numpy as np
 
-SENSOR_STREAMS = {"encoder": 1, "steering": 2, "pose": 3, "gyro": 4, "gps": 5, "ladar": 6}
+SENSOR_STREAMS = {"encoder": 1, "steering": 2, "pose": 3, "gyro": 4, "gps": 5, "ladar": 6,
+                  "placement": 7}
 """Fixed stream number of each sensor kind inside a cybercar's seed sequence."""
 
 
