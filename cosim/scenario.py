@@ -287,7 +287,7 @@ class GpsSpec(StrictModel):
     """White error per axis [m]."""
     latency_s: float = Field(0.0, ge=0.0, le=5.0)
     """Delay of each fix [s]."""
-    course_min_distance_m: float = Field(1.0, gt=0.0, le=100.0)
+    course_min_distance_m: float = Field(3.0, gt=0.0, le=100.0)
     """Shortest move between two fixes for the course to be reported [m]."""
     outages: list[TimeWindow] = []
     """Time windows without fixes."""
@@ -598,12 +598,55 @@ def _validation_to_input_error(
                       line=_line_of(node, loc))
 
 
+def set_field(data: dict[str, Any], dotted: str, value: Any) -> None:
+    """Set a field of raw scenario data by its dotted path, in place.
+
+    ``seed``, ``demand.vehicles_per_hour``, ``cybercars.0.cruise_speed_mps``; ``*`` stands
+    for every item of a list: ``cybercars.*.localisation.mode``. Missing sections are
+    created; the result is validated with the rest of the scenario.
+
+    Raises:
+        InputError: a path that runs through something that is not a section or a list.
+    """
+    keys = dotted.split(".")
+    if not all(keys):
+        raise InputError(f"bad field path {dotted!r}", field=dotted)
+    _set(data, keys, value, dotted)
+
+
+def _set(node: Any, keys: list[str], value: Any, dotted: str) -> None:
+    key, rest = keys[0], keys[1:]
+    if isinstance(node, list):
+        if key == "*":
+            targets = range(len(node))
+        elif key.isdigit() and int(key) < len(node):
+            targets = range(int(key), int(key) + 1)
+        else:
+            raise InputError(f"no item {key!r} in the list at {dotted!r}", field=dotted)
+        for i in targets:
+            if rest:
+                _set(node[i], rest, value, dotted)
+            else:
+                node[i] = value
+        return
+    if not isinstance(node, dict):
+        raise InputError(f"{dotted!r} runs through a value that is not a section",
+                         field=dotted)
+    if not rest:
+        node[key] = value
+        return
+    if key not in node or node[key] is None:
+        node[key] = {}
+    _set(node[key], rest, value, dotted)
+
+
 def load_scenario(path: str | Path, overrides: Mapping[str, Any] | None = None) -> Scenario:
     """Read and validate a scenario file.
 
     Args:
         path: the YAML file.
-        overrides: top-level fields replacing those of the file (e.g. ``seed``), validated
+        overrides: fields replacing those of the file, by dotted path (see `set_field`),
+            e.g. ``{"seed": 3, "cybercars.*.localisation.mode": "odometry"}``; validated
             like the file's own.
 
     Raises:
@@ -614,7 +657,11 @@ def load_scenario(path: str | Path, overrides: Mapping[str, Any] | None = None) 
     if not isinstance(data, dict):
         raise InputError("a scenario file must be a YAML mapping (key: value lines)",
                          source=path, line=1)
-    data = {**data, **(overrides or {})}
+    for dotted, value in (overrides or {}).items():
+        try:
+            set_field(data, dotted, value)
+        except InputError as exc:
+            raise InputError(exc.message, source=path, field=exc.field) from None
     try:
         return Scenario.model_validate(data, context={"base_dir": path.parent.resolve()})
     except ValidationError as exc:

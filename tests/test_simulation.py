@@ -40,7 +40,7 @@ cybercars:
 def test_run_directory_holds_the_outputs_and_no_temporary_files(tiny_run: Path) -> None:
     names = {p.name for p in tiny_run.iterdir()}
     assert {"summary.json", "trajectories.parquet", "events.jsonl", "paths.parquet",
-            "sumo.log", "demand"} <= names
+            "sumo.log", "demand", "map.png", "localisation.png"} <= names
     assert not [p for p in tiny_run.rglob("*.tmp")]
 
 
@@ -59,6 +59,22 @@ def test_summary_fields(tiny_run: Path) -> None:
     cc1 = summary["cybercars"]["cc1"]
     assert cc1["completed"] is False  # a loop never ends
     assert cc1["distance_m"] > 100.0
+
+
+def test_localisation_summary_from_the_records(tiny_run: Path) -> None:
+    summary = json.loads((tiny_run / "summary.json").read_text())
+    events = [json.loads(line) for line in (tiny_run / "events.jsonl").read_text().splitlines()]
+    for car in ("cc0", "cc1"):
+        loc = summary["cybercars"][car]["localisation"]
+        assert loc["mode"] == "ekf"
+        assert loc["position_rmse_m"] < 0.25
+        assert loc["position_p95_m"] <= loc["position_max_m"] < 1.0
+        assert loc["heading_rmse_deg"] < 1.0
+        assert 1.0 < loc["nees_mean"] < 6.0
+        poles = [e for e in events if e["type"] == "pole" and e["cybercar"] == car]
+        assert loc["poles_detected"] == len(poles) > 50
+        assert loc["poles_matched"] == sum(e["verdict"] == "matched" for e in poles)
+        assert loc["poles_matched"] + loc["poles_rejected"] == loc["poles_detected"]
 
 
 def test_a_finished_cybercar_leaves_sumo_and_the_records(tiny_run: Path) -> None:

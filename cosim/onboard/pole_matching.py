@@ -119,6 +119,9 @@ def _one_claim_per_pole(matches: list[Match]) -> list[Match]:
             other = best.get(m.pole)
             if other is None or m.mahalanobis2 < matches[other].mahalanobis2:
                 best[m.pole] = k
-    return [m if m.verdict is not Verdict.MATCHED or best.get(m.pole or -1) == k
-            else Match(m.detection, Verdict.DUPLICATE, m.pole, m.mahalanobis2, m.measured, m.R)
-            for k, m in enumerate(matches)]
+    out = []
+    for k, m in enumerate(matches):
+        if m.verdict is Verdict.MATCHED and m.pole is not None and best[m.pole] != k:
+            m = Match(m.detection, Verdict.DUPLICATE, m.pole, m.mahalanobis2, m.measured, m.R)
+        out.append(m)
+    return out

@@ -44,8 +44,9 @@ class GpsParams:
     """Standard deviation of the white part of the error, per axis [m]."""
     latency_s: float = 0.0
     """Delay between the time a fix refers to and its delivery [s]."""
-    course_min_distance_m: float = 1.0
-    """Shortest distance between two fixes for the course to be reported [m]."""
+    course_min_distance_m: float = 3.0
+    """Shortest distance between two fixes for the course to be reported [m] (4 sigma of the
+    difference of two fixes of a standing receiver with the default errors)."""
     outages_s: tuple[tuple[float, float], ...] = ()
     """Time windows (start, end) without fixes [s]."""
     outage_zones: tuple[OutageZone, ...] = field(default=())

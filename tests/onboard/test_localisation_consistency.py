@@ -1,0 +1,76 @@
+"""Monte Carlo consistency of the pose filter on a test track with poles (no SUMO).
+
+30 seeded runs of 120 s round the loop of the tiny network (poles every 30 m). For a
+consistent filter the NEES of (x, y, heading) averaged over a run and then over the N runs
+lies within the two-sided 95 % bounds [chi2(0.025, 3N)/N, chi2(0.975, 3N)/N], and so does
+the NIS of the pole updates (2 degrees of freedom).
+"""
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+from scipy.stats import chi2
+
+from cosim.metrics.localisation import nees, pose_errors
+from cosim.scenario import CybercarSpec
+from cosim.track import TrackRun, drive
+from tests.conftest import TINY_NET
+
+RUNS = 30
+LOOP = {"edges": ["n2p", "p2q", "q2r", "r2n"], "loop": True}
+POLES = TINY_NET.parent / "poles.geojson"
+
+
+def spec(mode: str = "ekf") -> CybercarSpec:
+    return CybercarSpec.model_validate({"id": "cc", "route": LOOP, "cruise_speed_mps": 4.0,
+                                        "localisation": {"mode": mode}})
+
+
+@pytest.fixture(scope="module")
+def monte_carlo() -> list[TrackRun]:
+    return [drive(spec(), Path(TINY_NET), POLES, 120.0, 1000 + seed) for seed in range(RUNS)]
+
+
+def test_run_averaged_nees_is_within_the_chi2_bounds(monte_carlo: list[TrackRun]) -> None:
+    per_run = [np.nanmean(nees(run.trajectory)) for run in monte_carlo]
+    lo, hi = chi2.ppf(0.025, 3 * RUNS) / RUNS, chi2.ppf(0.975, 3 * RUNS) / RUNS
+    assert (lo, hi) == pytest.approx((2.19, 3.94), abs=0.01)
+    assert lo <= np.mean(per_run) <= hi
+
+
+def test_no_run_diverges(monte_carlo: list[TrackRun]) -> None:
+    for run in monte_carlo:
+        ex, ey, eh = pose_errors(run.trajectory)
+        assert np.hypot(ex, ey).max() < 0.5
+        assert np.degrees(np.abs(eh)).max() < 2.0
+        values = nees(run.trajectory)
+        assert np.nanpercentile(values, 99) < chi2.ppf(0.9999, 3)
+
+
+def test_run_averaged_nis_of_pole_updates_is_within_the_chi2_bounds(
+        monte_carlo: list[TrackRun]) -> None:
+    per_run = [np.mean([o.nis for o in run.observations if o.nis is not None])
+               for run in monte_carlo]
+    updates = sum(sum(o.nis is not None for o in run.observations) for run in monte_carlo)
+    assert updates > 100 * RUNS
+    lo, hi = chi2.ppf(0.025, 2 * RUNS) / RUNS, chi2.ppf(0.975, 2 * RUNS) / RUNS
+    assert lo <= np.mean(per_run) <= hi
+
+
+def test_nearly_every_detection_near_a_pole_is_matched(monte_carlo: list[TrackRun]) -> None:
+    verdicts = [o.match.verdict.value for run in monte_carlo for o in run.observations]
+    assert verdicts.count("matched") / len(verdicts) > 0.98
+
+
+@pytest.mark.parametrize(("mode", "worse_than_ekf"), [("gps_odometry", 4.0), ("odometry", 4.0)])
+def test_without_poles_the_estimate_is_far_worse(monte_carlo: list[TrackRun], mode: str,
+                                                 worse_than_ekf: float) -> None:
+    def rmse(run: TrackRun) -> float:
+        ex, ey, _ = pose_errors(run.trajectory)
+        return float(np.sqrt(np.nanmean(ex**2 + ey**2)))
+
+    ekf = np.mean([rmse(run) for run in monte_carlo[:5]])
+    other = np.mean([rmse(drive(spec(mode), Path(TINY_NET), POLES, 120.0, 1000 + seed))
+                     for seed in range(5)])
+    assert other > worse_than_ekf * ekf
