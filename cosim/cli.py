@@ -139,13 +139,19 @@ def _print_summary(console: Console, summary: dict[str, Any], run_dir: Path) -> 
         f"{summary['sumo']['max_persons']} persons and {summary['sumo']['max_vehicles']} "
         "vehicles in SUMO")
     table = Table(show_edge=False, header_style="bold")
-    for column in ("cybercar", "completed", "distance m", "mean speed m/s",
-                   "lateral error RMS m", "lateral error max m", "collisions"):
-        table.add_column(column, justify="left" if column == "cybercar" else "right")
+    for column in ("cybercar", "done", "distance m", "speed m/s", "path error RMS/max m",
+                   "localisation", "pose error RMS/max m", "collisions"):
+        table.add_column(column, justify="left" if column == "cybercar" else "right",
+                         no_wrap=True)
     for car_id, m in summary["cybercars"].items():
+        loc = m["localisation"]
         table.add_row(car_id, _fmt(m["completed"]), _fmt(m["distance_m"], 1),
-                      _fmt(m["mean_speed_mps"]), _fmt(m["path_lateral_error_rms_m"], 3),
-                      _fmt(m["path_lateral_error_max_m"], 3), _fmt(m["collisions"]))
+                      _fmt(m["mean_speed_mps"]),
+                      f"{_fmt(m['path_lateral_error_rms_m'], 3)} / "
+                      f"{_fmt(m['path_lateral_error_max_m'], 3)}",
+                      loc["mode"],
+                      f"{_fmt(loc['position_rmse_m'], 3)} / {_fmt(loc['position_max_m'], 3)}",
+                      _fmt(m["collisions"]))
     console.print(table)
     console.print(f"outputs in {run_dir}")
 

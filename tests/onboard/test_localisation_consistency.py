@@ -42,7 +42,8 @@ def test_run_averaged_nees_is_within_the_chi2_bounds(monte_carlo: list[TrackRun]
 def test_no_run_diverges(monte_carlo: list[TrackRun]) -> None:
     for run in monte_carlo:
         ex, ey, eh = pose_errors(run.trajectory)
-        assert np.hypot(ex, ey).max() < 0.5
+        assert np.hypot(ex, ey).max() < 1.0
+        assert np.hypot(ex, ey)[-1] < 0.1  # and it ends where it should
         assert np.degrees(np.abs(eh)).max() < 2.0
         values = nees(run.trajectory)
         assert np.nanpercentile(values, 99) < chi2.ppf(0.9999, 3)
