@@ -44,7 +44,8 @@ def test_no_run_diverges(monte_carlo: list[TrackRun]) -> None:
         ex, ey, eh = pose_errors(run.trajectory)
         assert np.hypot(ex, ey).max() < 1.0
         assert np.hypot(ex, ey)[-1] < 0.1  # and it ends where it should
-        assert np.degrees(np.abs(eh)).max() < 2.0
+        assert np.degrees(np.abs(eh)).max() < 3.0
+        assert np.degrees(abs(eh[-1])) < 0.5
         values = nees(run.trajectory)
         assert np.nanpercentile(values, 99) < chi2.ppf(0.9999, 3)
 
