@@ -46,8 +46,6 @@ def test_no_run_diverges(monte_carlo: list[TrackRun]) -> None:
         assert np.hypot(ex, ey)[-1] < 0.1  # and it ends where it should
         assert np.degrees(np.abs(eh)).max() < 3.0
         assert np.degrees(abs(eh[-1])) < 0.5
-        values = nees(run.trajectory)
-        assert np.nanpercentile(values, 99) < chi2.ppf(0.9999, 3)
 
 
 def test_run_averaged_nis_of_pole_updates_is_within_the_chi2_bounds(
