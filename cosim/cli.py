@@ -17,7 +17,7 @@ from rich.console import Console
 from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
 from rich.table import Table
 
-from cosim import __version__, poles_cli
+from cosim import __version__, argtypes, poles_cli
 from cosim.errors import InputError, RunError
 
 EXIT_OK, EXIT_FAILURE, EXIT_BAD_INPUT = 0, 1, 2
@@ -30,26 +30,6 @@ class _Parser(argparse.ArgumentParser):
         raise InputError(f"{message} (see '{self.prog} --help')")
 
 
-def _positive_float(text: str) -> float:
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
-    if not value > 0:
-        raise argparse.ArgumentTypeError(f"expected a positive number, got {text!r}")
-    return value
-
-
-def _seed(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected an integer seed, got {text!r}") from None
-    if not 0 <= value < 2**31:
-        raise argparse.ArgumentTypeError(f"seed must be in [0, 2^31), got {text!r}")
-    return value
-
-
 def _build_parser() -> _Parser:
     parser = _Parser(prog="cosim", description="Co-simulation of cybercars with SUMO.")
     parser.add_argument("--version", action="version", version=f"cosim {__version__}")
@@ -58,8 +38,8 @@ def _build_parser() -> _Parser:
     run = sub.add_parser("run", help="run a scenario file")
     run.add_argument("scenario", type=Path, help="scenario YAML file")
     run.add_argument("--out", type=Path, help="run directory (default: runs/NAME-sSEED)")
-    run.add_argument("--seed", type=_seed, help="override the scenario's seed")
-    run.add_argument("--duration", type=_positive_float, metavar="S",
+    run.add_argument("--seed", type=argtypes.seed, help="override the scenario's seed")
+    run.add_argument("--duration", type=argtypes.positive, metavar="S",
                      help="override the scenario's duration [s]")
     run.add_argument("--quiet", action="store_true", help="print nothing but errors")
     run.set_defaults(handler=_cmd_run)

@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import math
 from collections.abc import Iterator, Sequence
 from contextlib import contextmanager
 from dataclasses import dataclass
@@ -20,6 +19,7 @@ import numpy as np
 from rich.console import Console
 from rich.table import Table
 
+from cosim import argtypes
 from cosim.errors import InputError
 from poles_gis.coverage import CoverageReport, coverage, plot_coverage, visible_from
 from poles_gis.errors import PoleInputError
@@ -42,26 +42,6 @@ def _as_input_errors() -> Iterator[None]:
         raise InputError(exc.message, source=exc.source, field=field) from None
 
 
-def _positive(text: str) -> float:
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
-    if not (value > 0 and math.isfinite(value)):
-        raise argparse.ArgumentTypeError(f"expected a number > 0, got {text!r}")
-    return value
-
-
-def _non_negative(text: str) -> float:
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
-    if not (value >= 0 and math.isfinite(value)):
-        raise argparse.ArgumentTypeError(f"expected a number >= 0, got {text!r}")
-    return value
-
-
 def add_parser(sub: Any) -> None:
     """Register `cosim poles generate` and `cosim poles coverage`."""
     poles = sub.add_parser("poles", help="reflective-pole layouts: generate, check coverage")
@@ -71,9 +51,9 @@ def add_parser(sub: Any) -> None:
     gen = commands.add_parser("generate", help="plant poles along the roads of a network")
     gen.add_argument("net", type=Path, help="SUMO network (.net.xml)")
     gen.add_argument("--out", type=Path, required=True, help="GeoJSON layout to write")
-    gen.add_argument("--spacing", type=_positive, default=50.0, metavar="M",
+    gen.add_argument("--spacing", type=argtypes.positive, default=50.0, metavar="M",
                      help="distance between poles along a kerb [m] (default 50)")
-    gen.add_argument("--offset", type=_positive, default=1.0, metavar="M",
+    gen.add_argument("--offset", type=argtypes.positive, default=1.0, metavar="M",
                      help="distance beyond the outermost drivable lane [m] (default 1)")
     gen.add_argument("--sides", choices=("right", "left", "both"), default="right",
                      help="kerb(s) of each direction of travel (default right)")
@@ -84,16 +64,16 @@ def add_parser(sub: Any) -> None:
     gen.add_argument("--sumo-poi", type=Path, metavar="FILE",
                      help="also write a SUMO additional file of POIs (for sumo-gui)")
     gen.add_argument("--seed", type=int, default=0, help="seed of the planting jitter")
-    gen.add_argument("--jitter", type=_non_negative, default=0.0, metavar="M",
+    gen.add_argument("--jitter", type=argtypes.non_negative, default=0.0, metavar="M",
                      help="standard deviation of the planting error [m] (default 0)")
     gen.set_defaults(handler=_generate)
 
     cov = commands.add_parser("coverage", help="where the scanner sees at least one pole")
     cov.add_argument("net", type=Path, help="SUMO network (.net.xml)")
     cov.add_argument("poles", type=Path, help="pole layout (GeoJSON or CSV)")
-    cov.add_argument("--range", type=_positive, default=12.0, metavar="M", dest="range_m",
+    cov.add_argument("--range", type=argtypes.positive, default=12.0, metavar="M", dest="range_m",
                      help="pole detection range [m] (default 12)")
-    cov.add_argument("--fov", type=_positive, default=180.0, metavar="DEG",
+    cov.add_argument("--fov", type=argtypes.positive, default=180.0, metavar="DEG",
                      help="scanner field of view [deg] (default 180)")
     cov.add_argument("--vclass", default=DEFAULT_VCLASS,
                      help=f"vehicle class whose lanes are analysed (default {DEFAULT_VCLASS})")

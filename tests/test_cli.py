@@ -84,7 +84,7 @@ def test_a_network_that_is_not_xml(tmp_path: Path) -> None:
 
 @pytest.mark.parametrize(("args", "expected"), [
     (("run", "missing.yaml"), "missing.yaml: file not found"),
-    (("run", "x.yaml", "--duration", "-5"), "expected a positive number"),
+    (("run", "x.yaml", "--duration", "-5"), "argument --duration: expected a number > 0"),
     (("run", "x.yaml", "--seed", "abc"), "expected an integer seed"),
     (("frobnicate",), "invalid choice"),
     ((), "required"),
