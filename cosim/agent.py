@@ -18,9 +18,11 @@ import numpy as np
 import pyarrow as pa
 
 from cosim.clock import Clock
+from cosim.onboard.anticollision import AnticollisionConfig
 from cosim.onboard.cybercar import OnboardComputer, OnboardConfig
 from cosim.onboard.guidance import PlannerConfig
 from cosim.onboard.localisation import LocalisationConfig, PoleObservation
+from cosim.onboard.obstacles import TrackerConfig
 from cosim.onboard.odometry import OdometryCalibration
 from cosim.onboard.pole_matching import SensorGeometry
 from cosim.onboard.pose_filter import FilterModel
@@ -52,13 +54,35 @@ TRAJECTORY_SCHEMA = pa.schema([
     ("cov_xy", pa.float64()),
     ("steering_cmd", pa.float64()),
     ("speed_cmd", pa.float64()),
+    ("obstacle_gap", pa.float64()),
+    ("emergency", pa.bool_()),
 ])
 """Columns of trajectories.parquet, one row per cybercar per base tick while it drives.
 
 SI units, net frame: x, y of M [m], heading [rad], speed [m/s], steering [rad], odometer
 (true distance since departure) [m], path_offset (true signed distance from the path, left
 positive) [m]; est_* the onboard belief and var_*/cov_xy its covariance [m^2, rad^2];
-*_cmd the tracking-law commands.
+*_cmd the tracking-law commands; obstacle_gap the onboard gap from the front bumper to the
+nearest obstacle on the path [m] (NaN: none), emergency whether the emergency brake is on.
+"""
+
+NEIGHBOUR_SCHEMA = pa.schema([
+    ("t", pa.float64()),
+    ("cybercar", pa.dictionary(pa.int32(), pa.string())),
+    ("other", pa.string()),
+    ("kind", pa.dictionary(pa.int32(), pa.string())),
+    ("x", pa.float64()),
+    ("y", pa.float64()),
+    ("heading", pa.float64()),
+    ("speed", pa.float64()),
+    ("length", pa.float64()),
+    ("width", pa.float64()),
+])
+"""Columns of neighbours.parquet: the true road users around each cybercar, 10 Hz.
+
+t [s]; the cybercar; the other road user's id and kind (`pedestrian` or its SUMO vehicle
+class); its footprint centre x, y [m], heading [rad], speed [m/s], length and width [m]
+(a pedestrian is a circle of diameter `width`).
 """
 
 EMPTY_ROAD = RoadUsers((), np.zeros(0), np.zeros(0), np.zeros(0), np.zeros(0), np.zeros(0),
@@ -109,7 +133,10 @@ def onboard_config(spec: CybercarSpec, clock: Clock, pole_diameter_m: float = 0.
         calibration_s=loc.calibration_s if loc.mode != "ground_truth" else 0.0,
         odometry=OdometryCalibration(vehicle.wheelbase_m, spec.sensors.encoder.wheel_radius_m,
                                      spec.sensors.encoder.counts_per_rev),
-        planner=PlannerConfig(g.lookahead_min_m, g.lookahead_time_s),
+        planner=PlannerConfig(g.lookahead_min_m, g.lookahead_time_s,
+                              anticollision=anticollision_config(spec)),
+        tracker=(TrackerConfig(ladar.mount_x_m, ladar.mount_y_m)
+                 if spec.anticollision.enabled else None),
         controller=ControllerConfig(
             k_xy=g.k_xy, k_psi=g.k_psi, steer_kp_per_s=g.steer_kp_per_s,
             steer_ki_per_s2=g.steer_ki_per_s2, speed_kp_per_s=g.speed_kp_per_s,
@@ -117,10 +144,23 @@ def onboard_config(spec: CybercarSpec, clock: Clock, pole_diameter_m: float = 0.
             max_steer_rad=vehicle.max_steer_rad,
             max_steer_rate_radps=vehicle.max_steer_rate_radps,
             max_accel_mps2=min(vehicle.max_accel_mps2, g.accel_comfort_mps2),
-            max_brake_mps2=vehicle.max_brake_mps2),
+            max_brake_mps2=vehicle.max_brake_mps2, anticollision=anticollision_config(spec)),
         base_rate_hz=clock.base_rate_hz,
         planning_divider=clock.base_rate_hz // 10,
     )
+
+
+def anticollision_config(spec: CybercarSpec) -> AnticollisionConfig | None:
+    """The anticollision law of a cybercar (None when it is off)."""
+    a = spec.anticollision
+    if not a.enabled:
+        return None
+    vehicle = spec.vehicle.to_params()
+    return AnticollisionConfig(
+        enabled=True, half_width_m=0.5 * vehicle.width_m,
+        front_m=vehicle.rear_axle_to_front_m, margin_m=a.corridor_margin_m,
+        min_distance_m=a.min_distance_m, reaction_time_s=a.reaction_time_s,
+        braking_mps2=a.braking_mps2, range_m=a.range_m, prediction_s=a.prediction_s)
 
 
 @dataclass
@@ -140,6 +180,8 @@ class CybercarAgent:
     depart_time_s: float | None = None
     arrival_time_s: float | None = None
     contacts: ContactMonitor = field(default_factory=ContactMonitor)
+    contact_log: list[dict[str, Any]] = field(default_factory=list)
+    """The collision events of this cybercar."""
     users: RoadUsers = EMPTY_ROAD
 
     def __post_init__(self) -> None:
@@ -190,9 +232,28 @@ class CybercarAgent:
             c = pose.covariance
             est = (pose.x_m, pose.y_m, pose.heading_rad, float(c[0, 0]), float(c[1, 1]),
                    float(c[2, 2]), float(c[0, 1]))
+        target = tel.target
+        gap = target.clearance.gap_m if target is not None else math.inf
         return (t_s, self.spec.id, state.x_m, state.y_m, state.heading_rad, state.speed_mps,
                 state.steering_rad, odometer, offset, *est, tel.steering_cmd_rad,
-                tel.speed_cmd_mps)
+                tel.speed_cmd_mps, gap if math.isfinite(gap) else math.nan, tel.emergency)
+
+    def neighbour_rows(self, t_s: float) -> list[tuple[Any, ...]]:
+        """Record rows of the road users around the cybercar now (truth)."""
+        u = self.users
+        rows: list[tuple[Any, ...]] = [
+            (t_s, self.spec.id, u.vehicle_ids[i], u.vehicle_class[i], float(u.vehicle_x_m[i]),
+             float(u.vehicle_y_m[i]), float(u.vehicle_heading_rad[i]),
+             float(u.vehicle_speed_mps[i]), float(u.vehicle_length_m[i]),
+             float(u.vehicle_width_m[i]))
+            for i in range(len(u.vehicle_ids))]
+        rows += [
+            (t_s, self.spec.id, u.person_ids[i], "pedestrian", float(u.person_x_m[i]),
+             float(u.person_y_m[i]), float(u.person_heading_rad[i]),
+             float(u.person_speed_mps[i]), 2.0 * float(u.person_radius_m[i]),
+             2.0 * float(u.person_radius_m[i]))
+            for i in range(len(u.person_ids))]
+        return rows
 
     def observations(self) -> list[PoleObservation]:
         """Pole observations of the onboard software since the last call."""

@@ -119,8 +119,8 @@ def _print_summary(console: Console, summary: dict[str, Any], run_dir: Path) -> 
         f"{summary['sumo']['max_persons']} persons and {summary['sumo']['max_vehicles']} "
         "vehicles in SUMO")
     table = Table(show_edge=False, header_style="bold")
-    for column in ("cybercar", "done", "distance m", "speed m/s", "path error RMS/max m",
-                   "localisation", "pose error RMS/max m", "collisions"):
+    for column in ("cybercar", "done", "distance m", "speed m/s", "path RMS/max m",
+                   "localisation", "pose RMS/max m", "collisions/at fault", "min TTC s"):
         table.add_column(column, justify="left" if column == "cybercar" else "right",
                          no_wrap=True)
     for car_id, m in summary["cybercars"].items():
@@ -131,7 +131,8 @@ def _print_summary(console: Console, summary: dict[str, Any], run_dir: Path) -> 
                       f"{_fmt(m['path_lateral_error_max_m'], 3)}",
                       loc["mode"],
                       f"{_fmt(loc['position_rmse_m'], 3)} / {_fmt(loc['position_max_m'], 3)}",
-                      _fmt(m["collisions"]))
+                      f"{m['safety']['collisions']} / {m['safety']['collisions_at_fault']}",
+                      _fmt(m["safety"]["min_ttc_s"]))
     console.print(table)
     console.print(f"outputs in {run_dir}")
 
@@ -170,7 +171,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the `cosim` command; returns the exit code."""
     console = Console(highlight=False)
     if not console.is_terminal:
-        console = Console(highlight=False, width=120)
+        console = Console(highlight=False, width=160)
     errors = Console(stderr=True, highlight=False, soft_wrap=True)
     try:
         args = _build_parser().parse_args(argv)

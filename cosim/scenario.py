@@ -365,6 +365,25 @@ class GuidanceSpec(StrictModel):
         return self
 
 
+class AnticollisionSpec(StrictModel):
+    """The LADAR-based anticollision of the target planning (10 Hz)."""
+
+    enabled: bool = True
+    """Slow down and stop for obstacles on the path."""
+    min_distance_m: float = Field(1.5, ge=0.2, le=20.0)
+    """Gap kept from an obstacle when stopped (minimum collision distance) [m]."""
+    corridor_margin_m: float = Field(0.4, ge=0.0, le=3.0)
+    """Corridor width beyond the vehicle's half width, each side [m]."""
+    reaction_time_s: float = Field(0.3, ge=0.0, le=3.0)
+    """Reaction time of the stopping-distance law [s]."""
+    braking_mps2: float = Field(2.5, gt=0.1, le=10.0)
+    """Deceleration the law plans with [m/s^2]; above it the emergency brake is used."""
+    range_m: float = Field(20.0, gt=1.0, le=200.0)
+    """How far ahead obstacles count [m]."""
+    prediction_s: float = Field(3.0, ge=0.0, le=20.0)
+    """How far ahead the tracks of moving obstacles are continued [s]."""
+
+
 class CybercarSpec(StrictModel):
     """One automated vehicle."""
 
@@ -384,6 +403,17 @@ class CybercarSpec(StrictModel):
     """Its sensors."""
     guidance: GuidanceSpec = GuidanceSpec()
     """Its guidance and control gains."""
+    anticollision: AnticollisionSpec = AnticollisionSpec()
+    """Its anticollision law."""
+
+    @model_validator(mode="after")
+    def _braking_within_the_brakes(self) -> Self:
+        if self.anticollision.braking_mps2 > self.vehicle.max_brake_mps2:
+            raise ValueError(
+                f"anticollision.braking_mps2 {self.anticollision.braking_mps2} exceeds the "
+                f"vehicle's max_brake_mps2 {self.vehicle.max_brake_mps2}"
+            )
+        return self
 
     @model_validator(mode="after")
     def _cruise_within_top_speed(self) -> Self:
@@ -393,6 +423,107 @@ class CybercarSpec(StrictModel):
                 f"max_speed_mps {self.vehicle.max_speed_mps}"
             )
         return self
+
+
+class TimeToArrivalTrigger(StrictModel):
+    """Start when the cybercar's front is this many seconds from the event point, at its
+    current speed."""
+
+    time_to_arrival_s: float = Field(gt=0.0, le=120.0)
+    """Time to arrival [s]."""
+
+
+class TimeTrigger(StrictModel):
+    """Start at a time."""
+
+    time_s: float = Field(ge=0.0)
+    """Simulation time [s]."""
+
+
+Trigger = TimeToArrivalTrigger | TimeTrigger
+
+
+class _PathEvent(StrictModel):
+    """An event placed relative to a cybercar's path."""
+
+    id: Identifier | None = None
+    """SUMO id of the person or vehicle (default: the event's type and index)."""
+    cybercar: Identifier
+    """Whose path the event is placed on."""
+    at_path_distance_m: float = Field(gt=0.0, le=100_000.0)
+    """Where along that path [m]."""
+
+
+class PedestrianCrossingEvent(_PathEvent):
+    """A pedestrian crossing the cybercar's path (Euro NCAP style): it waits at the kerb and
+    starts walking on its trigger, on a course that meets the cybercar at `overlap` of its
+    width if neither reacted."""
+
+    type: Literal["pedestrian_crossing"]
+    side: Literal["near", "far"] = "near"
+    """`near`: from the right of the cybercar (the kerb side); `far`: from its left."""
+    speed_mps: float = Field(1.39, gt=0.0, le=10.0)
+    """Walking speed [m/s] (1.39 = 5 km/h, 2.22 = 8 km/h)."""
+    overlap: float = Field(0.5, ge=0.0, le=1.0)
+    """Where it would be struck, as a fraction of the cybercar's width from its entry side."""
+    trigger: Trigger = TimeToArrivalTrigger(time_to_arrival_s=4.0)
+    """When it starts walking."""
+    occluded_by_parked: bool = False
+    """Two parked cars stand beside the path before the crossing point, and the pedestrian
+    starts just behind them."""
+    pedestrian: Literal["adult", "child"] = "adult"
+    """Size: adult (0.48 m) or child (0.35 m)."""
+    start_distance_m: float | None = Field(None, gt=0.0, le=100.0)
+    """Distance walked from its start to the point where it would be struck [m]; default:
+    speed x trigger time to arrival (a collision course), or just behind the parked cars."""
+
+
+class ParkedVehicleEvent(_PathEvent):
+    """A car parked beside the cybercar's path (present for the whole run)."""
+
+    type: Literal["parked_vehicle"]
+    side: Literal["near", "far"] = "near"
+    """Which side of the path: `near` right, `far` left."""
+    lateral_offset_m: float | None = Field(None, ge=0.0, le=20.0)
+    """Distance of its centre from the path [m]; default: parked 0.3 m clear of the
+    cybercar's width."""
+    length_m: float = Field(4.5, gt=0.5, le=20.0)
+    """Length [m]."""
+    width_m: float = Field(1.8, gt=0.3, le=4.0)
+    """Width [m]."""
+
+
+class StoppedVehicleEvent(_PathEvent):
+    """A car standing on the cybercar's path (broken down, delivering)."""
+
+    type: Literal["stopped_vehicle"]
+    lateral_offset_m: float = Field(0.0, ge=-10.0, le=10.0)
+    """Offset of its centre from the path, left positive [m]."""
+    length_m: float = Field(4.5, gt=0.5, le=20.0)
+    """Length [m]."""
+    width_m: float = Field(1.8, gt=0.3, le=4.0)
+    """Width [m]."""
+
+
+class PedestrianAlongPathEvent(_PathEvent):
+    """A pedestrian walking along the cybercar's lane, ahead of it."""
+
+    type: Literal["pedestrian_along_path"]
+    speed_mps: float = Field(1.2, ge=0.0, le=10.0)
+    """Walking speed [m/s] (0: standing on the lane)."""
+    lateral_offset_m: float = Field(0.0, ge=-10.0, le=10.0)
+    """Offset from the path, left positive [m]."""
+    direction: Literal["same", "opposite"] = "same"
+    """Walking with the cybercar's direction of travel, or towards it."""
+    trigger: Trigger = TimeTrigger(time_s=0.0)
+    """When it starts walking (it stands there before)."""
+
+
+Event = Annotated[
+    PedestrianCrossingEvent | ParkedVehicleEvent | StoppedVehicleEvent
+    | PedestrianAlongPathEvent,
+    Field(discriminator="type"),
+]
 
 
 class DemandSpec(StrictModel):
@@ -428,6 +559,24 @@ class Scenario(StrictModel):
     """Background traffic."""
     cybercars: list[CybercarSpec] = Field(default_factory=list, max_length=500)
     """The automated vehicles."""
+    events: list[Event] = Field(default_factory=list, max_length=1000)
+    """Scripted pedestrians and vehicles, placed relative to a cybercar's path; each is a
+    real SUMO person or vehicle moved by the co-simulation."""
+
+    @field_validator("events")
+    @classmethod
+    def _events_name_cybercars(cls, events: list[Any], info: ValidationInfo) -> list[Any]:
+        cars = {c.id for c in info.data.get("cybercars", [])}
+        ids: set[str] = set()
+        for i, event in enumerate(events):
+            if event.cybercar not in cars:
+                raise ValueError(f"events[{i}].cybercar: no cybercar {event.cybercar!r} "
+                                 f"(cybercars: {', '.join(sorted(cars)) or 'none'})")
+            name = event.id or f"{event.type}{i}"
+            if name in ids or name in cars:
+                raise ValueError(f"events[{i}].id: {name!r} is used twice")
+            ids.add(name)
+        return events
 
     @field_validator("step_length_s")
     @classmethod

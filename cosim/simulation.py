@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import hashlib
 import json
+import math
 import time
 from collections.abc import Callable
 from pathlib import Path
@@ -30,14 +31,22 @@ import pyarrow as pa
 import pyarrow.parquet as pq
 
 from cosim import __version__
-from cosim.agent import TRAJECTORY_SCHEMA, CybercarAgent, Status
+from cosim.agent import NEIGHBOUR_SCHEMA, TRAJECTORY_SCHEMA, CybercarAgent, Status
 from cosim.clock import Clock
 from cosim.errors import RunError
 from cosim.metrics.localisation import localisation_metrics
-from cosim.metrics.tracking import cybercar_metrics
-from cosim.results.plots import plot_localisation
+from cosim.metrics.safety import (
+    SAFETY_KEYS,
+    EgoTrack,
+    as_neighbour_arrays,
+    conflicts,
+    safety_metrics,
+)
+from cosim.metrics.tracking import cybercar_metrics, cybercar_rows
+from cosim.results.plots import plot_localisation, plot_safety
 from cosim.results.writer import ColumnWriter, JsonlWriter, write_json
 from cosim.scenario import Scenario, file_sha256, input_files
+from cosim.world.actors import Actor, ActorState, actors_of, with_truth
 from cosim.world.central import PlannedPath, plan_path
 from cosim.world.demand import generate_demand
 from cosim.world.network import RoadNetwork, load_network
@@ -103,6 +112,10 @@ class Simulation:
         planned = plan_cybercars(scenario, self.network, source)
         self.cars = [CybercarAgent(spec, plan, self.clock, scenario.seed, world_poles, database)
                      for spec, plan in zip(scenario.cybercars, planned, strict=True)]
+        self.actors = actors_of(scenario.events, {c.id: c.planned.message for c in self.cars},
+                                {c.id: c.spec.vehicle.width_m for c in self.cars},
+                                source=source)
+        self._actor_states: dict[str, ActorState] = {}
         self.bridge = SumoBridge()
         self.max_persons = 0
         self.max_vehicles = 0
@@ -127,34 +140,70 @@ class Simulation:
                                  scenario.seed, self.run_dir / "demand", self.source)
         self._write_paths()
         trajectories = ColumnWriter(self.run_dir / "trajectories.parquet", TRAJECTORY_SCHEMA)
+        neighbours = ColumnWriter(self.run_dir / "neighbours.parquet", NEIGHBOUR_SCHEMA)
         events = JsonlWriter(self.run_dir / "events.jsonl")
         steps = round(scenario.duration_s / scenario.step_length_s)
         try:
-            self._announce("starting SUMO")
-            self.bridge.start(scenario.network, routes, step_length_s=scenario.step_length_s,
-                              seed=scenario.seed, log_file=self.run_dir / "sumo.log")
-            self._announce("running")
-            for step in range(steps):
-                self._step(step, trajectories, events)
-                if self.progress is not None:
-                    self.progress((step + 1) * scenario.step_length_s, scenario.duration_s)
-        except SumoError as exc:
-            raise RunError(f"SUMO failed: {exc}") from None
+            try:
+                self._announce("starting SUMO")
+                self.bridge.start(scenario.network, routes,
+                                  step_length_s=scenario.step_length_s, seed=scenario.seed,
+                                  log_file=self.run_dir / "sumo.log")
+                self._insert_actors()
+                self._announce("running")
+                for step in range(steps):
+                    self._step(step, trajectories, neighbours, events)
+                    if self.progress is not None:
+                        self.progress((step + 1) * scenario.step_length_s,
+                                      scenario.duration_s)
+            except SumoError as exc:
+                raise RunError(f"SUMO failed: {exc}") from None
+            finally:
+                self.bridge.close()
+                trajectories.close()
+                neighbours.close()
+            self._announce("measuring safety")
+            safety = self._safety(events)
         finally:
-            self.bridge.close()
-            trajectories.close()
             events.close()
         wall = time.perf_counter() - wall_start
         self._announce("writing the summary")
-        summary = self._summary(steps * scenario.step_length_s, wall)
+        summary = self._summary(steps * scenario.step_length_s, wall, safety)
         write_json(self.run_dir / "summary.json", summary)
         return summary
+
+    def _safety(self, events: JsonlWriter) -> dict[str, dict[str, Any]]:
+        """Safety metrics of every cybercar from the records; conflicts become events."""
+        table = pq.read_table(self.run_dir / "trajectories.parquet")
+        around = pq.read_table(self.run_dir / "neighbours.parquet")
+        out = {}
+        for car in self.cars:
+            rows = cybercar_rows(table, car.id)
+            if rows.num_rows < 2:  # never drove
+                out[car.id] = dict.fromkeys(SAFETY_KEYS)
+                continue
+            params = car.spec.vehicle.to_params()
+            ego = EgoTrack(rows["t"].to_numpy(), rows["x"].to_numpy(), rows["y"].to_numpy(),
+                           rows["heading"].to_numpy(), rows["speed"].to_numpy(),
+                           params.length_m, params.width_m, params.rear_axle_to_centre_m)
+            users = as_neighbour_arrays(around, car.id)
+            for c in conflicts(ego, users):
+                events.write({"t": c.start_s, "type": "conflict", "cybercar": car.id,
+                              "other": c.other, "kind": c.kind, "end_s": c.end_s,
+                              "min_ttc_s": c.min_ttc_s, "t_min_ttc_s": c.t_min_ttc_s,
+                              "cybercar_speed_mps": c.cybercar_speed_mps,
+                              "other_speed_mps": c.other_speed_mps})
+            out[car.id] = safety_metrics(ego, users, car.contact_log, car.depart_time_s,
+                                         car.arrival_time_s)
+        plot_safety(table, around, self.run_dir, [c.id for c in self.cars])
+        return out
 
     def _announce(self, what: str) -> None:
         if self.phase is not None:
             self.phase(what)
 
-    def _step(self, step: int, trajectories: ColumnWriter, events: JsonlWriter) -> None:
+    def _step(self, step: int, trajectories: ColumnWriter, neighbours: ColumnWriter,
+              events: JsonlWriter) -> None:
         clock = self.clock
         first_tick = step * clock.ticks_per_step
         t = clock.time_s(first_tick)
@@ -162,8 +211,10 @@ class Simulation:
             if car.status is Status.WAITING and car.spec.depart_s <= t + 1e-9:
                 self._depart(car, t, events)
             elif car.status is Status.DRIVING:
-                car.users = self.bridge.neighbours(car.id)
+                car.users = with_truth(self.bridge.neighbours(car.id), self._actor_states)
                 self._check_contacts(car, t, events)
+                for row in car.neighbour_rows(t):
+                    neighbours.append(row)
         for k in range(clock.ticks_per_step):
             tick = first_tick + k
             t_k = clock.time_s(tick)
@@ -175,10 +226,52 @@ class Simulation:
             if car.status is Status.DRIVING:
                 _write_observations(car, events)
                 self._sync(car, t_next, events)
+        self._move_actors(t_next, events)
         self.bridge.step()
         persons, vehicles = self.bridge.counts()
         self.max_persons = max(self.max_persons, persons)
         self.max_vehicles = max(self.max_vehicles, vehicles)
+
+    def _insert_actors(self) -> None:
+        for actor in self.actors:
+            state = actor.state(0.0)
+            if actor.kind == "person":
+                edge = self.network.nearest_edge(state.x_m, state.y_m, "pedestrian")
+                self.bridge.add_person(actor.id, edge, state.x_m, state.y_m,
+                                       state.heading_rad, actor.width_m)
+            else:
+                edge = self.network.nearest_edge(state.x_m, state.y_m, "passenger")
+                self.bridge.add_scripted_vehicle(actor.id, edge, state.x_m, state.y_m,
+                                                 state.heading_rad, actor.length_m,
+                                                 actor.width_m)
+            self._actor_states[actor.id] = state
+
+    def _time_to_arrival(self, actor: Actor) -> float:
+        """Time for the actor's cybercar's front to reach the actor's trigger point [s]."""
+        car = next(c for c in self.cars if c.id == actor.cybercar)
+        if car.status is not Status.DRIVING or car.body is None:
+            return math.inf
+        speed = car.body.state.speed_mps
+        path = car.planned.message
+        gap = actor.trigger_path_m - car.follower.s_m - car.body.params.rear_axle_to_front_m
+        if path.loop:
+            gap %= path.length_m
+        return gap / speed if speed > 0.1 and gap > 0.0 else math.inf
+
+    def _move_actors(self, t_next: float, events: JsonlWriter) -> None:
+        for actor in self.actors:
+            was_waiting = actor.started_s is None
+            actor.update(t_next, self._time_to_arrival(actor))
+            if was_waiting and actor.started_s is not None:
+                events.write({"t": t_next, "type": "actor_start", "actor": actor.id,
+                              "cybercar": actor.cybercar})
+            state = actor.state(t_next)
+            if actor.kind == "person":
+                self.bridge.move_person(actor.id, state.x_m, state.y_m, state.heading_rad)
+            else:
+                self.bridge.move_vehicle(actor.id, state.x_m, state.y_m, state.heading_rad,
+                                         state.speed_mps, actor.length_m)
+            self._actor_states[actor.id] = state
 
     def _depart(self, car: CybercarAgent, t: float, events: JsonlWriter) -> None:
         car.depart(t)
@@ -212,11 +305,13 @@ class Simulation:
         body = car.body
         assert body is not None
         for contact in car.contacts.update(body.state, body.params, car.users):
-            events.write({"t": t, "type": "collision", "cybercar": car.id,
-                          "other": contact.other_id, "kind": contact.kind,
-                          "cybercar_speed_mps": contact.cybercar_speed_mps,
-                          "other_speed_mps": contact.other_speed_mps,
-                          "x": body.state.x_m, "y": body.state.y_m})
+            record = {"t": t, "type": "collision", "cybercar": car.id,
+                      "other": contact.other_id, "kind": contact.kind,
+                      "cybercar_speed_mps": contact.cybercar_speed_mps,
+                      "other_speed_mps": contact.other_speed_mps,
+                      "x": body.state.x_m, "y": body.state.y_m}
+            car.contact_log.append(record)
+            events.write(record)
 
     # ------------------------------------------------------------------ outputs
 
@@ -234,7 +329,8 @@ class Simulation:
         finally:
             writer.close()
 
-    def _summary(self, sim_time_s: float, wall_s: float) -> dict[str, Any]:
+    def _summary(self, sim_time_s: float, wall_s: float,
+                 safety: dict[str, dict[str, Any]]) -> dict[str, Any]:
         scenario = self.scenario
         table = pq.read_table(self.run_dir / "trajectories.parquet")
         events = _read_events(self.run_dir / "events.jsonl")
@@ -248,6 +344,7 @@ class Simulation:
             metrics["collisions"] = car.contacts.total
             metrics["localisation"] = localisation_metrics(
                 table, events, car.id, car.spec.localisation.mode)
+            metrics["safety"] = safety[car.id]
             cars[car.id] = metrics
         if self.cars:
             plot_localisation(table, self.run_dir, [c.planned for c in self.cars],

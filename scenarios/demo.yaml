@@ -3,7 +3,7 @@
 name: demo
 network: ../networks/old_town/old_town.net.xml
 poles: ../networks/old_town/poles.geojson      # 322 reflective poles, 50 m apart
-duration_s: 600
+duration_s: 720
 seed: 1
 step_length_s: 0.1
 demand:

@@ -111,5 +111,5 @@ def test_run_prints_a_summary_table(tmp_path: Path) -> None:
                  "5")
     assert done.returncode == 0, done.stderr
     assert "t seed 5: 30 s simulated" in done.stdout
-    assert "path error RMS/max m" in done.stdout
-    assert "pose error RMS/max m" in done.stdout
+    assert "path RMS/max m" in done.stdout
+    assert "pose RMS/max m" in done.stdout

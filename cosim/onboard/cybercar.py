@@ -5,7 +5,8 @@ Tasks, in the order they run within a base tick:
     perception       10 Hz  LADAR scan -> pole detections
     localisation     30 Hz  encoder + steering -> odometry; gyro, GPS, pole detections
                             (or, in `ground_truth` mode, pose fixes) -> belief
-    target_planning  10 Hz  belief + path -> target pose and allowed speed
+    target_planning  10 Hz  the scan's other returns + belief -> tracked obstacles;
+                            belief + path + obstacles -> target pose and allowed speed
     control          30 Hz  belief + target -> tracking law -> PI loops -> actuator command
 
 Messages from the sensors and from central management are posted with `receive`; the
@@ -37,6 +38,14 @@ from cosim.onboard.localisation import (
     PoseEstimate,
     make_localiser,
 )
+from cosim.onboard.obstacles import (
+    Obstacle,
+    ObstacleTracker,
+    ScanPoints,
+    TrackerConfig,
+    clusters,
+    obstacle_points,
+)
 from cosim.onboard.odometry import Odometry, OdometryCalibration, OdometryIncrement
 from cosim.onboard.perception import PoleDetection, pole_detections
 from cosim.onboard.rtos import Mailbox, PeriodicTask, Scheduler
@@ -57,6 +66,8 @@ class OnboardConfig:
     planner: PlannerConfig
     controller: ControllerConfig
     base_rate_hz: int
+    tracker: TrackerConfig | None = None
+    """Obstacle tracking (None when anticollision is off)."""
     planning_divider: int = 3
     """Perception and target planning run every `planning_divider` ticks (10 Hz at 30 Hz)."""
 
@@ -69,6 +80,7 @@ class Telemetry:
     target: Target | None
     steering_cmd_rad: float
     speed_cmd_mps: float
+    emergency: bool
 
 
 class OnboardComputer:
@@ -86,6 +98,10 @@ class OnboardComputer:
         self.gps_box: Mailbox[GpsFix] = Mailbox("gps")
         self.scan_box: Mailbox[LadarScan] = Mailbox("ladar", capacity=2)
         self.pole_box: Mailbox[tuple[float, list[PoleDetection]]] = Mailbox("poles")
+        self.obstacle_scan_box: Mailbox[LadarScan] = Mailbox("obstacle_scans", capacity=2)
+        self.tracker = ObstacleTracker(config.tracker) if config.tracker else None
+        self.obstacles: list[Obstacle] = []
+        self.points: ScanPoints | None = None
         self.pose_fix_box: Mailbox[PoseFix] = Mailbox("pose_fix")
         self.target_box: Mailbox[Target] = Mailbox("target", capacity=1)
         self.planner: TargetPlanner | None = None
@@ -135,7 +151,8 @@ class OnboardComputer:
         """Current belief and intent."""
         law = self.controller.last
         return Telemetry(self.pose, self.target_box.latest,
-                         law.steering_rad if law else 0.0, law.speed_mps if law else 0.0)
+                         law.steering_rad if law else 0.0, law.speed_mps if law else 0.0,
+                         self.controller.emergency)
 
     def drain_observations(self) -> list[PoleObservation]:
         """Pole observations made since the last call (for the records)."""
@@ -147,6 +164,8 @@ class OnboardComputer:
         radius = self.config.localisation.pole_radius_m
         for scan in self.scan_box.drain():
             self.pole_box.post((scan.t_s, pole_detections(scan, radius)))
+            if self.tracker is not None:
+                self.obstacle_scan_box.post(scan)
 
     def _localisation(self, tick: int, t_s: float) -> None:
         localiser = self.localiser
@@ -170,8 +189,16 @@ class OnboardComputer:
     def _target_planning(self, tick: int, t_s: float) -> None:
         if self.planner is None or self.pose is None:
             return
+        tracker = self.tracker
+        if tracker is not None:
+            mount = self.config.localisation.sensor
+            for scan in self.obstacle_scan_box.drain():
+                self.points = obstacle_points(scan, self.pose, mount.mount_x_m,
+                                              mount.mount_y_m)
+                self.obstacles = tracker.update(scan.t_s, clusters(self.points))
         speed = self.increment.speed_mps if self.increment else 0.0
-        self.target_box.post(self.planner.plan(t_s, self.pose, speed))
+        self.target_box.post(self.planner.plan(t_s, self.pose, speed, self.obstacles,
+                                               self.points))
 
     def _control(self, tick: int, t_s: float) -> None:
         target = self.target_box.latest

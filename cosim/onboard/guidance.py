@@ -1,4 +1,6 @@
-"""Target planning (10 Hz): where on the path the vehicle should aim, and how fast.
+"""Target planning (10 Hz): where on the path the vehicle should aim, and how fast, given the
+path and the nearest obstacle (the paper's "target position ... depending on the path and
+the nearest obstacle").
 
 The planner projects the estimated pose on the path (a local search around the last foot
 point), then picks the target pose one lookahead distance further along the path:
@@ -6,7 +8,7 @@ lookahead = max(lookahead_min, lookahead_time * v). The target carries the speed
 there (`v_max` of eq. 11), taken from the path's speed profile a little ahead of the vehicle
 so that the speed loop's lag does not carry it into a bend too fast. Past the end of an open
 path the target slides along the tangent of the last pose, and the allowed speed falls to
-zero exactly at the end.
+zero exactly at the end. The obstacles on the path lower it further (`anticollision.py`).
 """
 
 from __future__ import annotations
@@ -18,7 +20,9 @@ import numpy as np
 
 from cosim.geometry import PolylineCursor
 from cosim.messages import PathMessage
+from cosim.onboard.anticollision import CLEAR, AnticollisionConfig, Clearance, clearance
 from cosim.onboard.localisation import PoseEstimate
+from cosim.onboard.obstacles import Obstacle, ScanPoints
 
 
 @dataclass(frozen=True, slots=True)
@@ -33,6 +37,8 @@ class PlannerConfig:
     """How far ahead (in time at the current speed) the allowed speed is read [s]."""
     arrival_tolerance_m: float = 0.05
     """Distance to the end of an open path under which the path counts as done [m]."""
+    anticollision: AnticollisionConfig | None = None
+    """The obstacle law; None: obstacles are ignored."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -46,6 +52,7 @@ class Target:
         lookahead_m: distance along the path from the vehicle's foot point [m].
         progress_m: arc length of the vehicle's foot point [m].
         finished: True once the end of an open path is reached.
+        clearance: what the obstacles allow (its speed is already in `speed_mps`).
     """
 
     t_s: float
@@ -56,6 +63,7 @@ class Target:
     lookahead_m: float
     progress_m: float
     finished: bool
+    clearance: Clearance = CLEAR
 
 
 class TargetPlanner:
@@ -67,22 +75,30 @@ class TargetPlanner:
         self._cursor = PolylineCursor(path.x_m, path.y_m, path.s_m, path.loop)
         self._heading = np.unwrap(path.heading_rad)
 
-    def plan(self, t_s: float, pose: PoseEstimate, speed_mps: float) -> Target:
-        """Target for the vehicle at `pose` moving at `speed_mps`."""
+    def plan(self, t_s: float, pose: PoseEstimate, speed_mps: float,
+             obstacles: list[Obstacle] | None = None, points: ScanPoints | None = None
+             ) -> Target:
+        """Target for the vehicle at `pose` moving at `speed_mps`, among the tracked
+        `obstacles` and the scanner's latest obstacle `points`."""
         cfg = self.config
         path = self.path
         s, _ = self._cursor.locate(pose.x_m, pose.y_m)
         lookahead = max(cfg.lookahead_min_m, cfg.lookahead_time_s * speed_mps)
         x, y, heading = self._pose_at(s + lookahead)
+        finished = False
         if path.loop:
             speed = self._speed_ahead(s, cfg.speed_preview_s * speed_mps)
-            return Target(t_s, x, y, heading, speed, lookahead, s, False)
-        remaining = path.length_m - s
-        finished = remaining <= cfg.arrival_tolerance_m
-        # Reading the profile half-way to the end makes the speed vanish exactly there.
-        preview = min(cfg.speed_preview_s * speed_mps, 0.5 * max(remaining, 0.0))
-        speed = 0.0 if finished else self._speed_ahead(s, preview)
-        return Target(t_s, x, y, heading, speed, lookahead, s, finished)
+        else:
+            remaining = path.length_m - s
+            finished = remaining <= cfg.arrival_tolerance_m
+            # Reading the profile half-way to the end makes the speed vanish exactly there.
+            preview = min(cfg.speed_preview_s * speed_mps, 0.5 * max(remaining, 0.0))
+            speed = 0.0 if finished else self._speed_ahead(s, preview)
+        clear = CLEAR
+        if cfg.anticollision is not None and (obstacles or points is not None):
+            clear = clearance(path, s, obstacles or [], points, cfg.anticollision)
+        return Target(t_s, x, y, heading, min(speed, clear.speed_mps), lookahead, s, finished,
+                      clear)
 
     def _pose_at(self, s_m: float) -> tuple[float, float, float]:
         path = self.path

@@ -31,10 +31,18 @@ from dataclasses import dataclass
 
 from cosim.geometry import to_vehicle_frame, wrap_angle
 from cosim.messages import ActuatorCommand
+from cosim.onboard.anticollision import (
+    BRAKE_START_FRACTION,
+    EMERGENCY_FRACTION,
+    AnticollisionConfig,
+    stopping_deceleration,
+)
 from cosim.onboard.guidance import Target
 from cosim.onboard.localisation import PoseEstimate
 from cosim.onboard.pi import PI
 
+CREEP_MPS = 0.5
+"""Below this speed the end of a stop is braked at the planned rate, never as an emergency."""
 _MIN_EX_FRACTION = 0.25
 """e_x is floored at this fraction of the lookahead, for a target that fell beside or behind."""
 
@@ -57,6 +65,8 @@ class ControllerConfig:
     max_steer_rate_radps: float
     max_accel_mps2: float
     max_brake_mps2: float
+    anticollision: AnticollisionConfig | None = None
+    """The obstacle law the speed loop brakes by (None: off)."""
     hold_brake_mps2: float = 1.0
     """Braking command that holds the vehicle at standstill [m/s^2]."""
 
@@ -94,6 +104,8 @@ class Controller:
         self.speed_pi = PI(config.speed_kp_per_s, config.speed_ki_per_s2,
                            -config.max_brake_mps2, config.max_accel_mps2)
         self.last: TrackingCommand | None = None
+        self.emergency = False
+        """The emergency brake is on."""
 
     def command(self, t_s: float, pose: PoseEstimate, target: Target,
                 steering_rad: float, speed_mps: float) -> ActuatorCommand:
@@ -103,11 +115,32 @@ class Controller:
                            cfg.max_steer_rad)
         self.last = law
         rate = self.steering_pi.update(law.steering_rad - steering_rad, self.dt_s)
+        demand = self._obstacle_braking(t_s, target, speed_mps)
+        self.emergency = demand >= cfg.max_brake_mps2 and speed_mps > 0.1
+        if self.emergency:
+            self.speed_pi.reset()
+            return ActuatorCommand(t_s, rate, -cfg.max_brake_mps2)
         if target.finished or (law.speed_mps < 0.01 and speed_mps < 0.05):
             self.speed_pi.reset()
             return ActuatorCommand(t_s, rate, -cfg.hold_brake_mps2)
         accel = self.speed_pi.update(law.speed_mps - speed_mps, self.dt_s)
+        if demand > 0.0:
+            accel = min(accel, -demand)
         return ActuatorCommand(t_s, rate, accel)
+
+    def _obstacle_braking(self, t_s: float, target: Target, speed_mps: float) -> float:
+        """Deceleration the nearest obstacle asks for now [m/s^2] (0: none; the vehicle's
+        full braking when the law cannot be met)."""
+        ac = self.config.anticollision
+        gap = target.clearance.gap_m
+        if ac is None or not math.isfinite(gap):
+            return 0.0
+        gap_now = gap - speed_mps * max(t_s - target.t_s, 0.0)
+        needed = stopping_deceleration(gap_now, speed_mps, ac)
+        if needed > EMERGENCY_FRACTION * ac.braking_mps2:
+            # creeping the last centimetres of a stop is no emergency
+            return self.config.max_brake_mps2 if speed_mps > CREEP_MPS else ac.braking_mps2
+        return needed if needed >= BRAKE_START_FRACTION * ac.braking_mps2 else 0.0
 
     def stop(self, t_s: float) -> ActuatorCommand:
         """Hold still with the wheels as they are (no target yet, or path done)."""

@@ -12,6 +12,7 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
 from cosim.metrics.localisation import pose_errors
+from cosim.metrics.safety import EgoTrack, as_neighbour_arrays, footprint_gaps
 from cosim.metrics.tracking import cybercar_rows
 from cosim.world.central import PlannedPath
 
@@ -70,3 +71,50 @@ def plot_localisation(table: pa.Table, run_dir: Path, paths: Sequence[PlannedPat
         ax_head.legend(loc="upper right", fontsize="small")
     figure.tight_layout()
     _save(figure, run_dir / "localisation.png")
+
+
+def plot_safety(table: pa.Table, neighbours: pa.Table, run_dir: Path, ids: Sequence[str]
+                ) -> None:
+    """`safety.png`: speed and the distance to the nearest road user over time, per
+    cybercar (true footprint gap, and the gap the onboard anticollision saw ahead)."""
+    figure = Figure(figsize=(10, 3.0 * max(len(ids), 1)))
+    FigureCanvasAgg(figure)
+    for k, car in enumerate(ids):
+        rows = cybercar_rows(table, car)
+        ax = figure.add_subplot(len(ids), 1, k + 1)
+        twin = ax.twinx()
+        if rows.num_rows:
+            t = rows["t"].to_numpy()
+            ax.plot(t, rows["speed"].to_numpy(), lw=1.0, color="tab:blue", label="speed")
+            ax.plot(t, rows["speed_cmd"].to_numpy(), lw=0.6, color="tab:cyan",
+                    label="speed command")
+            gap_t, gap = nearest_gaps(rows, neighbours, car)
+            twin.plot(gap_t, gap, lw=0.8, color="tab:red", label="nearest road user (true)")
+            twin.plot(t, rows["obstacle_gap"].to_numpy(), lw=0.8, color="tab:orange",
+                      ls="--", label="obstacle on the path (onboard)")
+        ax.set_ylabel(f"{car}: speed (m/s)")
+        twin.set_ylabel("distance (m)")
+        twin.set_ylim(0.0, 25.0)
+        ax.set_xlabel("t (s)")
+        lines = ax.get_legend_handles_labels()
+        others = twin.get_legend_handles_labels()
+        ax.legend(lines[0] + others[0], lines[1] + others[1], loc="upper right",
+                  fontsize="small")
+    figure.tight_layout()
+    _save(figure, run_dir / "safety.png")
+
+
+def nearest_gaps(rows: pa.Table, neighbours: pa.Table, car: str
+                 ) -> tuple[np.ndarray, np.ndarray]:
+    """Times and true footprint gap to the nearest road user of a cybercar [s, m]."""
+    users = as_neighbour_arrays(neighbours, car)
+    if len(users.t) == 0:
+        return np.zeros(0), np.zeros(0)
+    track = EgoTrack(rows["t"].to_numpy(), rows["x"].to_numpy(), rows["y"].to_numpy(),
+                     rows["heading"].to_numpy(), rows["speed"].to_numpy())
+    ego = track.sample(users.t, method="nearest").footprints()
+    gaps = footprint_gaps(ego, users.footprints())
+    times = np.unique(users.t)
+    nearest = np.full(len(times), np.inf)
+    np.minimum.at(nearest, np.searchsorted(times, users.t), gaps)
+    return times, nearest

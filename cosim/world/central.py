@@ -320,10 +320,13 @@ class PathFollower:
         self.path = path
         msg = path.message
         self.cursor = PolylineCursor(msg.x_m, msg.y_m, msg.s_m, msg.loop)
+        self.s_m = 0.0
+        """Arc length of the last located position [m]."""
 
     def update(self, x_m: float, y_m: float) -> float:
         """Locate the true position on the path; returns the lateral offset [m], left > 0."""
-        return self.cursor.locate(x_m, y_m)[1]
+        self.s_m, offset = self.cursor.locate(x_m, y_m)
+        return offset
 
     @property
     def edge_index(self) -> int:

@@ -95,6 +95,20 @@ class RoadNetwork:
                     source=source, field=f"{field}.{at}",
                 )
 
+    def nearest_edge(self, x_m: float, y_m: float, vclass: str) -> str:
+        """The normal edge allowing `vclass` nearest to (x, y) (within 200 m).
+
+        Raises:
+            InputError: if there is none.
+        """
+        for radius in (10.0, 50.0, 200.0):
+            near = [(d, e.getID()) for e, d in self.net.getNeighboringEdges(x_m, y_m, radius)
+                    if e.getFunction() != "internal" and e.allows(vclass)]
+            if near:
+                return str(min(near)[1])
+        raise InputError(f"no edge for class {vclass!r} within 200 m of ({x_m:.0f}, {y_m:.0f})",
+                         source=self.path)
+
 
 @functools.lru_cache(maxsize=4)
 def load_network(path: Path) -> RoadNetwork:

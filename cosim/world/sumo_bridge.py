@@ -342,6 +342,68 @@ class SumoBridge:
         except libsumo.TraCIException as exc:
             raise SumoError(_one_line(exc)) from None
 
+    def add_person(self, person_id: str, edge: str, x_m: float, y_m: float,
+                   heading: float, diameter_m: float) -> None:
+        """Add a person that the co-simulation moves itself (see `move_person`).
+
+        Raises:
+            SumoError: SUMO refused the person.
+        """
+        type_id = f"cosim_person_{diameter_m:.2f}"
+        try:
+            if type_id not in libsumo.vehicletype.getIDList():
+                libsumo.vehicletype.copy("DEFAULT_PEDTYPE", type_id)
+                libsumo.vehicletype.setWidth(type_id, diameter_m)
+                libsumo.vehicletype.setLength(type_id, diameter_m)
+            libsumo.person.add(person_id, edge, 0.0, typeID=type_id)
+            libsumo.person.appendWaitingStage(person_id, 1e7)
+        except libsumo.TraCIException as exc:
+            raise SumoError(_one_line(exc)) from None
+        self._person_radius[type_id] = 0.5 * diameter_m
+        self.move_person(person_id, x_m, y_m, heading)
+
+    def move_person(self, person_id: str, x_m: float, y_m: float, heading: float) -> None:
+        """Put a scripted person at (x, y), facing `heading`, for the coming step."""
+        try:
+            libsumo.person.moveToXY(person_id, "", x_m, y_m, compass_deg(heading),
+                                    keepRoute=_KEEP_ROUTE_EXACT)
+        except libsumo.TraCIException as exc:
+            raise SumoError(_one_line(exc)) from None
+
+    def add_scripted_vehicle(self, vehicle_id: str, edge: str, x_m: float, y_m: float,
+                             heading: float, length_m: float, width_m: float) -> None:
+        """Add a vehicle that the co-simulation moves itself (see `move_vehicle`).
+
+        Raises:
+            SumoError: SUMO refused the vehicle.
+        """
+        try:
+            type_id = f"cosim_car_{length_m:.2f}x{width_m:.2f}"
+            if type_id not in libsumo.vehicletype.getIDList():
+                libsumo.vehicletype.copy("DEFAULT_VEHTYPE", type_id)
+                libsumo.vehicletype.setLength(type_id, length_m)
+                libsumo.vehicletype.setWidth(type_id, width_m)
+            route_id = f"{vehicle_id}@route"
+            libsumo.route.add(route_id, [edge])
+            libsumo.vehicle.add(vehicle_id, route_id, type_id, depart="now", departSpeed="0")
+            libsumo.vehicle.setSpeedMode(vehicle_id, _SPEED_MODE_NO_CHECKS)
+            libsumo.vehicle.setLaneChangeMode(vehicle_id, _LANE_CHANGE_MODE_OFF)
+        except libsumo.TraCIException as exc:
+            raise SumoError(_one_line(exc)) from None
+        self.move_vehicle(vehicle_id, x_m, y_m, heading, 0.0, length_m)
+
+    def move_vehicle(self, vehicle_id: str, cx_m: float, cy_m: float, heading: float,
+                     speed_mps: float, length_m: float) -> None:
+        """Put a scripted vehicle with its footprint centre at (cx, cy), for the coming step."""
+        xf = cx_m + 0.5 * length_m * math.cos(heading)
+        yf = cy_m + 0.5 * length_m * math.sin(heading)
+        try:
+            libsumo.vehicle.moveToXY(vehicle_id, "", -1, xf, yf, compass_deg(heading),
+                                     keepRoute=_KEEP_ROUTE_EXACT)
+            libsumo.vehicle.setSpeed(vehicle_id, speed_mps)
+        except libsumo.TraCIException as exc:
+            raise SumoError(_one_line(exc)) from None
+
     def vehicle_footprint(self, vehicle_id: str) -> tuple[float, float, float, float, float]:
         """A SUMO vehicle's (centre x, centre y, heading, speed, length) now."""
         xf, yf = libsumo.vehicle.getPosition(vehicle_id)

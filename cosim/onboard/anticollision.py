@@ -1,0 +1,164 @@
+"""Anticollision (10 Hz): the speed the obstacles on the path allow.
+
+The corridor is the path ahead, as wide as the vehicle plus a margin each side, up to the
+scanner's range. What is in it now is read from the scan's points themselves (the exact
+near face of a parked car, say); what is about to enter it from the tracks of moving
+obstacles, continued at their estimated velocity for a few seconds (a pedestrian about to
+step onto the lane counts before it is on it). For the nearest of these, at a gap d from
+the front bumper, the allowed speed follows the stopping-distance law
+
+    v t_r + v^2 / (2 a) = d - d_min   ->   v = sqrt((a t_r)^2 + 2 a (d - d_min)) - a t_r
+
+with reaction time t_r, planned braking a and minimum distance d_min: the allowed speed
+falls as the obstacle nears, and the vehicle drives on when the corridor clears (the speed
+loop's acceleration limit makes the restart gentle). At 30 Hz the controller brakes with the
+constant deceleration that stops the vehicle d_min short of the obstacle,
+
+    a_req = v^2 / (2 (d - d_min - v t_r)),
+
+as soon as it exceeds half the planned braking, so the stop lands where it should; when
+a_req exceeds the planned braking by a quarter the law cannot be met and the emergency brake
+(the vehicle's full braking) is applied.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from cosim.geometry import FloatArray
+from cosim.messages import PathMessage
+from cosim.onboard.obstacles import Obstacle, ScanPoints
+
+
+@dataclass(frozen=True, slots=True)
+class AnticollisionConfig:
+    """Parameters of the anticollision law."""
+
+    enabled: bool
+    half_width_m: float
+    """Half the vehicle width [m]."""
+    front_m: float
+    """Distance from M to the front bumper [m]."""
+    margin_m: float
+    """Corridor margin each side, beyond the vehicle's half width [m]."""
+    min_distance_m: float
+    """Gap to keep from an obstacle when stopped [m]."""
+    reaction_time_s: float
+    """Time between seeing an obstacle and braking [s]."""
+    braking_mps2: float
+    """Deceleration the law plans with [m/s^2]."""
+    range_m: float
+    """How far ahead obstacles are considered [m]."""
+    prediction_s: float
+    """How far ahead moving obstacles' tracks are continued [s]."""
+    moving_above_mps: float = 0.3
+    """Tracks slower than this are taken as standing still."""
+    min_hits: int = 2
+    """Scans a track needs before its velocity is trusted."""
+
+
+BRAKE_START_FRACTION = 0.5
+"""The controller brakes for an obstacle once it needs this fraction of the planned braking."""
+EMERGENCY_FRACTION = 1.25
+"""Above this multiple of the planned braking the emergency brake is applied."""
+
+
+@dataclass(frozen=True, slots=True)
+class Clearance:
+    """What the obstacles allow."""
+
+    speed_mps: float
+    """Largest speed the stopping-distance law allows [m/s] (inf with nothing in the way)."""
+    gap_m: float
+    """Gap from the front bumper to the nearest obstacle that counts [m] (inf if none)."""
+    obstacle_id: int | None
+    """The track that decides."""
+
+
+CLEAR = Clearance(math.inf, math.inf, None)
+
+
+def stopping_deceleration(gap_m: float, speed_mps: float, config: AnticollisionConfig
+                          ) -> float:
+    """Constant deceleration that stops the vehicle d_min short of the obstacle [m/s^2]
+    (after the reaction time); inf when that is no longer possible."""
+    room = gap_m - config.min_distance_m - speed_mps * config.reaction_time_s
+    if speed_mps <= 0.0:
+        return 0.0
+    return math.inf if room <= 0.0 else speed_mps * speed_mps / (2.0 * room)
+
+
+def allowed_speed(gap_m: float, config: AnticollisionConfig) -> float:
+    """The stopping-distance law: the speed from which the vehicle stops d_min short."""
+    room = gap_m - config.min_distance_m
+    if room <= 0.0:
+        return 0.0
+    a, tr = config.braking_mps2, config.reaction_time_s
+    return math.sqrt((a * tr) ** 2 + 2.0 * a * room) - a * tr
+
+
+def _along_and_across(path: PathMessage, s_from: float, s_to: float, x: FloatArray,
+                      y: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """Arc length and lateral offset of points near the stretch [s_from, s_to] of a path."""
+    s = path.s_m
+    lo = max(int(np.searchsorted(s, s_from)) - 1, 0)
+    hi = min(int(np.searchsorted(s, s_to)) + 2, len(s))
+    px, py, ps = path.x_m[lo:hi], path.y_m[lo:hi], s[lo:hi]
+    if len(ps) < 2:
+        return np.full(len(x), np.inf), np.full(len(x), np.inf)
+    ax, ay = px[:-1], py[:-1]
+    ex, ey = np.diff(px), np.diff(py)
+    seg2 = np.maximum(ex * ex + ey * ey, 1e-12)
+    t = np.clip(((x[:, None] - ax) * ex + (y[:, None] - ay) * ey) / seg2, 0.0, 1.0)
+    fx, fy = ax + t * ex, ay + t * ey
+    d2 = (x[:, None] - fx) ** 2 + (y[:, None] - fy) ** 2
+    k = np.argmin(d2, axis=1)
+    rows = np.arange(len(x))
+    along = ps[k] + t[rows, k] * np.diff(ps)[k]
+    return along, np.sqrt(d2[rows, k])
+
+
+def clearance(path: PathMessage, progress_m: float, obstacles: list[Obstacle],
+              points: ScanPoints | None, config: AnticollisionConfig) -> Clearance:
+    """The speed the obstacles allow, for a vehicle `progress_m` along its path."""
+    if not config.enabled:
+        return CLEAR
+    front = progress_m + config.front_m
+    end = front + config.range_m
+    half = config.half_width_m + config.margin_m
+    best = CLEAR
+    if points is not None and len(points.x_m):
+        along, across = _corridor_coordinates(path, front, end, points.x_m, points.y_m)
+        inside = (across <= half) & (along > progress_m) & (along < end)
+        if inside.any():
+            gap = max(float(along[inside].min()) - front, 0.0)
+            best = Clearance(allowed_speed(gap, config), gap, None)
+    steps = np.linspace(0.0, config.prediction_s, int(config.prediction_s / 0.25) + 1)[1:]
+    for ob in obstacles:
+        if ob.hits < config.min_hits or ob.speed_mps <= config.moving_above_mps:
+            continue
+        x = ob.x_m + ob.vx_mps * steps
+        y = ob.y_m + ob.vy_mps * steps
+        along, across = _corridor_coordinates(path, front, end, x, y)
+        inside = (across - ob.radius_m <= half) & (along > progress_m) & (along < end)
+        if not inside.any():
+            continue
+        gap = max(float(along[inside].min()) - ob.radius_m - front, 0.0)
+        if gap < best.gap_m:
+            best = Clearance(allowed_speed(gap, config), gap, ob.id)
+    return best
+
+
+def _corridor_coordinates(path: PathMessage, front_m: float, end_m: float, x: FloatArray,
+                          y: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """Arc length and distance from the path of points, over the corridor's stretch."""
+    along, across = _along_and_across(path, front_m - 3.0, end_m, x, y)
+    if path.loop and end_m > path.length_m:  # the corridor runs on past the seam
+        along2, across2 = _along_and_across(path, 0.0, end_m - path.length_m, x, y)
+        nearer = across2 < across
+        along = np.where(nearer, along2 + path.length_m, along)
+        across = np.where(nearer, across2, across)
+    return along, across

@@ -1,0 +1,196 @@
+"""Obstacle perception: the non-reflective returns of a scan, clustered and tracked.
+
+Each scan's returns that do not come from reflective surfaces (the poles) are cut into
+clusters of neighbouring beams, projected into the net frame with the estimated pose, and
+associated with the tracks of the previous scans (nearest neighbour inside a gate). Each
+track is a constant-velocity Kalman filter on the cluster's centre, so that every obstacle
+has a position, a velocity and an extent (the radius of its cluster). A track that is not
+seen for a few scans is dropped.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+from numpy.typing import NDArray
+
+from cosim.geometry import FloatArray
+from cosim.messages import LadarScan
+from cosim.onboard.localisation import PoseEstimate
+
+RANGE_JUMP_M = 0.35
+"""Range difference between neighbouring beams that separates two objects [m]."""
+POINT_GAP_M = 0.6
+"""Largest distance between consecutive points of one object [m]."""
+MIN_RADIUS_M = 0.15
+"""Smallest extent given to an obstacle [m]."""
+
+
+@dataclass(frozen=True, slots=True)
+class Cluster:
+    """Returns of one object in one scan, in the net frame."""
+
+    x_m: float
+    y_m: float
+    radius_m: float
+    points: int
+
+
+@dataclass(frozen=True, slots=True)
+class Obstacle:
+    """A tracked obstacle (net frame)."""
+
+    id: int
+    x_m: float
+    y_m: float
+    vx_mps: float
+    vy_mps: float
+    radius_m: float
+    hits: int
+    """Scans that have seen it."""
+
+    @property
+    def speed_mps(self) -> float:
+        """Speed of the track [m/s]."""
+        return math.hypot(self.vx_mps, self.vy_mps)
+
+
+@dataclass(frozen=True, slots=True)
+class TrackerConfig:
+    """Clustering and tracking parameters."""
+
+    mount_x_m: float
+    mount_y_m: float
+    gate_m: float = 1.2
+    """Largest distance from a track's prediction to a cluster it takes [m]."""
+    measurement_std_m: float = 0.12
+    """Error of a cluster centre [m]."""
+    accel_std_mps2: float = 1.5
+    """Unknown accelerations of obstacles (process noise) [m/s^2]."""
+    max_missed_scans: int = 5
+    """Scans without a cluster after which a track is dropped."""
+
+
+@dataclass(frozen=True, slots=True, eq=False)
+class ScanPoints:
+    """The non-reflective returns of one scan, in the net frame."""
+
+    t_s: float
+    x_m: FloatArray
+    y_m: FloatArray
+    range_m: FloatArray
+    beam: NDArray[np.intp]
+
+
+def obstacle_points(scan: LadarScan, pose: PoseEstimate, mount_x_m: float,
+                    mount_y_m: float) -> ScanPoints:
+    """The returns of a scan that are not reflective (not poles), in the net frame."""
+    beam = np.flatnonzero(np.isfinite(scan.ranges_m) & ~scan.reflective)
+    r = scan.ranges_m[beam]
+    bearing = scan.angle_min_rad + scan.angle_step_rad * beam
+    c, s = math.cos(pose.heading_rad), math.sin(pose.heading_rad)
+    lx = mount_x_m + r * np.cos(bearing)
+    ly = mount_y_m + r * np.sin(bearing)
+    return ScanPoints(scan.t_s, pose.x_m + c * lx - s * ly, pose.y_m + s * lx + c * ly, r,
+                      beam)
+
+
+def clusters(points: ScanPoints) -> list[Cluster]:
+    """The points of a scan grouped into objects (neighbouring beams, close together)."""
+    if len(points.beam) == 0:
+        return []
+    gx, gy, r = points.x_m, points.y_m, points.range_m
+    jump = np.abs(np.diff(r)) > RANGE_JUMP_M
+    gap = np.hypot(np.diff(gx), np.diff(gy)) > POINT_GAP_M
+    breaks = np.flatnonzero(jump | gap | (np.diff(points.beam) > 2)) + 1
+    out = []
+    for part in np.split(np.arange(len(r)), breaks):
+        px, py = gx[part], gy[part]
+        cx, cy = float(px.mean()), float(py.mean())
+        radius = max(float(np.hypot(px - cx, py - cy).max()), MIN_RADIUS_M)
+        out.append(Cluster(cx, cy, radius, len(part)))
+    return out
+
+
+@dataclass
+class _Track:
+    id: int
+    x: FloatArray
+    P: FloatArray
+    radius: float
+    t_s: float
+    hits: int = 1
+    missed: int = 0
+
+
+@dataclass
+class ObstacleTracker:
+    """Tracks obstacles from scan to scan (constant-velocity Kalman filter per track)."""
+
+    config: TrackerConfig
+    _tracks: list[_Track] = field(default_factory=list)
+    _next_id: int = 0
+
+    def update(self, t_s: float, found: list[Cluster]) -> list[Obstacle]:
+        """Predict every track to `t_s`, associate the clusters, update; the tracks now."""
+        for track in self._tracks:
+            self._predict(track, t_s)
+        free = list(range(len(found)))
+        pairs = sorted(
+            ((math.hypot(track.x[0] - found[k].x_m, track.x[1] - found[k].y_m), i, k)
+             for i, track in enumerate(self._tracks) for k in free),
+            key=lambda p: p[0])
+        used_tracks: set[int] = set()
+        used_clusters: set[int] = set()
+        for distance, i, k in pairs:
+            if i in used_tracks or k in used_clusters:
+                continue
+            if distance > self.config.gate_m + self._tracks[i].radius:
+                continue
+            self._correct(self._tracks[i], found[k])
+            used_tracks.add(i)
+            used_clusters.add(k)
+        for i, track in enumerate(self._tracks):
+            if i not in used_tracks:
+                track.missed += 1
+        self._tracks = [t for t in self._tracks if t.missed <= self.config.max_missed_scans]
+        for k, cluster in enumerate(found):
+            if k not in used_clusters:
+                self._start(t_s, cluster)
+        return [Obstacle(t.id, float(t.x[0]), float(t.x[1]), float(t.x[2]), float(t.x[3]),
+                         t.radius, t.hits) for t in self._tracks]
+
+    def _start(self, t_s: float, cluster: Cluster) -> None:
+        sigma = self.config.measurement_std_m
+        P = np.diag([sigma**2, sigma**2, 2.0**2, 2.0**2])
+        self._tracks.append(_Track(self._next_id, np.array([cluster.x_m, cluster.y_m, 0.0,
+                                                            0.0]), P, cluster.radius_m, t_s))
+        self._next_id += 1
+
+    def _predict(self, track: _Track, t_s: float) -> None:
+        dt = t_s - track.t_s
+        if dt <= 0.0:
+            return
+        F = np.eye(4)
+        F[0, 2] = F[1, 3] = dt
+        q = self.config.accel_std_mps2**2
+        G = np.array([[0.5 * dt * dt, 0.0], [0.0, 0.5 * dt * dt], [dt, 0.0], [0.0, dt]])
+        track.x = F @ track.x
+        track.P = F @ track.P @ F.T + q * (G @ G.T)
+        track.t_s = t_s
+
+    def _correct(self, track: _Track, cluster: Cluster) -> None:
+        H = np.zeros((2, 4))
+        H[0, 0] = H[1, 1] = 1.0
+        R = np.eye(2) * self.config.measurement_std_m**2
+        residual = np.array([cluster.x_m, cluster.y_m]) - H @ track.x
+        S = H @ track.P @ H.T + R
+        K = track.P @ H.T @ np.linalg.inv(S)
+        track.x = track.x + K @ residual
+        I_KH = np.eye(4) - K @ H
+        track.P = I_KH @ track.P @ I_KH.T + K @ R @ K.T
+        track.radius = 0.7 * track.radius + 0.3 * cluster.radius_m
+        track.hits += 1
+        track.missed = 0

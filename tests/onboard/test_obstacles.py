@@ -1,0 +1,71 @@
+"""Obstacle perception: clusters of non-reflective returns, tracked from scan to scan."""
+
+import math
+
+import numpy as np
+import pytest
+
+from cosim.messages import LadarScan
+from cosim.onboard.localisation import PoseEstimate
+from cosim.onboard.obstacles import ObstacleTracker, TrackerConfig, clusters, obstacle_points
+from cosim.world.sensors.ladar import Ladar, LadarParams, TruePoles, build_scene
+from cosim.world.sumo_bridge import RoadUsers
+from tests.world.sensors.test_ladar import users
+
+PARAMS = LadarParams(mount_x_m=2.0)
+POSE = PoseEstimate(0.0, 0.0, 0.0, 0.0)
+NO_POLES = TruePoles(np.zeros(0), np.zeros(0), np.zeros(0))
+
+
+def scan_of(t: float, road_users: RoadUsers, seed: int) -> LadarScan:
+    ladar = Ladar(PARAMS, np.random.default_rng(seed))
+    return ladar.scan(t, 0.0, 0.0, 0.0, build_scene(0.0, 0.0, 25.0, NO_POLES, road_users))
+
+
+def test_two_objects_give_two_clusters_where_they_stand() -> None:
+    scan = scan_of(0.0, users([(10.0, 2.0, 0.24)], [(14.0, -3.0, math.pi / 2, 4.0, 1.8)]), 0)
+    found = sorted(clusters(obstacle_points(scan, POSE, 2.0, 0.0)), key=lambda c: -c.points)
+    assert sum(c.points for c in found[2:]) <= 3  # stray returns at the car's grazing ends
+    found = sorted(found[:2], key=lambda c: c.y_m)
+    car, person = found
+    # a person is seen by its near face: the centre of the returns is up to a radius nearer
+    assert math.hypot(person.x_m - 10.0, person.y_m - 2.0) < 0.3
+    assert person.radius_m == pytest.approx(0.24, abs=0.12)
+    # a car broadside: its near side x = 14 - 0.9, across 4 m
+    assert car.x_m == pytest.approx(13.1, abs=0.1)
+    assert car.radius_m == pytest.approx(2.0, abs=0.3)
+
+
+def test_the_velocity_of_a_walking_pedestrian_is_known_within_a_second() -> None:
+    tracker = ObstacleTracker(TrackerConfig(mount_x_m=2.0, mount_y_m=0.0))
+    speed = 1.39  # walking across from the right, 9 m ahead of the scanner
+    obstacles = []
+    for k in range(11):  # 10 Hz, 1 s
+        t = 0.1 * k
+        scan = scan_of(t, users([(11.0, -3.0 + speed * t, 0.24)]), k)
+        obstacles = tracker.update(t, clusters(obstacle_points(scan, POSE, 2.0, 0.0)))
+    (person,) = obstacles
+    assert person.vx_mps == pytest.approx(0.0, abs=0.2)
+    assert person.vy_mps == pytest.approx(speed, abs=0.2)
+    assert person.hits == 11
+
+
+def test_a_track_lost_for_a_few_scans_is_dropped_and_a_new_one_started() -> None:
+    tracker = ObstacleTracker(TrackerConfig(mount_x_m=2.0, mount_y_m=0.0))
+    standing = users([(8.0, 0.0, 0.24)])
+    first = tracker.update(0.0, clusters(obstacle_points(scan_of(0.0, standing, 0), POSE, 2.0,
+                                                         0.0)))
+    for k in range(1, 8):
+        tracker.update(0.1 * k, [])
+    again = tracker.update(0.8, clusters(obstacle_points(scan_of(0.8, standing, 1), POSE,
+                                                         2.0, 0.0)))
+    assert [o.id for o in first] == [0]
+    assert [o.id for o in again] == [1]
+
+
+def test_poles_are_not_obstacles() -> None:
+    poles = TruePoles(np.array([9.0]), np.array([2.5]), np.array([0.025]))
+    ladar = Ladar(PARAMS, np.random.default_rng(0))
+    scan = ladar.scan(0.0, 0.0, 0.0, 0.0, build_scene(0.0, 0.0, 25.0, poles, users()))
+    assert scan.reflective.any()
+    assert clusters(obstacle_points(scan, POSE, 2.0, 0.0)) == []
