@@ -17,7 +17,7 @@ from rich.console import Console
 from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
 from rich.table import Table
 
-from cosim import __version__, argtypes, poles_cli
+from cosim import __version__, argtypes, poles_cli, sweep
 from cosim.errors import InputError, RunError
 
 EXIT_OK, EXIT_FAILURE, EXIT_BAD_INPUT = 0, 1, 2
@@ -49,6 +49,7 @@ def _build_parser() -> _Parser:
     validate.set_defaults(handler=_cmd_validate)
 
     poles_cli.add_parser(sub)
+    sweep.add_parser(sub)
 
     schema = sub.add_parser("schema", help="print the JSON Schema of scenario files")
     schema.add_argument("--markdown", action="store_true",

@@ -1,0 +1,501 @@
+"""`cosim sweep`: planning and validation, metrics and statistics, process pool and Dask."""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import dataclasses
+import io
+import os
+import re
+import time
+from pathlib import Path
+from typing import Any
+
+import pytest
+from rich.console import Console
+
+from cosim import cli, sweep
+from cosim.errors import InputError
+from tests.conftest import TINY_NET
+
+CRUISE = "cybercars.0.cruise_speed_mps"
+SETS: list[tuple[str, list[Any]]] = [(CRUISE, [3, 4])]
+SEEDS = [1, 2]
+
+
+def write_scenario(directory: Path, extra: str = "") -> Path:
+    path = directory / "tiny.yaml"
+    path.write_text(f"""\
+name: tiny
+network: {TINY_NET}
+poles: {TINY_NET.parent / "poles.geojson"}
+duration_s: 20
+seed: 7
+demand: {{pedestrians_per_hour: 300{extra}}}
+cybercars:
+  - id: cc0
+    route: {{edges: [w2c, c2e, e2x]}}
+    depart_s: 1
+""")
+    return path
+
+
+@pytest.fixture(scope="module")
+def scenario(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    return write_scenario(tmp_path_factory.mktemp("scenario"))
+
+
+def read_csv(path: Path, drop: tuple[str, ...] = sweep.WALL_CLOCK_COLUMNS
+             ) -> list[dict[str, str]]:
+    with path.open(newline="", encoding="utf-8") as stream:
+        return [{k: v for k, v in row.items() if k not in drop}
+                for row in csv.DictReader(stream)]
+
+
+# ---------------------------------------------------------------------- parsing, planning
+
+
+def test_parse_sets_reads_yaml_scalars() -> None:
+    sets = sweep.parse_sets(["a.b=3,2.5,true,ekf", "cybercars.*.x= no , null "])
+    assert sets == [("a.b", [3, 2.5, True, "ekf"]), ("cybercars.*.x", [False, None])]
+    assert [type(v) for v in sets[0][1]] == [int, float, bool, str]
+
+
+@pytest.mark.parametrize(("text", "expected"), [
+    ("nokey", "expected KEY=VALUE"),
+    ("=3", "expected KEY=VALUE"),
+    ("a=3,,4", "empty value"),
+    ("a=", "empty value"),
+    ("a=[1", "not a YAML scalar"),
+    ("a={b: 1}", "not a scalar"),
+    ("a=3,3", "given twice"),
+    ("seed=1,2", "--seeds"),
+])
+def test_parse_sets_bad_input(text: str, expected: str) -> None:
+    with pytest.raises(InputError, match=re.escape(expected)) as info:
+        sweep.parse_sets([text])
+    assert info.value.one_line().startswith(f"--set {text}: ")
+
+
+def test_parse_sets_refuses_a_field_given_twice() -> None:
+    with pytest.raises(InputError, match="two --set options"):
+        sweep.parse_sets(["a=1", "a=2"])
+
+
+def test_parse_seeds() -> None:
+    assert sweep.parse_seeds("1-3") == [1, 2, 3]
+    assert sweep.parse_seeds("5, 1-2,2") == [1, 2, 5]
+    for bad in ("", "a", "3-1", "1-", "-1", str(2**31)):
+        with pytest.raises(InputError, match="--seeds"):
+            sweep.parse_seeds(bad)
+
+
+def test_plan_is_the_cartesian_product_in_order(scenario: Path, tmp_path: Path) -> None:
+    sets = sweep.parse_sets([f"{CRUISE}=3,4.5", "cybercars.*.localisation.mode=ekf,odometry"])
+    specs = sweep.plan_runs(scenario, [3, 1, 2], sets, tmp_path)
+    assert len(specs) == 2 * 2 * 3
+    assert [(s.variant_index, dict(s.params)[CRUISE], dict(s.params)[sets[1][0]], s.seed)
+            for s in specs[:4]] == [(0, 3, "ekf", 1), (0, 3, "ekf", 2), (0, 3, "ekf", 3),
+                                    (1, 3, "odometry", 1)]
+    assert [s.seed for s in specs] == [1, 2, 3] * 4
+    first, last = specs[0], specs[-1]
+    assert first.variant == f"{CRUISE}=3,cybercars.all.localisation.mode=ekf"
+    assert last.variant == f"{CRUISE}=4.5,cybercars.all.localisation.mode=odometry"
+    assert first.run_dir == tmp_path.resolve() / "runs" / first.variant / "seed-1"
+    assert last.overrides == {CRUISE: 4.5, "cybercars.*.localisation.mode": "odometry",
+                              "seed": 3}
+    assert len({s.run_dir for s in specs}) == len(specs)
+    # the inputs digest differs between runs and is stable
+    assert len({s.inputs_sha256 for s in specs}) == len(specs)
+    again = sweep.plan_runs(scenario, [1, 2, 3], sets, tmp_path)
+    assert again == specs
+
+
+def test_plan_without_sets_has_one_base_variant(scenario: Path) -> None:
+    specs = sweep.plan_runs(scenario, [4], [])
+    assert [(s.variant, s.params, s.seed) for s in specs] == [("base", (), 4)]
+
+
+@pytest.mark.parametrize(("sets", "blamed", "expected"), [
+    (["cybercars.0.cruse_speed_mps=3"], "--set cybercars.0.cruse_speed_mps=3",
+     "did you mean 'cruise_speed_mps'"),
+    ([f"{CRUISE}=3,fast"], f"--set {CRUISE}=fast", "cybercars[0].cruise_speed_mps"),
+    ([f"{CRUISE}=3,30"], f"--set {CRUISE}=30", "less than or equal to 20"),
+    (["cybercars.4.cruise_speed_mps=3"], "--set cybercars.4.cruise_speed_mps=3",
+     "no item '4'"),
+    (["demand.pedestrians_per_hour.x=3"], "--set demand.pedestrians_per_hour.x=3",
+     "not a section"),
+    (["cybercars.0.route.edges.1=nowhere"], "--set cybercars.0.route.edges.1=nowhere",
+     "nowhere"),
+    # each value is fine alone, the combination is not
+    ([f"{CRUISE}=3,5", "cybercars.0.vehicle.max_speed_mps=4.5"],
+     f"--set {CRUISE}=5 --set cybercars.0.vehicle.max_speed_mps=4.5", "exceeds"),
+])
+def test_plan_bad_variants_name_their_set_option(scenario: Path, sets: list[str], blamed: str,
+                                                 expected: str) -> None:
+    with pytest.raises(InputError) as info:
+        sweep.plan_runs(scenario, [1], sweep.parse_sets(sets))
+    line = info.value.one_line()
+    assert line.startswith(f"{blamed}: "), line
+    assert expected in line
+    assert "\n" not in line
+
+
+def test_plan_errors_of_the_scenario_itself_are_not_blamed_on_set(tmp_path: Path) -> None:
+    path = write_scenario(tmp_path)
+    path.write_text(path.read_text().replace("duration_s: 20", "duration_s: -1"))
+    with pytest.raises(InputError) as info:
+        sweep.plan_runs(path, [1], sweep.parse_sets([f"{CRUISE}=3"]))
+    assert info.value.one_line().startswith(f"{path}:")
+    with pytest.raises(InputError, match="file not found"):
+        sweep.plan_runs(tmp_path / "missing.yaml", [1], [])
+    with pytest.raises(InputError, match="no seeds"):
+        sweep.plan_runs(write_scenario(tmp_path), [], [])
+
+
+def test_variant_slugs_are_stable_safe_and_distinct() -> None:
+    assert sweep.variant_slug([("anticollision.enabled", False), ("cruise", 4)]) == \
+        "anticollision.enabled=false,cruise=4"
+    long = [("cybercars.*.localisation.model.gyro_bias_walk_degps_per_sqrt_s", 0.005),
+            ("cybercars.*.guidance.lookahead_time_s", 0.55)]
+    slug = sweep.variant_slug(long)
+    assert len(slug) <= 80
+    assert slug == sweep.variant_slug(list(long))
+    assert slug != sweep.variant_slug([long[0], (long[1][0], 0.56)])
+    odd = sweep.variant_slug([("name", "a/b c")])
+    assert re.fullmatch(r"[A-Za-z0-9._=,+\-]+", odd)
+    assert odd != sweep.variant_slug([("name", "a_b_c")])
+
+
+# ---------------------------------------------------------------------- metrics, statistics
+
+
+def car(**safety: Any) -> dict[str, Any]:
+    block: dict[str, Any] = {
+        "completed": True, "distance_m": 10.0, "mean_speed_mps": 2.0, "collisions": 1,
+        "path_lateral_error_rms_m": 0.1, "path_lateral_error_max_m": 0.3,
+        "localisation": {"mode": "ekf", "position_rmse_m": 0.02, "position_max_m": 0.1,
+                         "poles_matched": 10, "nees_mean": None},
+    }
+    if safety:
+        block["safety"] = safety
+    return block
+
+
+def test_run_metrics_aggregate_over_the_cybercars() -> None:
+    a = car(collisions_at_fault=1, min_ttc_s=2.0, post_encroachment_time_min_s=None,
+            conflicts_ttc_below_1_5s=2, emergency_stops=0, travel_time_s=50.0)
+    b = car(collisions_at_fault=0, min_ttc_s=1.0, post_encroachment_time_min_s=3.0,
+            conflicts_ttc_below_1_5s=1, emergency_stops=2, travel_time_s=70.0)
+    b.update(completed=False, distance_m=30.0, path_lateral_error_max_m=0.5, collisions=2)
+    b["localisation"].update(position_rmse_m=0.04, position_max_m=0.2, poles_matched=5)
+    metrics = sweep.run_metrics({"cybercars": {"a": a, "b": b},
+                                 "sumo": {"max_persons": 4, "max_vehicles": 2}})
+    assert metrics == {
+        "completed": 0.5, "distance_m": 20.0, "mean_speed_mps": 2.0, "collisions": 3,
+        "path_lateral_error_rms_m": pytest.approx(0.1), "path_lateral_error_max_m": 0.5,
+        "localisation.position_rmse_m": pytest.approx(0.03),
+        "localisation.position_max_m": 0.2, "localisation.poles_matched": 15,
+        "localisation.nees_mean": None,
+        "safety.collisions_at_fault": 1, "safety.min_ttc_s": 1.0,
+        "safety.post_encroachment_time_min_s": 3.0, "safety.conflicts_ttc_below_1_5s": 3,
+        "safety.emergency_stops": 2, "safety.travel_time_s": 60.0,
+        "sumo.max_persons": 4, "sumo.max_vehicles": 2,
+    }
+
+
+def test_run_metrics_without_a_safety_block() -> None:
+    metrics = sweep.run_metrics({"cybercars": {"a": car()}})
+    assert not any(name.startswith("safety.") for name in metrics)
+    assert metrics["collisions"] == 1
+    assert metrics["completed"] == 1.0
+
+
+@pytest.mark.parametrize(("metric", "how"), [
+    ("collisions", "sum"), ("safety.collisions_at_fault", "sum"),
+    ("safety.conflicts_ttc_below_1_5s", "sum"), ("localisation.poles_rejected", "sum"),
+    ("safety.emergency_stops", "sum"), ("safety.min_ttc_s", "min"),
+    ("safety.min_distance_pedestrian_m", "min"), ("safety.post_encroachment_time_min_s", "min"),
+    ("path_lateral_error_max_m", "max"), ("localisation.position_max_m", "max"),
+    ("safety.time_stopped_s", "mean"), ("localisation.position_rmse_m", "mean"),
+])
+def test_aggregation_rule(metric: str, how: str) -> None:
+    assert sweep.aggregation(metric) == how
+
+
+def test_student_t_quantiles() -> None:
+    from scipy import stats
+
+    for df in [*range(1, 40), 50, 100, 1000, 10**6]:
+        assert sweep.t_quantile_975(df) == pytest.approx(stats.t.ppf(0.975, df), abs=1e-7)
+    summary = sweep.describe([1.0, 2.0, 4.0])
+    assert summary.mean == pytest.approx(7 / 3)
+    low, high = stats.t.interval(0.95, 2, loc=7 / 3, scale=stats.sem([1.0, 2.0, 4.0]))
+    assert summary.half_width == pytest.approx((high - low) / 2)
+    assert sweep.describe([5]).half_width is None
+
+
+def test_execute_reports_bad_input_as_a_failed_outcome(tmp_path: Path) -> None:
+    spec = sweep.RunSpec(tmp_path / "missing.yaml", 1, (), "base", 0, tmp_path)
+    outcome = sweep.execute(spec)
+    assert outcome.status == sweep.FAILED
+    assert outcome.error is not None and "file not found" in outcome.error
+    assert "\n" not in outcome.error
+
+
+# ---------------------------------------------------------------------- sweeps
+
+
+@dataclasses.dataclass
+class Swept:
+    out: Path
+    result: sweep.SweepResult
+    seconds: float
+    results_csv: str
+    summary_md: str
+
+
+@pytest.fixture(scope="module")
+def pool_sweep(scenario: Path, tmp_path_factory: pytest.TempPathFactory) -> Swept:
+    out = tmp_path_factory.mktemp("pool")
+    seen: list[tuple[int, int]] = []
+    start = time.perf_counter()
+    result = sweep.run_sweep(scenario, SEEDS, SETS, out, workers=2,
+                             progress=lambda o, done, total: seen.append((done, total)))
+    seconds = time.perf_counter() - start
+    assert seen == [(1, 4), (2, 4), (3, 4), (4, 4)]
+    return Swept(out, result, seconds, (out / "results.csv").read_text(),
+                 (out / "summary.md").read_text())
+
+
+def test_pool_sweep_results_csv(pool_sweep: Swept) -> None:
+    result = pool_sweep.result
+    assert [o.status for o in result.outcomes] == [sweep.OK] * 4, result.failed
+    rows = read_csv(pool_sweep.out / "results.csv", drop=())
+    assert [(r["variant"], r[CRUISE], r["seed"]) for r in rows] == [
+        (f"{CRUISE}=3", "3", "1"), (f"{CRUISE}=3", "3", "2"),
+        (f"{CRUISE}=4", "4", "1"), (f"{CRUISE}=4", "4", "2")]
+    columns = list(rows[0])
+    assert columns[:6] == ["variant", CRUISE, "seed", "status", "error", "wall_time_s"]
+    metrics = columns[6:]
+    assert metrics == sorted(metrics)
+    assert {"collisions", "distance_m", "mean_speed_mps", "localisation.position_rmse_m",
+            "localisation.poles_matched", "completed", "sumo.max_persons"} <= set(metrics)
+    assert all(r["status"] == "ok" and r["error"] == "" and float(r["wall_time_s"]) > 0
+               for r in rows)
+    # the values are those of each run's summary.json
+    for outcome, row in zip(result.outcomes, rows, strict=True):
+        summary = outcome.summary
+        assert summary is not None
+        assert summary["seed"] == outcome.spec.seed
+        assert (outcome.spec.run_dir / "summary.json").is_file()
+        assert float(row["distance_m"]) == summary["cybercars"]["cc0"]["distance_m"]
+    # a slower cruise speed drives a shorter distance in 20 s
+    assert float(rows[0]["distance_m"]) < float(rows[2]["distance_m"])
+    assert not list(pool_sweep.out.rglob("*.tmp"))
+
+
+def test_pool_sweep_summary_md_and_plots(pool_sweep: Swept) -> None:
+    text = pool_sweep.summary_md
+    assert text.startswith("# Sweep of tiny\n")
+    assert "- seeds: 1-2 (2)" in text
+    assert f"`{CRUISE}` = 3, 4" in text
+    sections = text.split("\n## ")[1:]
+    assert [s.splitlines()[0] for s in sections] == [f"{CRUISE} = 3", f"{CRUISE} = 4"]
+    rows = read_csv(pool_sweep.out / "results.csv")
+    for section, cruise in zip(sections, ["3", "4"], strict=True):
+        assert "| metric | n | mean | 95 % CI | min | max |" in section
+        line = next(ln for ln in section.splitlines() if ln.startswith("| distance_m |"))
+        cells = [c.strip() for c in line.strip("|").split("|")]
+        values = [float(r["distance_m"]) for r in rows if r[CRUISE] == cruise]
+        mean = sum(values) / 2
+        assert cells[1] == "2"
+        assert float(cells[2]) == pytest.approx(mean, rel=1e-4)
+        low, high = (float(x) for x in cells[3].strip("[]").split(","))
+        half = sweep.t_quantile_975(1) * abs(values[0] - values[1]) / 2
+        assert low == pytest.approx(mean - half, rel=1e-4, abs=1e-3)
+        assert high == pytest.approx(mean + half, rel=1e-4, abs=1e-3)
+    plots = {p.name for p in (pool_sweep.out / "plots").iterdir()}
+    assert {"collisions.png", "mean_speed_mps.png", "localisation.position_rmse_m.png"} <= plots
+    assert {p.name for p in pool_sweep.result.plots} == plots
+    for plot in pool_sweep.result.plots:
+        assert plot.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_rerun_skips_the_complete_runs(pool_sweep: Swept, scenario: Path) -> None:
+    start = time.perf_counter()
+    result = sweep.run_sweep(scenario, SEEDS, SETS, pool_sweep.out, workers=2)
+    seconds = time.perf_counter() - start
+    assert [o.status for o in result.outcomes] == [sweep.SKIPPED_DONE] * 4
+    assert seconds < pool_sweep.seconds / 3, (seconds, pool_sweep.seconds)
+    drop = (*sweep.WALL_CLOCK_COLUMNS, "status")
+    assert read_csv(pool_sweep.out / "results.csv", drop) == \
+        read_csv_text(pool_sweep.results_csv, drop)
+    assert (pool_sweep.out / "summary.md").read_text() == pool_sweep.summary_md
+    # a run made from other inputs is not taken as done
+    spec = result.outcomes[0].spec
+    assert sweep.execute(spec).status == sweep.SKIPPED_DONE
+    assert sweep._done(dataclasses.replace(spec, inputs_sha256="other")) is None
+
+
+def read_csv_text(text: str, drop: tuple[str, ...]) -> list[dict[str, str]]:
+    return [{k: v for k, v in row.items() if k not in drop}
+            for row in csv.DictReader(io.StringIO(text))]
+
+
+def test_dask_cluster_gives_the_same_results_as_the_pool(
+        pool_sweep: Swept, scenario: Path, tmp_path: Path,
+        monkeypatch: pytest.MonkeyPatch) -> None:
+    from distributed import LocalCluster
+
+    def no_local_pool(*args: Any, **kwargs: Any) -> None:
+        raise AssertionError("the local pool was used instead of Dask")
+
+    monkeypatch.setattr(sweep, "_run_local", no_local_pool)
+    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                      dashboard_address=None) as cluster:
+        result = sweep.run_sweep(scenario, SEEDS, SETS, tmp_path, workers=1,
+                                 scheduler=cluster.scheduler_address)
+    assert [o.status for o in result.outcomes] == [sweep.OK] * 4, result.failed
+    assert result.notes == []
+    assert read_csv(tmp_path / "results.csv") == read_csv_text(
+        pool_sweep.results_csv, sweep.WALL_CLOCK_COLUMNS)
+    assert (tmp_path / "summary.md").read_text() == pool_sweep.summary_md
+
+
+@pytest.mark.slow
+def test_dask_workers_with_many_threads_still_run_one_simulation_at_a_time(
+        pool_sweep: Swept, scenario: Path, tmp_path: Path) -> None:
+    from distributed import LocalCluster
+
+    with LocalCluster(n_workers=1, threads_per_worker=2, processes=True,
+                      dashboard_address=None) as cluster:
+        result = sweep.run_sweep(scenario, SEEDS, SETS, tmp_path,
+                                 scheduler=cluster.scheduler_address)
+    assert [o.status for o in result.outcomes] == [sweep.OK] * 4, result.failed
+    assert len(result.notes) == 1
+    assert "--nthreads 1" in result.notes[0]
+    assert read_csv(tmp_path / "results.csv") == read_csv_text(
+        pool_sweep.results_csv, sweep.WALL_CLOCK_COLUMNS)
+
+
+def test_unreachable_dask_scheduler_is_a_run_error(scenario: Path, tmp_path: Path,
+                                                   monkeypatch: pytest.MonkeyPatch) -> None:
+    from cosim.errors import RunError
+
+    monkeypatch.setattr(sweep, "DASK_CONNECT_TIMEOUT_S", 1.0)
+    with pytest.raises(RunError, match=re.escape("cannot reach the Dask scheduler at tcp://127.0.0.1:9")):
+        sweep.run_sweep(scenario, [1], [], tmp_path, scheduler="tcp://127.0.0.1:9")
+    with pytest.raises(InputError, match="--scheduler"):
+        sweep.run_sweep(scenario, [1], [], tmp_path, scheduler="nonsense://x")
+
+
+# ---------------------------------------------------------------------- failures, CLI
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = cli._build_parser()
+    sub = next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction))
+    if "sweep" not in sub.choices:
+        sweep.add_parser(sub)
+    return parser
+
+
+def run_cli(*argv: str) -> tuple[int, str]:
+    args = build_parser().parse_args(["sweep", *argv])
+    stream = io.StringIO()
+    code = args.handler(args, Console(file=stream, width=200, highlight=False))
+    return code, stream.getvalue()
+
+
+def test_a_failing_run_is_recorded_and_the_others_complete(tmp_path: Path) -> None:
+    (tmp_path / "good.rou.xml").write_text("<routes/>\n")
+    (tmp_path / "bad.rou.xml").write_text(
+        '<routes><vehicle id="x" depart="0" route="nope"/></routes>\n')
+    path = write_scenario(tmp_path, ", route_files: [good.rou.xml]")
+    out = tmp_path / "out"
+    argv = (str(path), "--seeds", "1", "--set", "demand.route_files.0=good.rou.xml,bad.rou.xml",
+            "--out", str(out))
+    code, text = run_cli(*argv)
+    assert code == 1
+    assert "2 run(s) (2 variant(s) x 1 seed(s)): 1 ran, 0 already done, 1 failed" in text
+    assert "failed: demand.route_files.0=bad.rou.xml seed 1: SUMO failed: The route 'nope'" \
+        in text
+    rows = read_csv(out / "results.csv")
+    assert [(r["demand.route_files.0"], r["status"]) for r in rows] == [
+        ("good.rou.xml", "ok"), ("bad.rou.xml", "failed")]
+    assert rows[1]["error"].startswith("SUMO failed: The route 'nope'")
+    assert rows[1]["distance_m"] == "" and rows[0]["distance_m"] != ""
+    summary = (out / "summary.md").read_text()
+    assert "- runs: 2, 1 done, 1 failed" in summary
+    assert "- failed: seed 1: SUMO failed" in summary
+    # a rerun retries the failed run only
+    code, text = run_cli(*argv)
+    assert code == 1
+    assert "2 run(s) (2 variant(s) x 1 seed(s)): 0 ran, 1 already done, 1 failed" in text
+
+
+def test_cli_bad_set_is_one_input_error_before_anything_runs(scenario: Path,
+                                                             tmp_path: Path) -> None:
+    out = tmp_path / "out"
+    with pytest.raises(InputError) as info:
+        run_cli(str(scenario), "--seeds", "1-2", "--set", f"{CRUISE}=3,-1", "--out", str(out))
+    line = info.value.one_line()
+    assert line.startswith(f"--set {CRUISE}=-1: {scenario}")
+    assert not out.exists()
+    with pytest.raises(InputError, match="--set"):
+        run_cli(str(scenario), "--seeds", "1", "--set", "oops", "--out", str(out))
+
+
+def test_the_registered_command_end_to_end(scenario: Path, tmp_path: Path) -> None:
+    from tests.test_cli import cosim, one_error_line
+
+    sub = next(a for a in cli._build_parser()._actions
+               if isinstance(a, argparse._SubParsersAction))
+    if "sweep" not in sub.choices:
+        pytest.skip("cosim.cli does not register the sweep command yet")
+    done = cosim("sweep", str(scenario), "--seeds", "1-2", "--set", "cybercars.0.cruse=3",
+                 "--out", str(tmp_path / "out"))
+    assert one_error_line(done).startswith("error: --set cybercars.0.cruse=3: ")
+    assert not (tmp_path / "out").exists()
+
+
+@pytest.mark.parametrize("argv", [
+    ("--seeds", "3-1", "--out", "d"),
+    ("--seeds", "1", "--workers", "0", "--out", "d"),
+    ("--seeds", "1"),
+])
+def test_cli_bad_arguments_are_input_errors(scenario: Path, argv: tuple[str, ...]) -> None:
+    with pytest.raises(InputError, match="see 'cosim sweep --help'"):
+        build_parser().parse_args(["sweep", str(scenario), *argv])
+
+
+def test_cli_help_mentions_dask_threads() -> None:
+    parser = build_parser()
+    sub = next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction))
+    text = sub.choices["sweep"].format_help()
+    assert text.startswith("usage: cosim sweep SCENARIO --seeds SEEDS [--set KEY=V1,V2 ...]")
+    assert "--nthreads 1" in text
+
+
+# ---------------------------------------------------------------------- dying workers
+
+
+def crash_on_seed_2(spec: sweep.RunSpec) -> sweep.RunOutcome:
+    """Stands for a run that takes its worker process down (a segfault in SUMO)."""
+    if spec.seed == 2:
+        os._exit(3)
+    return sweep.RunOutcome(spec, sweep.OK, None, 0.0, {"cybercars": {}})
+
+
+def test_a_dying_worker_fails_its_own_run_only(scenario: Path, tmp_path: Path) -> None:
+    specs = sweep.plan_runs(scenario, [1, 2, 3, 4, 5], [], tmp_path)
+    outcomes: list[sweep.RunOutcome] = []
+    sweep._run_local(specs, 2, outcomes.append, fn=crash_on_seed_2)
+    status = {o.spec.seed: (o.status, o.error) for o in outcomes}
+    assert sorted(status) == [1, 2, 3, 4, 5]
+    assert status[2][0] == sweep.FAILED
+    assert "worker process running it died" in str(status[2][1])
+    assert all(status[s] == (sweep.OK, None) for s in (1, 3, 4, 5))
+    assert len(outcomes) == 5
