@@ -485,7 +485,7 @@ class ParkedVehicleEvent(_PathEvent):
     side: Literal["near", "far"] = "near"
     """Which side of the path: `near` right, `far` left."""
     lateral_offset_m: float | None = Field(None, ge=0.0, le=20.0)
-    """Distance of its centre from the path [m]; default: parked 0.3 m clear of the
+    """Distance of its centre from the path [m]; default: parked 0.5 m clear of the
     cybercar's width."""
     length_m: float = Field(4.5, gt=0.5, le=20.0)
     """Length [m]."""

@@ -37,8 +37,9 @@ from cosim.world.sumo_bridge import RoadUsers
 
 ADULT_DIAMETER_M = 0.48
 CHILD_DIAMETER_M = 0.35
-PARKED_CLEARANCE_M = 0.3
-"""Gap between a parked car and the cybercar's side when it passes [m]."""
+PARKED_CLEARANCE_M = 0.5
+"""Gap between a parked car and the cybercar's side when it passes [m] (beyond the
+default anticollision corridor margin of 0.4 m)."""
 CAR_GAP_M = 1.0
 """Gap between two parked cars [m]."""
 

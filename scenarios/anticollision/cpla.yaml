@@ -7,7 +7,7 @@
 name: cpla
 network: ../../networks/straight/straight.net.xml
 poles: ../../networks/straight/poles.geojson
-duration_s: 90
+duration_s: 150
 seed: 1
 cybercars:
   - id: cc0
@@ -17,7 +17,7 @@ cybercars:
 events:
   - type: pedestrian_along_path
     cybercar: cc0
-    at_path_distance_m: 120
+    at_path_distance_m: 60
     speed_mps: 1.39
     lateral_offset_m: 0.3
     direction: same
