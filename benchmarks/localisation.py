@@ -21,20 +21,13 @@ from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 from typing import Any
 
+from cosim.sweep import parse_seeds
+
 ROOT = Path(__file__).resolve().parent.parent
 MODES = ("ekf", "gps_odometry", "odometry", "ground_truth")
 METRICS = ("position_rmse_m", "position_p95_m", "position_max_m", "heading_rmse_deg")
 TARGETS = {"position_rmse_m": 0.25, "position_p95_m": 0.50, "position_max_m": 1.0,
            "heading_rmse_deg": 1.0}
-
-
-def seed_range(text: str) -> list[int]:
-    """`1-20` or `1,4,9` -> a list of seeds."""
-    out: list[int] = []
-    for part in text.split(","):
-        low, _, high = part.partition("-")
-        out += range(int(low), int(high or low) + 1)
-    return out
 
 
 def run_one(scenario: str, mode: str, seed: int, duration: float | None) -> dict[str, Any]:
@@ -55,7 +48,7 @@ def run_one(scenario: str, mode: str, seed: int, duration: float | None) -> dict
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--scenario", default=str(ROOT / "scenarios" / "demo.yaml"))
-    parser.add_argument("--seeds", type=seed_range, default=seed_range("1-20"))
+    parser.add_argument("--seeds", type=parse_seeds, default=parse_seeds("1-20"))
     parser.add_argument("--modes", default=",".join(MODES))
     parser.add_argument("--workers", type=int, default=2)
     parser.add_argument("--duration", type=float, default=None,

@@ -158,9 +158,11 @@ def anticollision_config(spec: CybercarSpec) -> AnticollisionConfig | None:
     vehicle = spec.vehicle.to_params()
     return AnticollisionConfig(
         enabled=True, half_width_m=0.5 * vehicle.width_m,
-        front_m=vehicle.rear_axle_to_front_m, margin_m=a.corridor_margin_m,
+        front_m=vehicle.rear_axle_to_front_m, rear_m=vehicle.rear_overhang_m,
+        margin_m=a.corridor_margin_m,
         min_distance_m=a.min_distance_m, reaction_time_s=a.reaction_time_s,
-        braking_mps2=a.braking_mps2, range_m=a.range_m, prediction_s=a.prediction_s)
+        braking_mps2=a.braking_mps2, range_m=a.range_m, prediction_s=a.prediction_s,
+        restart_delay_s=a.restart_delay_s)
 
 
 @dataclass

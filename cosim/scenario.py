@@ -382,6 +382,8 @@ class AnticollisionSpec(StrictModel):
     """How far ahead obstacles count [m]."""
     prediction_s: float = Field(3.0, ge=0.0, le=20.0)
     """How far ahead the tracks of moving obstacles are continued [s]."""
+    restart_delay_s: float = Field(1.0, ge=0.0, le=30.0)
+    """Time the corridor must stay clear before a stopped cybercar moves off [s]."""
 
 
 class CybercarSpec(StrictModel):

@@ -82,6 +82,7 @@ from rich.progress import (
 )
 
 from cosim.errors import InputError, RunError
+from cosim.results.writer import write_text
 
 __all__ = ["FAILED", "HEADLINE_METRICS", "OK", "SKIPPED_DONE", "WALL_CLOCK_COLUMNS",
            "RunOutcome", "RunSpec", "Stats", "SweepResult", "add_parser", "aggregation",
@@ -764,12 +765,6 @@ class SweepResult:
         return len({o.spec.variant for o in self.outcomes})
 
 
-def _write_atomic(path: Path, text: str) -> None:
-    tmp = path.with_name(path.name + ".tmp")
-    tmp.write_text(text, encoding="utf-8")
-    os.replace(tmp, path)
-
-
 def _cell(value: Any) -> str:
     if value is None:
         return ""
@@ -940,12 +935,12 @@ def _plots(plot_dir: Path, groups: Sequence[Sequence[RunOutcome]], metrics: Sequ
 def _write_outputs(result: SweepResult) -> None:
     outcomes = result.outcomes
     params, metrics, rows = _rows(outcomes)
-    _write_atomic(result.results_csv, _results_csv(params, metrics, rows))
+    write_text(result.results_csv, _results_csv(params, metrics, rows))
     rows_by_run = {(r_o.spec.variant_index, r_o.spec.seed): row
                    for r_o, row in zip(outcomes, rows, strict=True)}
     groups = _by_variant(outcomes)
     stats = [_variant_values(g, metrics, rows_by_run) for g in groups]
-    _write_atomic(result.summary_md,
+    write_text(result.summary_md,
                   _summary_md(result.scenario, result.seeds, result.sets, outcomes, metrics,
                               stats))
     result.plots = _plots(result.out_dir / "plots", groups, metrics, stats)

@@ -1,10 +1,13 @@
 """Anticollision (10 Hz): the speed the obstacles on the path allow.
 
-The corridor is the path ahead, as wide as the vehicle plus a margin each side, up to the
-scanner's range. What is in it now is read from the scan's points themselves (the exact
-near face of a parked car, say); what is about to enter it from the tracks of moving
+The corridor is the path from the vehicle's rear bumper ahead, as wide as the vehicle plus
+a margin each side, up to the scanner's range. What is in it now is read from the scan's
+points themselves (the exact near face of a parked car, say) and from the tracks that have
+gone out of sight beside the vehicle; what is about to enter it from the tracks of moving
 obstacles, continued at their estimated velocity for a few seconds (a pedestrian about to
-step onto the lane counts before it is on it). For the nearest of these, at a gap d from
+step onto the lane counts before it is on it). Anything beside the vehicle is at gap zero:
+the vehicle stands until it has gone. A vehicle that had to stop moves off again only once
+the corridor has stayed clear for `restart_delay_s`. For the nearest of these, at a gap d from
 the front bumper, the allowed speed follows the stopping-distance law
 
     v t_r + v^2 / (2 a) = d - d_min   ->   v = sqrt((a t_r)^2 + 2 a (d - d_min)) - a t_r
@@ -42,6 +45,8 @@ class AnticollisionConfig:
     """Half the vehicle width [m]."""
     front_m: float
     """Distance from M to the front bumper [m]."""
+    rear_m: float
+    """Distance from the rear bumper to M [m]."""
     margin_m: float
     """Corridor margin each side, beyond the vehicle's half width [m]."""
     min_distance_m: float
@@ -58,6 +63,8 @@ class AnticollisionConfig:
     """Tracks slower than this are taken as standing still."""
     min_hits: int = 2
     """Scans a track needs before its velocity is trusted."""
+    restart_delay_s: float = 1.0
+    """Time the corridor must stay clear before a stopped vehicle moves off [s]."""
 
 
 BRAKE_START_FRACTION = 0.5
@@ -127,23 +134,28 @@ def clearance(path: PathMessage, progress_m: float, obstacles: list[Obstacle],
     if not config.enabled:
         return CLEAR
     front = progress_m + config.front_m
+    rear = progress_m - config.rear_m
     end = front + config.range_m
     half = config.half_width_m + config.margin_m
     best = CLEAR
     if points is not None and len(points.x_m):
-        along, across = _corridor_coordinates(path, front, end, points.x_m, points.y_m)
-        inside = (across <= half) & (along > progress_m) & (along < end)
+        along, across = _corridor_coordinates(path, rear, end, points.x_m, points.y_m)
+        inside = (across <= half) & (along > rear) & (along < end)
         if inside.any():
             gap = max(float(along[inside].min()) - front, 0.0)
             best = Clearance(allowed_speed(gap, config), gap, None)
-    steps = np.linspace(0.0, config.prediction_s, int(config.prediction_s / 0.25) + 1)[1:]
+    steps = np.linspace(0.0, config.prediction_s, int(config.prediction_s / 0.25) + 1)
     for ob in obstacles:
-        if ob.hits < config.min_hits or ob.speed_mps <= config.moving_above_mps:
-            continue
-        x = ob.x_m + ob.vx_mps * steps
-        y = ob.y_m + ob.vy_mps * steps
-        along, across = _corridor_coordinates(path, front, end, x, y)
-        inside = (across - ob.radius_m <= half) & (along > progress_m) & (along < end)
+        moving = ob.hits >= config.min_hits and ob.speed_mps > config.moving_above_mps
+        if ob.seen and not moving:
+            continue  # its points speak for it
+        times = steps if moving else steps[:1]
+        if ob.seen:
+            times = times[1:]
+        x = ob.x_m + ob.vx_mps * times
+        y = ob.y_m + ob.vy_mps * times
+        along, across = _corridor_coordinates(path, rear, end, x, y)
+        inside = (across - ob.radius_m <= half) & (along + ob.radius_m > rear) & (along < end)
         if not inside.any():
             continue
         gap = max(float(along[inside].min()) - ob.radius_m - front, 0.0)
@@ -152,10 +164,10 @@ def clearance(path: PathMessage, progress_m: float, obstacles: list[Obstacle],
     return best
 
 
-def _corridor_coordinates(path: PathMessage, front_m: float, end_m: float, x: FloatArray,
+def _corridor_coordinates(path: PathMessage, start_m: float, end_m: float, x: FloatArray,
                           y: FloatArray) -> tuple[FloatArray, FloatArray]:
     """Arc length and distance from the path of points, over the corridor's stretch."""
-    along, across = _along_and_across(path, front_m - 3.0, end_m, x, y)
+    along, across = _along_and_across(path, start_m - 1.0, end_m, x, y)
     if path.loop and end_m > path.length_m:  # the corridor runs on past the seam
         along2, across2 = _along_and_across(path, 0.0, end_m - path.length_m, x, y)
         nearer = across2 < across

@@ -195,7 +195,7 @@ class OnboardComputer:
             for scan in self.obstacle_scan_box.drain():
                 self.points = obstacle_points(scan, self.pose, mount.mount_x_m,
                                               mount.mount_y_m)
-                self.obstacles = tracker.update(scan.t_s, clusters(self.points))
+                self.obstacles = tracker.update(scan.t_s, clusters(self.points), self.pose)
         speed = self.increment.speed_mps if self.increment else 0.0
         self.target_box.post(self.planner.plan(t_s, self.pose, speed, self.obstacles,
                                                self.points))

@@ -74,6 +74,7 @@ class TargetPlanner:
         self.config = config
         self._cursor = PolylineCursor(path.x_m, path.y_m, path.s_m, path.loop)
         self._heading = np.unwrap(path.heading_rad)
+        self._blocked_s = -math.inf
 
     def plan(self, t_s: float, pose: PoseEstimate, speed_mps: float,
              obstacles: list[Obstacle] | None = None, points: ScanPoints | None = None
@@ -95,8 +96,13 @@ class TargetPlanner:
             preview = min(cfg.speed_preview_s * speed_mps, 0.5 * max(remaining, 0.0))
             speed = 0.0 if finished else self._speed_ahead(s, preview)
         clear = CLEAR
-        if cfg.anticollision is not None and (obstacles or points is not None):
-            clear = clearance(path, s, obstacles or [], points, cfg.anticollision)
+        ac = cfg.anticollision
+        if ac is not None and (obstacles or points is not None):
+            clear = clearance(path, s, obstacles or [], points, ac)
+            if speed_mps < 0.05 and clear.speed_mps < 0.05:
+                self._blocked_s = t_s
+            if t_s - self._blocked_s < ac.restart_delay_s and speed_mps < 0.05:
+                clear = Clearance(0.0, min(clear.gap_m, ac.min_distance_m), clear.obstacle_id)
         return Target(t_s, x, y, heading, min(speed, clear.speed_mps), lookahead, s, finished,
                       clear)
 

@@ -5,7 +5,9 @@ clusters of neighbouring beams, projected into the net frame with the estimated 
 associated with the tracks of the previous scans (nearest neighbour inside a gate). Each
 track is a constant-velocity Kalman filter on the cluster's centre, so that every obstacle
 has a position, a velocity and an extent (the radius of its cluster). A track that is not
-seen for a few scans is dropped.
+seen for a few scans is dropped, unless it was last seen close to the vehicle and has gone
+out of the scanner's sight beside it: a pedestrian walking along the vehicle's side is kept,
+coasting at its last velocity, for a couple of seconds.
 """
 
 from __future__ import annotations
@@ -50,6 +52,8 @@ class Obstacle:
     radius_m: float
     hits: int
     """Scans that have seen it."""
+    seen: bool = True
+    """Seen in the latest scan (False: coasting on its last velocity)."""
 
     @property
     def speed_mps(self) -> float:
@@ -71,6 +75,10 @@ class TrackerConfig:
     """Unknown accelerations of obstacles (process noise) [m/s^2]."""
     max_missed_scans: int = 5
     """Scans without a cluster after which a track is dropped."""
+    blind_missed_scans: int = 25
+    """The same, for a track gone out of sight beside the vehicle."""
+    blind_radius_m: float = 4.0
+    """How close to the vehicle a track must be to count as beside it [m]."""
 
 
 @dataclass(frozen=True, slots=True, eq=False)
@@ -133,7 +141,7 @@ class ObstacleTracker:
     _tracks: list[_Track] = field(default_factory=list)
     _next_id: int = 0
 
-    def update(self, t_s: float, found: list[Cluster]) -> list[Obstacle]:
+    def update(self, t_s: float, found: list[Cluster], pose: PoseEstimate) -> list[Obstacle]:
         """Predict every track to `t_s`, associate the clusters, update; the tracks now."""
         for track in self._tracks:
             self._predict(track, t_s)
@@ -155,12 +163,20 @@ class ObstacleTracker:
         for i, track in enumerate(self._tracks):
             if i not in used_tracks:
                 track.missed += 1
-        self._tracks = [t for t in self._tracks if t.missed <= self.config.max_missed_scans]
+        self._tracks = [t for t in self._tracks if t.missed <= self._patience(t, pose)]
         for k, cluster in enumerate(found):
             if k not in used_clusters:
                 self._start(t_s, cluster)
         return [Obstacle(t.id, float(t.x[0]), float(t.x[1]), float(t.x[2]), float(t.x[3]),
-                         t.radius, t.hits) for t in self._tracks]
+                         t.radius, t.hits, t.missed == 0) for t in self._tracks]
+
+    def _patience(self, track: _Track, pose: PoseEstimate) -> int:
+        """Scans a track may go unseen: longer beside the vehicle, behind the scanner."""
+        cfg = self.config
+        dx, dy = track.x[0] - pose.x_m, track.x[1] - pose.y_m
+        ahead = dx * math.cos(pose.heading_rad) + dy * math.sin(pose.heading_rad)
+        beside = math.hypot(dx, dy) <= cfg.blind_radius_m and ahead < cfg.mount_x_m
+        return cfg.blind_missed_scans if beside else cfg.max_missed_scans
 
     def _start(self, t_s: float, cluster: Cluster) -> None:
         sigma = self.config.measurement_std_m

@@ -21,7 +21,8 @@ from cosim.track import drive
 from cosim.world.sumo_bridge import RoadUsers
 from tests.conftest import STRAIGHT_NET
 
-CONFIG = AnticollisionConfig(enabled=True, half_width_m=0.6, front_m=2.05, margin_m=0.4,
+CONFIG = AnticollisionConfig(enabled=True, half_width_m=0.6, front_m=2.05, rear_m=0.35,
+                             margin_m=0.4,
                              min_distance_m=1.5, reaction_time_s=0.3, braking_mps2=2.5,
                              range_m=20.0, prediction_s=3.0)
 
@@ -63,6 +64,9 @@ def test_only_returns_in_the_corridor_ahead_count() -> None:
     assert inside.speed_mps == pytest.approx(allowed_speed(inside.gap_m, CONFIG), abs=0.01)
     assert clearance(path, 10.0, [], points((20.0, 1.1)), CONFIG) == CLEAR  # beside the lane
     assert clearance(path, 10.0, [], points((5.0, 0.0)), CONFIG) == CLEAR   # behind
+    beside = clearance(path, 10.0, [], points((11.0, 0.9)), CONFIG)          # by its side
+    assert beside.gap_m == 0.0
+    assert beside.speed_mps == 0.0
     assert clearance(path, 10.0, [], points((40.0, 0.0)), CONFIG) == CLEAR  # beyond 20 m
     nearest = clearance(path, 10.0, [], points((25.0, 0.0), (18.0, -0.5)), CONFIG)
     assert nearest.gap_m == pytest.approx(18.0 - 12.05, abs=0.01)

@@ -7,7 +7,13 @@ import pytest
 
 from cosim.messages import LadarScan
 from cosim.onboard.localisation import PoseEstimate
-from cosim.onboard.obstacles import ObstacleTracker, TrackerConfig, clusters, obstacle_points
+from cosim.onboard.obstacles import (
+    Cluster,
+    ObstacleTracker,
+    TrackerConfig,
+    clusters,
+    obstacle_points,
+)
 from cosim.world.sensors.ladar import Ladar, LadarParams, TruePoles, build_scene
 from cosim.world.sumo_bridge import RoadUsers
 from tests.world.sensors.test_ladar import users
@@ -43,7 +49,7 @@ def test_the_velocity_of_a_walking_pedestrian_is_known_within_a_second() -> None
     for k in range(11):  # 10 Hz, 1 s
         t = 0.1 * k
         scan = scan_of(t, users([(11.0, -3.0 + speed * t, 0.24)]), k)
-        obstacles = tracker.update(t, clusters(obstacle_points(scan, POSE, 2.0, 0.0)))
+        obstacles = tracker.update(t, clusters(obstacle_points(scan, POSE, 2.0, 0.0)), POSE)
     (person,) = obstacles
     assert person.vx_mps == pytest.approx(0.0, abs=0.2)
     assert person.vy_mps == pytest.approx(speed, abs=0.2)
@@ -54,13 +60,25 @@ def test_a_track_lost_for_a_few_scans_is_dropped_and_a_new_one_started() -> None
     tracker = ObstacleTracker(TrackerConfig(mount_x_m=2.0, mount_y_m=0.0))
     standing = users([(8.0, 0.0, 0.24)])
     first = tracker.update(0.0, clusters(obstacle_points(scan_of(0.0, standing, 0), POSE, 2.0,
-                                                         0.0)))
+                                                         0.0)), POSE)
     for k in range(1, 8):
-        tracker.update(0.1 * k, [])
+        tracker.update(0.1 * k, [], POSE)
     again = tracker.update(0.8, clusters(obstacle_points(scan_of(0.8, standing, 1), POSE,
-                                                         2.0, 0.0)))
+                                                         2.0, 0.0)), POSE)
     assert [o.id for o in first] == [0]
     assert [o.id for o in again] == [1]
+
+
+def test_a_track_gone_out_of_sight_beside_the_vehicle_is_kept_longer() -> None:
+    # last seen 1 m behind the scanner (mounted 2 m ahead of M): by the vehicle's side, or 6 m
+    # away from it; 1.4 s later the first is still tracked, the second long dropped
+    for y, kept in ((1.0, True), (6.0, False)):
+        tracker = ObstacleTracker(TrackerConfig(mount_x_m=2.0, mount_y_m=0.0))
+        tracker.update(0.0, [Cluster(1.0, y, 0.24, 8)], POSE)
+        for k in range(1, 15):
+            tracks = tracker.update(0.1 * k, [], POSE)
+        assert (len(tracks) == 1) is kept
+        assert all(not t.seen for t in tracks)
 
 
 def test_poles_are_not_obstacles() -> None:
