@@ -31,6 +31,7 @@ from cosim.scenario import CybercarSpec
 from cosim.world.central import PathFollower, PlannedPath
 from cosim.world.contacts import ContactMonitor
 from cosim.world.sensors.ladar import ScanScene, TruePoles, build_scene
+from cosim.world.sensors.proximity import ring_layout
 from cosim.world.sumo_bridge import RoadUsers
 from cosim.world.vehicle import CybercarBody, placed_at_start
 from poles_gis.database import PoleDatabase
@@ -144,7 +145,8 @@ def onboard_config(spec: CybercarSpec, clock: Clock, pole_diameter_m: float = 0.
             max_steer_rad=vehicle.max_steer_rad,
             max_steer_rate_radps=vehicle.max_steer_rate_radps,
             max_accel_mps2=min(vehicle.max_accel_mps2, g.accel_comfort_mps2),
-            max_brake_mps2=vehicle.max_brake_mps2, anticollision=anticollision_config(spec)),
+            max_brake_mps2=vehicle.max_brake_mps2, anticollision=anticollision_config(spec),
+            end_brake_mps2=0.8 * g.decel_comfort_mps2),
         base_rate_hz=clock.base_rate_hz,
         planning_divider=clock.base_rate_hz // 10,
     )
@@ -162,7 +164,10 @@ def anticollision_config(spec: CybercarSpec) -> AnticollisionConfig | None:
         margin_m=a.corridor_margin_m,
         min_distance_m=a.min_distance_m, reaction_time_s=a.reaction_time_s,
         braking_mps2=a.braking_mps2, range_m=a.range_m, prediction_s=a.prediction_s,
-        restart_delay_s=a.restart_delay_s)
+        restart_delay_s=a.restart_delay_s,
+        proximity_groups=(tuple(t.group for t in ring_layout(vehicle))
+                          if spec.sensors.proximity.enabled else ()),
+        proximity_hold_m=a.proximity_hold_m, proximity_stop_m=a.proximity_stop_m)
 
 
 @dataclass

@@ -79,6 +79,28 @@ def rectangles_overlap(corners_a: FloatArray, corners_b: FloatArray) -> NDArray[
     return overlap
 
 
+def rectangle_nearest_points(
+    corners: FloatArray, x_m: FloatArray, y_m: FloatArray
+) -> tuple[FloatArray, FloatArray]:
+    """The point of one rectangle (its inside included) nearest to each of N points [m].
+
+    Args:
+        corners: corners of the rectangle, shape (4, 2), counter-clockwise, as given by
+            `rectangle_corners`.
+        x_m, y_m: the points, shape (N,).
+    """
+    origin = corners[0]
+    u = corners[1] - corners[0]
+    v = corners[3] - corners[0]
+    lu, lv = float(np.hypot(*u)), float(np.hypot(*v))
+    d = np.stack([x_m - origin[0], y_m - origin[1]], axis=-1)
+    pu = np.clip(d @ (u / lu), 0.0, lu)
+    pv = np.clip(d @ (v / lv), 0.0, lv)
+    nx = origin[0] + pu * u[0] / lu + pv * v[0] / lv
+    ny = origin[1] + pu * u[1] / lu + pv * v[1] / lv
+    return np.asarray(nx, dtype=np.float64), np.asarray(ny, dtype=np.float64)
+
+
 def rectangle_circle_distance(
     corners: FloatArray, cx_m: FloatArray, cy_m: FloatArray
 ) -> FloatArray:
@@ -89,16 +111,8 @@ def rectangle_circle_distance(
             `rectangle_corners`.
         cx_m, cy_m: centres, shape (N,).
     """
-    origin = corners[0]
-    u = corners[1] - corners[0]
-    v = corners[3] - corners[0]
-    lu, lv = float(np.hypot(*u)), float(np.hypot(*v))
-    d = np.stack([cx_m - origin[0], cy_m - origin[1]], axis=-1)
-    pu = d @ (u / lu)
-    pv = d @ (v / lv)
-    du = np.maximum(np.maximum(-pu, pu - lu), 0.0)
-    dv = np.maximum(np.maximum(-pv, pv - lv), 0.0)
-    return np.asarray(np.hypot(du, dv), dtype=np.float64)
+    nx, ny = rectangle_nearest_points(corners, cx_m, cy_m)
+    return np.asarray(np.hypot(cx_m - nx, cy_m - ny), dtype=np.float64)
 
 
 def polyline_lengths(x_m: FloatArray, y_m: FloatArray) -> FloatArray:

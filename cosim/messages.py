@@ -110,6 +110,26 @@ class LadarScan:
                                                                     dtype=np.float64)
 
 
+@dataclass(frozen=True, slots=True, eq=False)
+class ProximityReading:
+    """One reading of the ultrasonic proximity ring, 10 Hz.
+
+    Transducer i is the i-th of the ring's layout (`cosim.world.sensors.proximity`), which
+    the onboard software knows from its configuration. The array is read-only.
+
+    Attributes:
+        t_s: measurement time [s].
+        ranges_m: distance from each transducer to the nearest echo in its cone [m]; NaN
+            where there is none within range.
+    """
+
+    t_s: float
+    ranges_m: FloatArray
+
+    def __post_init__(self) -> None:
+        self.ranges_m.flags.writeable = False
+
+
 @dataclass(frozen=True, slots=True)
 class PoseFix:
     """A pose measured by a perfect pose sensor (the `ground_truth` localisation mode).

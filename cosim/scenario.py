@@ -314,6 +314,19 @@ class LadarSpec(StrictModel):
     """Scanner position left of the centre line [m]."""
 
 
+class ProximitySpec(StrictModel):
+    """Ultrasonic proximity ring (12 transducers: 3 front, 3 each side, 3 rear), 10 Hz."""
+
+    enabled: bool = True
+    """Fit the ring (its readings guard the blind zone of the LADAR beside the vehicle)."""
+    max_range_m: float = Field(2.0, gt=0.2, le=6.0)
+    """Farthest echo reported [m]."""
+    half_angle_deg: float = Field(30.0, gt=1.0, le=80.0)
+    """Half the opening of a transducer's cone [deg]."""
+    noise_m: float = Field(0.01, ge=0.0, le=0.5)
+    """Range noise standard deviation [m]."""
+
+
 class SensorsSpec(StrictModel):
     """The cybercar's sensors (each with its own random generator)."""
 
@@ -327,6 +340,8 @@ class SensorsSpec(StrictModel):
     """GPS receiver."""
     ladar: LadarSpec = LadarSpec()
     """Laser scanner."""
+    proximity: ProximitySpec = ProximitySpec()
+    """Ultrasonic proximity ring."""
 
 
 class GuidanceSpec(StrictModel):
@@ -384,6 +399,21 @@ class AnticollisionSpec(StrictModel):
     """How far ahead the tracks of moving obstacles are continued [s]."""
     restart_delay_s: float = Field(1.0, ge=0.0, le=30.0)
     """Time the corridor must stay clear before a stopped cybercar moves off [s]."""
+    proximity_hold_m: float = Field(0.4, ge=0.0, le=3.0)
+    """A stopped cybercar does not move off while the proximity ring reads anything nearer
+    than this ahead or beside it [m]."""
+    proximity_stop_m: float = Field(0.25, ge=0.0, le=3.0)
+    """A moving cybercar stops when the ring reads anything nearer than this ahead of it
+    [m]."""
+
+    @model_validator(mode="after")
+    def _stop_within_hold(self) -> Self:
+        if self.proximity_stop_m > self.proximity_hold_m:
+            raise ValueError(
+                "proximity_stop_m must not exceed proximity_hold_m (a cybercar would move "
+                f"off only to stop again); got {self.proximity_stop_m} > "
+                f"{self.proximity_hold_m}")
+        return self
 
 
 class CybercarSpec(StrictModel):
@@ -539,6 +569,10 @@ class DemandSpec(StrictModel):
     """Bicycles departing per hour, on random routable trips."""
     route_files: list[InputFile] = []
     """Extra SUMO route files, loaded as they are."""
+    pedestrian_jam_time_s: float = Field(10.0, gt=0.0, le=3600.0)
+    """Time a SUMO pedestrian blocked in a jam (by other pedestrians, or by a standing
+    vehicle on a shared lane) waits before squeezing past [s]; SUMO's own default, 300 s,
+    lets a pedestrian and a cybercar that wait for each other stand for five minutes."""
 
 
 class Scenario(StrictModel):

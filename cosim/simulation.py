@@ -148,7 +148,9 @@ class Simulation:
                 self._announce("starting SUMO")
                 self.bridge.start(scenario.network, routes,
                                   step_length_s=scenario.step_length_s, seed=scenario.seed,
-                                  log_file=self.run_dir / "sumo.log")
+                                  log_file=self.run_dir / "sumo.log",
+                                  extra_args=("--pedestrian.striping.jamtime",
+                                              repr(scenario.demand.pedestrian_jam_time_s)))
                 self._insert_actors()
                 self._announce("running")
                 for step in range(steps):
@@ -309,6 +311,7 @@ class Simulation:
                       "other": contact.other_id, "kind": contact.kind,
                       "cybercar_speed_mps": contact.cybercar_speed_mps,
                       "other_speed_mps": contact.other_speed_mps,
+                      "cybercar_closing_mps": contact.cybercar_closing_mps,
                       "x": body.state.x_m, "y": body.state.y_m}
             car.contact_log.append(record)
             events.write(record)

@@ -1093,9 +1093,15 @@ def cmd_sweep(args: argparse.Namespace, console: Console) -> int:
 
             result = run_sweep(args.scenario, seeds, sets, args.out, workers=args.workers,
                                scheduler=args.scheduler, progress=progress)
-    else:
+    else:  # a log: one line per finished run
+        def log(outcome: RunOutcome, finished: int, total: int) -> None:
+            took = (f" in {outcome.wall_time_s:.0f} s" if outcome.wall_time_s is not None
+                    else "")
+            console.print(f"[{finished}/{total}] {outcome.spec.label}: {outcome.status}{took}",
+                          markup=False, highlight=False)
+
         result = run_sweep(args.scenario, seeds, sets, args.out, workers=args.workers,
-                           scheduler=args.scheduler)
+                           scheduler=args.scheduler, progress=log)
     _print_result(console, result)
     return 1 if result.failed else 0
 

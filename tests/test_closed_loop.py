@@ -73,6 +73,19 @@ def test_tracks_a_corner_and_stops_at_the_end(radius: float) -> None:
     assert body.odometer_m == pytest.approx(path.length_m, abs=0.2)
 
 
+@pytest.mark.parametrize("cruise", [2.0, 3.5, 5.0])
+def test_lands_on_the_end_of_the_path_without_overshooting(cruise: float) -> None:
+    """The speed loop lags its braking profile; the end braking takes the stop over."""
+    path = corner_path(8.0, straight=40.0, cruise=cruise)
+    _, body = drive(path, 60.0, cruise_speed_mps=cruise)
+    cursor = PolylineCursor(path.x_m, path.y_m, path.s_m, path.loop)
+    s_end, _ = cursor.locate(body.state.x_m, body.state.y_m)
+    past = (body.state.y_m - path.y_m[-1])  # the path ends heading north
+    assert body.state.speed_mps == 0.0
+    assert path.length_m - s_end < 0.06
+    assert past < 0.02
+
+
 def test_reaches_the_cruise_speed_on_the_straight() -> None:
     path = corner_path(8.0, straight=60.0)
     spec_speed = 4.0

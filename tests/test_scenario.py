@@ -93,6 +93,9 @@ def test_overrides_replace_fields_and_are_validated(scenario_dir: Path) -> None:
     ("  - id: cc0", "  - id: 'c c'", "cybercars[0].id", 12, "pattern"),
     ("network: net.xml", "network: missing.xml", "network", 2, "file not found"),
     ("name: demo", "nme: demo", "nme", 1, "did you mean 'name'"),
+    ("    localisation: {mode: ground_truth}",
+     "    localisation: {mode: ground_truth}\n    anticollision: {proximity_stop_m: 0.6}",
+     "cybercars[0].anticollision", 17, "must not exceed proximity_hold_m"),
 ])
 def test_bad_fields_name_the_file_line_and_field(scenario_dir: Path, replace: str, by: str,
                                                  field: str, line: int, message: str) -> None:

@@ -426,6 +426,11 @@ def test_a_failing_run_is_recorded_and_the_others_complete(tmp_path: Path) -> No
     assert [(r["demand.route_files.0"], r["status"]) for r in rows] == [
         ("good.rou.xml", "ok"), ("bad.rou.xml", "failed")]
     assert rows[1]["error"].startswith("SUMO failed: The route 'nope'")
+    # not a terminal: one progress line per finished run
+    assert re.search(r"^\[\d/2\] demand.route_files.0=good.rou.xml seed 1: ok in \d+ s$",
+                     text, re.MULTILINE)
+    assert re.search(r"^\[\d/2\] demand.route_files.0=bad.rou.xml seed 1: failed in \d+ s$", text,
+                     re.MULTILINE)
     assert rows[1]["distance_m"] == "" and rows[0]["distance_m"] != ""
     summary = (out / "summary.md").read_text()
     assert "- runs: 2, 1 done, 1 failed" in summary

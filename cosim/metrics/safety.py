@@ -925,7 +925,18 @@ SAFETY_KEYS = ("collisions", "collisions_at_fault", "min_distance_pedestrian_m",
 """Keys of the dict returned by `safety_metrics`, in order."""
 
 AT_FAULT_SPEED_MPS = 0.1
-"""A contact counts against the cybercar when it was moving faster than this [m/s]."""
+"""A contact counts against the cybercar when it was moving towards the other road user
+faster than this [m/s] (``cybercar_closing_mps`` of the contact event; its speed, for events
+that do not carry it)."""
+
+
+def at_fault(event: Mapping[str, Any]) -> bool:
+    """Whether a contact event counts against the cybercar: it drove into the other road
+    user, rather than standing or being walked or driven into from the side."""
+    closing = event.get("cybercar_closing_mps")
+    if closing is None:
+        closing = event.get("cybercar_speed_mps")
+    return float(closing or 0.0) > AT_FAULT_SPEED_MPS
 
 
 def _json_float(value: float | None) -> float | None:
@@ -947,7 +958,8 @@ def safety_metrics(ego: EgoTrack, neighbours: object, contacts: Iterable[Mapping
         ego: the cybercar's true trajectory.
         neighbours: the road users around it (see `as_neighbour_arrays`).
         contacts: contact events of this cybercar, ``{"t", "other", "kind",
-            "cybercar_speed_mps", "other_speed_mps"}``, one per contact onset.
+            "cybercar_speed_mps", "other_speed_mps", "cybercar_closing_mps"}``, one per
+            contact onset.
         depart_s, arrival_s: departure and arrival times [s].
 
     Returns:
@@ -955,15 +967,14 @@ def safety_metrics(ego: EgoTrack, neighbours: object, contacts: Iterable[Mapping
         type, no inf or NaN), so it goes through ``json.dumps`` as it is.
     """
     events = list(contacts)
-    at_fault = sum(float(e.get("cybercar_speed_mps") or 0.0) > AT_FAULT_SPEED_MPS
-                   for e in events)
+    faults = sum(at_fault(e) for e in events)
     start = float(ego.t[0]) if depart_s is None else float(depart_s)
     end = float(ego.t[-1]) if arrival_s is None else float(arrival_s)
     travel = end - start
     trip = ego.between(start, end)
     out: dict[str, float | int | None] = dict.fromkeys(SAFETY_KEYS)
     out["collisions"] = len(events)
-    out["collisions_at_fault"] = int(at_fault)
+    out["collisions_at_fault"] = int(faults)
     out["travel_time_s"] = _json_float(travel) if travel >= 0 else None
     out["conflicts_ttc_below_1_5s"] = 0
     out["emergency_stops"] = 0

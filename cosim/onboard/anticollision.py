@@ -1,13 +1,17 @@
 """Anticollision (10 Hz): the speed the obstacles on the path allow.
 
-The corridor is the path from the vehicle's rear bumper ahead, as wide as the vehicle plus
-a margin each side, up to the scanner's range. What is in it now is read from the scan's
-points themselves (the exact near face of a parked car, say) and from the tracks that have
-gone out of sight beside the vehicle; what is about to enter it from the tracks of moving
-obstacles, continued at their estimated velocity for a few seconds (a pedestrian about to
-step onto the lane counts before it is on it). Anything beside the vehicle is at gap zero:
-the vehicle stands until it has gone. A vehicle that had to stop moves off again only once
-the corridor has stayed clear for `restart_delay_s`. For the nearest of these, at a gap d from
+The corridor is the path ahead of the vehicle's front bumper, as wide as the vehicle plus a
+margin each side, up to the scanner's range. What is in it now is read from the scan's
+points themselves (the exact near face of a parked car, say); what is about to enter it
+from the tracks of moving obstacles, continued at their estimated velocity for a few
+seconds (a pedestrian about to step onto the lane counts before it is on it). For a
+standing vehicle the corridor starts at its rear bumper, and the tracks that have gone out
+of sight beside it count too: anything beside it is at gap zero, and it stands until that
+has gone. A vehicle that had to stop moves off again only once
+the corridor has stayed clear for `restart_delay_s`. The ultrasonic proximity ring guards the
+scanner's blind zone beside the vehicle: a stopped vehicle does not move off while it reads
+an echo within `proximity_hold_m` ahead or beside, and a moving one stops when an echo ahead
+comes within `proximity_stop_m`. For the nearest of these, at a gap d from
 the front bumper, the allowed speed follows the stopping-distance law
 
     v t_r + v^2 / (2 a) = d - d_min   ->   v = sqrt((a t_r)^2 + 2 a (d - d_min)) - a t_r
@@ -32,7 +36,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from cosim.geometry import FloatArray
-from cosim.messages import PathMessage
+from cosim.messages import PathMessage, ProximityReading
 from cosim.onboard.obstacles import Obstacle, ScanPoints
 
 
@@ -65,6 +69,14 @@ class AnticollisionConfig:
     """Scans a track needs before its velocity is trusted."""
     restart_delay_s: float = 1.0
     """Time the corridor must stay clear before a stopped vehicle moves off [s]."""
+    proximity_groups: tuple[str, ...] = ()
+    """Which way each transducer of the proximity ring faces (`front`, `left`, `right`,
+    `rear`), in the order of its readings; empty without a ring."""
+    proximity_hold_m: float = 0.4
+    """A stopped vehicle does not move off while the ring reads nearer than this ahead or
+    beside it [m]."""
+    proximity_stop_m: float = 0.25
+    """A moving vehicle stops when the ring reads nearer than this ahead of it [m]."""
 
 
 BRAKE_START_FRACTION = 0.5
@@ -129,12 +141,17 @@ def _along_and_across(path: PathMessage, s_from: float, s_to: float, x: FloatArr
 
 
 def clearance(path: PathMessage, progress_m: float, obstacles: list[Obstacle],
-              points: ScanPoints | None, config: AnticollisionConfig) -> Clearance:
-    """The speed the obstacles allow, for a vehicle `progress_m` along its path."""
+              points: ScanPoints | None, config: AnticollisionConfig,
+              standing: bool = False) -> Clearance:
+    """The speed the obstacles allow, for a vehicle `progress_m` along its path.
+
+    The corridor starts at the front bumper of a moving vehicle (it does not close on what
+    is beside it) and at the rear bumper of a `standing` one (it does not move off beside
+    someone)."""
     if not config.enabled:
         return CLEAR
     front = progress_m + config.front_m
-    rear = progress_m - config.rear_m
+    rear = progress_m - config.rear_m if standing else front
     end = front + config.range_m
     half = config.half_width_m + config.margin_m
     best = CLEAR
@@ -162,6 +179,34 @@ def clearance(path: PathMessage, progress_m: float, obstacles: list[Obstacle],
         if gap < best.gap_m:
             best = Clearance(allowed_speed(gap, config), gap, ob.id)
     return best
+
+
+def nearest_echo(reading: ProximityReading | None, config: AnticollisionConfig,
+                 groups: tuple[str, ...] = ("front", "left", "right")) -> float:
+    """The nearest echo of the proximity ring's transducers facing `groups` [m] (inf if
+    none)."""
+    if reading is None or not config.proximity_groups:
+        return math.inf
+    near = [r for r, g in zip(reading.ranges_m, config.proximity_groups, strict=True)
+            if g in groups and not math.isnan(r)]
+    return float(min(near)) if near else math.inf
+
+
+def proximity_guard(clear: Clearance, reading: ProximityReading | None, speed_mps: float,
+                    config: AnticollisionConfig) -> Clearance:
+    """The clearance once the proximity ring has had its say.
+
+    A standing vehicle does not move off while an echo ahead or beside it is within the
+    hold distance. A moving one stops (gap zero: the emergency brake) when an echo ahead
+    comes within the stop distance; echoes beside a moving vehicle do not stop it, as it
+    does not close on them and braking would not keep off someone walking into its side.
+    """
+    if speed_mps < 0.05:
+        if nearest_echo(reading, config) < config.proximity_hold_m:
+            return Clearance(0.0, 0.0, None)
+    elif nearest_echo(reading, config, ("front",)) < config.proximity_stop_m:
+        return Clearance(0.0, 0.0, None)
+    return clear
 
 
 def _corridor_coordinates(path: PathMessage, start_m: float, end_m: float, x: FloatArray,

@@ -6,7 +6,8 @@ Tasks, in the order they run within a base tick:
     localisation     30 Hz  encoder + steering -> odometry; gyro, GPS, pole detections
                             (or, in `ground_truth` mode, pose fixes) -> belief
     target_planning  10 Hz  the scan's other returns + belief -> tracked obstacles;
-                            belief + path + obstacles -> target pose and allowed speed
+                            belief + path + obstacles + proximity ring -> target pose
+                            and allowed speed
     control          30 Hz  belief + target -> tracking law -> PI loops -> actuator command
 
 Messages from the sensors and from central management are posted with `receive`; the
@@ -28,6 +29,7 @@ from cosim.messages import (
     LadarScan,
     PathMessage,
     PoseFix,
+    ProximityReading,
     SteeringReading,
 )
 from cosim.onboard.guidance import PlannerConfig, Target, TargetPlanner
@@ -53,7 +55,7 @@ from cosim.onboard.tracking import Controller, ControllerConfig
 from poles_gis.database import PoleDatabase
 
 Message = (EncoderReading | SteeringReading | GyroReading | GpsFix | LadarScan | PoseFix
-           | PathMessage)
+           | ProximityReading | PathMessage)
 
 
 @dataclass(frozen=True, slots=True)
@@ -103,6 +105,7 @@ class OnboardComputer:
         self.obstacles: list[Obstacle] = []
         self.points: ScanPoints | None = None
         self.pose_fix_box: Mailbox[PoseFix] = Mailbox("pose_fix")
+        self.proximity_box: Mailbox[ProximityReading] = Mailbox("proximity", capacity=1)
         self.target_box: Mailbox[Target] = Mailbox("target", capacity=1)
         self.planner: TargetPlanner | None = None
         self.pose: PoseEstimate | None = None
@@ -131,6 +134,8 @@ class OnboardComputer:
                 self.scan_box.post(message)
             case PoseFix():
                 self.pose_fix_box.post(message)
+            case ProximityReading():
+                self.proximity_box.post(message)
             case PathMessage():
                 self._take_path(message)
             case _:
@@ -187,6 +192,7 @@ class OnboardComputer:
         self.pose = localiser.estimate()
 
     def _target_planning(self, tick: int, t_s: float) -> None:
+        self.proximity_box.clear()  # only the latest echoes count
         if self.planner is None or self.pose is None:
             return
         tracker = self.tracker
@@ -198,7 +204,7 @@ class OnboardComputer:
                 self.obstacles = tracker.update(scan.t_s, clusters(self.points), self.pose)
         speed = self.increment.speed_mps if self.increment else 0.0
         self.target_box.post(self.planner.plan(t_s, self.pose, speed, self.obstacles,
-                                               self.points))
+                                               self.points, self.proximity_box.latest))
 
     def _control(self, tick: int, t_s: float) -> None:
         target = self.target_box.latest

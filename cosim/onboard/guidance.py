@@ -19,8 +19,14 @@ from dataclasses import dataclass
 import numpy as np
 
 from cosim.geometry import PolylineCursor
-from cosim.messages import PathMessage
-from cosim.onboard.anticollision import CLEAR, AnticollisionConfig, Clearance, clearance
+from cosim.messages import PathMessage, ProximityReading
+from cosim.onboard.anticollision import (
+    CLEAR,
+    AnticollisionConfig,
+    Clearance,
+    clearance,
+    proximity_guard,
+)
 from cosim.onboard.localisation import PoseEstimate
 from cosim.onboard.obstacles import Obstacle, ScanPoints
 
@@ -53,6 +59,7 @@ class Target:
         progress_m: arc length of the vehicle's foot point [m].
         finished: True once the end of an open path is reached.
         clearance: what the obstacles allow (its speed is already in `speed_mps`).
+        remaining_m: distance left to the end of an open path [m] (inf on a loop).
     """
 
     t_s: float
@@ -64,6 +71,8 @@ class Target:
     progress_m: float
     finished: bool
     clearance: Clearance = CLEAR
+    remaining_m: float = math.inf
+    """Distance left to the end of an open path [m] (inf on a loop)."""
 
 
 class TargetPlanner:
@@ -77,16 +86,18 @@ class TargetPlanner:
         self._blocked_s = -math.inf
 
     def plan(self, t_s: float, pose: PoseEstimate, speed_mps: float,
-             obstacles: list[Obstacle] | None = None, points: ScanPoints | None = None
-             ) -> Target:
+             obstacles: list[Obstacle] | None = None, points: ScanPoints | None = None,
+             echoes: ProximityReading | None = None) -> Target:
         """Target for the vehicle at `pose` moving at `speed_mps`, among the tracked
-        `obstacles` and the scanner's latest obstacle `points`."""
+        `obstacles`, the scanner's latest obstacle `points` and the proximity ring's latest
+        `echoes`."""
         cfg = self.config
         path = self.path
         s, _ = self._cursor.locate(pose.x_m, pose.y_m)
         lookahead = max(cfg.lookahead_min_m, cfg.lookahead_time_s * speed_mps)
         x, y, heading = self._pose_at(s + lookahead)
         finished = False
+        remaining = math.inf
         if path.loop:
             speed = self._speed_ahead(s, cfg.speed_preview_s * speed_mps)
         else:
@@ -97,14 +108,17 @@ class TargetPlanner:
             speed = 0.0 if finished else self._speed_ahead(s, preview)
         clear = CLEAR
         ac = cfg.anticollision
-        if ac is not None and (obstacles or points is not None):
-            clear = clearance(path, s, obstacles or [], points, ac)
+        if ac is not None:
+            if obstacles or points is not None:
+                clear = clearance(path, s, obstacles or [], points, ac,
+                                  standing=speed_mps < 0.05)
+            clear = proximity_guard(clear, echoes, speed_mps, ac)
             if speed_mps < 0.05 and clear.speed_mps < 0.05:
                 self._blocked_s = t_s
             if t_s - self._blocked_s < ac.restart_delay_s and speed_mps < 0.05:
                 clear = Clearance(0.0, min(clear.gap_m, ac.min_distance_m), clear.obstacle_id)
         return Target(t_s, x, y, heading, min(speed, clear.speed_mps), lookahead, s, finished,
-                      clear)
+                      clear, max(remaining, 0.0))
 
     def _pose_at(self, s_m: float) -> tuple[float, float, float]:
         path = self.path

@@ -69,6 +69,9 @@ class ControllerConfig:
     """The obstacle law the speed loop brakes by (None: off)."""
     hold_brake_mps2: float = 1.0
     """Braking command that holds the vehicle at standstill [m/s^2]."""
+    end_brake_mps2: float = 0.8
+    """The constant deceleration that lands the vehicle on the end of its path takes over
+    from the speed loop once it exceeds this [m/s^2]."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -124,9 +127,20 @@ class Controller:
             self.speed_pi.reset()
             return ActuatorCommand(t_s, rate, -cfg.hold_brake_mps2)
         accel = self.speed_pi.update(law.speed_mps - speed_mps, self.dt_s)
+        demand = max(demand, self._end_braking(t_s, target, speed_mps))
         if demand > 0.0:
             accel = min(accel, -demand)
         return ActuatorCommand(t_s, rate, accel)
+
+    def _end_braking(self, t_s: float, target: Target, speed_mps: float) -> float:
+        """Deceleration that stops the vehicle on the end of its path [m/s^2] (0 until it
+        exceeds `end_brake_mps2`): the speed loop alone lags its profile and overshoots."""
+        if not math.isfinite(target.remaining_m) or speed_mps <= 0.0:
+            return 0.0
+        left = target.remaining_m - speed_mps * max(t_s - target.t_s, 0.0)
+        needed = speed_mps * speed_mps / (2.0 * max(left, 1e-3))
+        return min(needed, self.config.max_brake_mps2) if (
+            needed >= self.config.end_brake_mps2) else 0.0
 
     def _obstacle_braking(self, t_s: float, target: Target, speed_mps: float) -> float:
         """Deceleration the nearest obstacle asks for now [m/s^2] (0: none; the vehicle's

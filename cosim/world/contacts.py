@@ -16,6 +16,7 @@ from cosim.geometry import (
     FloatArray,
     rectangle_circle_distance,
     rectangle_corners,
+    rectangle_nearest_points,
     rectangles_overlap,
 )
 from cosim.world.physics import VehicleParams, VehicleState
@@ -31,6 +32,10 @@ class Contact:
     """``pedestrian`` or the SUMO vehicle class of the other vehicle."""
     cybercar_speed_mps: float
     other_speed_mps: float
+    cybercar_closing_mps: float
+    """The cybercar's own speed towards the other at the contact [m/s]: its velocity
+    along the normal from its footprint to the other's centre (0 for a pedestrian walking
+    into its side, its full speed for one it drives into)."""
 
 
 def footprint(state: VehicleState, params: VehicleParams) -> FloatArray:
@@ -41,6 +46,21 @@ def footprint(state: VehicleState, params: VehicleParams) -> FloatArray:
     corners = rectangle_corners(np.array([cx]), np.array([cy]), np.array([state.heading_rad]),
                                 np.array([params.length_m]), np.array([params.width_m]))
     return np.asarray(corners[0], dtype=np.float64)
+
+
+def closing_speeds(state: VehicleState, params: VehicleParams, corners: FloatArray,
+                   x_m: FloatArray, y_m: FloatArray) -> FloatArray:
+    """The cybercar's speed towards each of the points (x, y) [m/s], along the normal from
+    its footprint; from the footprint's centre for a point inside it."""
+    nx, ny = rectangle_nearest_points(corners, x_m, y_m)
+    c = params.rear_axle_to_centre_m
+    cos, sin = np.cos(state.heading_rad), np.sin(state.heading_rad)
+    inside = np.hypot(x_m - nx, y_m - ny) < 1e-6
+    nx = np.where(inside, state.x_m + c * cos, nx)
+    ny = np.where(inside, state.y_m + c * sin, ny)
+    dx, dy = x_m - nx, y_m - ny
+    norm = np.maximum(np.hypot(dx, dy), 1e-9)
+    return np.asarray(state.speed_mps * (cos * dx + sin * dy) / norm, dtype=np.float64)
 
 
 @dataclass
@@ -59,16 +79,22 @@ class ContactMonitor:
             others = rectangle_corners(users.vehicle_x_m, users.vehicle_y_m,
                                        users.vehicle_heading_rad, users.vehicle_length_m,
                                        users.vehicle_width_m)
-            for i in np.flatnonzero(rectangles_overlap(corners, others)):
+            hit = np.flatnonzero(rectangles_overlap(corners, others))
+            closing = closing_speeds(state, params, corners, users.vehicle_x_m[hit],
+                                     users.vehicle_y_m[hit])
+            for i, toward in zip(hit, closing, strict=True):
                 vid = users.vehicle_ids[i]
                 now[vid] = Contact(vid, users.vehicle_class[i], state.speed_mps,
-                                   float(users.vehicle_speed_mps[i]))
+                                   float(users.vehicle_speed_mps[i]), float(toward))
         if users.person_ids:
             gap = rectangle_circle_distance(corners, users.person_x_m, users.person_y_m)
-            for i in np.flatnonzero(gap < users.person_radius_m):
+            hit = np.flatnonzero(gap < users.person_radius_m)
+            closing = closing_speeds(state, params, corners, users.person_x_m[hit],
+                                     users.person_y_m[hit])
+            for i, toward in zip(hit, closing, strict=True):
                 pid = users.person_ids[i]
                 now[pid] = Contact(pid, "pedestrian", state.speed_mps,
-                                   float(users.person_speed_mps[i]))
+                                   float(users.person_speed_mps[i]), float(toward))
         new = [c for oid, c in now.items() if oid not in self.touching]
         self.touching = set(now)
         self.total += len(new)

@@ -12,6 +12,7 @@ from cosim.messages import (
     GyroReading,
     LadarScan,
     PoseFix,
+    ProximityReading,
     SteeringReading,
 )
 from cosim.scenario import CybercarSpec
@@ -23,11 +24,13 @@ from cosim.world.sensors.gyro import Gyro, GyroParams
 from cosim.world.sensors.ladar import Ladar, LadarParams, ScanScene
 from cosim.world.sensors.odometric import Encoder, SteeringPotentiometer
 from cosim.world.sensors.pose import PerfectPoseSensor
+from cosim.world.sensors.proximity import ProximityParams, ProximityRing, ring_layout
 
-Measurement = EncoderReading | SteeringReading | GyroReading | GpsFix | LadarScan | PoseFix
+Measurement = (EncoderReading | SteeringReading | GyroReading | GpsFix | LadarScan | PoseFix
+               | ProximityReading)
 
 LADAR_DIVIDER = 3
-"""The scanner runs every 3rd base tick (10 Hz)."""
+"""The scanner and the proximity ring run every 3rd base tick (10 Hz)."""
 
 
 def gyro_params(spec: CybercarSpec) -> GyroParams:
@@ -54,6 +57,13 @@ def ladar_params(spec: CybercarSpec) -> LadarParams:
     s = spec.sensors.ladar
     return LadarParams(math.radians(s.fov_deg), math.radians(s.step_deg), s.max_range_m,
                        s.range_noise_m, s.range_resolution_m, s.mount_x_m, s.mount_y_m)
+
+
+def proximity_params(spec: CybercarSpec) -> ProximityParams:
+    """The proximity ring's cones and errors in SI units."""
+    p = spec.sensors.proximity
+    return ProximityParams(max_range_m=p.max_range_m,
+                           half_angle_rad=math.radians(p.half_angle_deg), noise_m=p.noise_m)
 
 
 def placed_at_start(spec: CybercarSpec, x_m: float, y_m: float, heading_rad: float,
@@ -93,6 +103,10 @@ class CybercarBody:
         self.gyro = Gyro(gyro_params(spec), dt_s, sensor_rng(seed, spec.id, "gyro"))
         self.gps = Gps(gps_params(spec), sensor_rng(seed, spec.id, "gps"))
         self.ladar = Ladar(ladar_params(spec), sensor_rng(seed, spec.id, "ladar"))
+        self.proximity = (
+            ProximityRing(ring_layout(self.params), proximity_params(spec),
+                          sensor_rng(seed, spec.id, "proximity"))
+            if spec.sensors.proximity.enabled else None)
         self.pose_sensor = (PerfectPoseSensor() if spec.localisation.mode == "ground_truth"
                             else None)
 
@@ -100,7 +114,8 @@ class CybercarBody:
         """The measurements of the sensors due at this base tick.
 
         Args:
-            scene: builds what the scanner sees now; called only on scanner ticks.
+            scene: builds what the scanner and the ring see now; called only on their
+                ticks.
         """
         state = self.state
         out: list[Measurement] = [
@@ -112,7 +127,11 @@ class CybercarBody:
             self.gps.measure(t_s, state.x_m, state.y_m)
         out += self.gps.deliver(t_s)
         if tick % LADAR_DIVIDER == 0:
-            out.append(self.ladar.scan(t_s, state.x_m, state.y_m, state.heading_rad, scene()))
+            seen = scene()
+            out.append(self.ladar.scan(t_s, state.x_m, state.y_m, state.heading_rad, seen))
+            if self.proximity is not None:
+                out.append(self.proximity.read(t_s, state.x_m, state.y_m, state.heading_rad,
+                                               seen))
         if self.pose_sensor is not None:
             out.append(self.pose_sensor.read(t_s, state))
         return out

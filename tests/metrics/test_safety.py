@@ -26,6 +26,7 @@ from cosim.metrics.safety import (
     Footprints,
     RoadUserState,
     as_neighbour_arrays,
+    at_fault,
     conflicts,
     emergency_stops,
     footprint_gaps,
@@ -528,3 +529,11 @@ def test_safety_metrics_no_arrival_no_neighbours() -> None:
         for key in ("min_distance_pedestrian_m", "min_distance_vehicle_m", "min_ttc_s",
                     "post_encroachment_time_min_s"):
             assert out[key] is None
+
+
+def test_at_fault_is_driving_into_the_other_not_being_walked_into() -> None:
+    walked_into = {"cybercar_speed_mps": 1.2, "cybercar_closing_mps": 0.0}
+    drove_into = {"cybercar_speed_mps": 1.2, "cybercar_closing_mps": 1.1}
+    old_event = {"cybercar_speed_mps": 1.2}  # recorded before closing speeds were
+    assert [at_fault(e) for e in (walked_into, drove_into, old_event)] == [False, True, True]
+    assert not at_fault({"cybercar_speed_mps": 0.05, "cybercar_closing_mps": 0.05})

@@ -7,17 +7,21 @@ import numpy as np
 import pytest
 
 from cosim.geometry import polyline_lengths
-from cosim.messages import PathMessage
+from cosim.messages import PathMessage, ProximityReading
 from cosim.onboard.anticollision import (
     CLEAR,
     AnticollisionConfig,
     allowed_speed,
     clearance,
+    nearest_echo,
+    proximity_guard,
     stopping_deceleration,
 )
 from cosim.onboard.obstacles import Obstacle, ScanPoints
 from cosim.scenario import CybercarSpec
 from cosim.track import drive
+from cosim.world.central import plan_path
+from cosim.world.network import load_network
 from cosim.world.sumo_bridge import RoadUsers
 from tests.conftest import STRAIGHT_NET
 
@@ -64,9 +68,14 @@ def test_only_returns_in_the_corridor_ahead_count() -> None:
     assert inside.speed_mps == pytest.approx(allowed_speed(inside.gap_m, CONFIG), abs=0.01)
     assert clearance(path, 10.0, [], points((20.0, 1.1)), CONFIG) == CLEAR  # beside the lane
     assert clearance(path, 10.0, [], points((5.0, 0.0)), CONFIG) == CLEAR   # behind
-    beside = clearance(path, 10.0, [], points((11.0, 0.9)), CONFIG)          # by its side
+    # by its side: a moving vehicle passes it, a standing one does not move off
+    assert clearance(path, 10.0, [], points((11.0, 0.9)), CONFIG) == CLEAR
+    beside = clearance(path, 10.0, [], points((11.0, 0.9)), CONFIG, standing=True)
     assert beside.gap_m == 0.0
     assert beside.speed_mps == 0.0
+    assert clearance(path, 10.0, [], points((9.8, 0.9)), CONFIG, standing=True).gap_m == 0.0
+    assert clearance(path, 10.0, [], points((9.8, 0.9)), CONFIG) == CLEAR
+    assert clearance(path, 10.0, [], points((9.5, 0.9)), CONFIG, standing=True) == CLEAR
     assert clearance(path, 10.0, [], points((40.0, 0.0)), CONFIG) == CLEAR  # beyond 20 m
     nearest = clearance(path, 10.0, [], points((25.0, 0.0), (18.0, -0.5)), CONFIG)
     assert nearest.gap_m == pytest.approx(18.0 - 12.05, abs=0.01)
@@ -84,6 +93,16 @@ def test_a_pedestrian_about_to_step_onto_the_path_counts_before_it_is_on_it() ->
     # the same track before its velocity is trusted does not count
     unsure = Obstacle(0, 22.0, -3.0, 0.0, 1.39, 0.25, hits=1)
     assert clearance(path, 10.0, [unsure], None, CONFIG) == CLEAR
+
+
+def test_a_track_out_of_sight_beside_a_standing_vehicle_holds_it() -> None:
+    path = straight()
+    gone = Obstacle(0, 11.0, 1.0, 0.0, 0.0, 0.25, hits=10, seen=False)  # beside, unseen
+    held = clearance(path, 10.0, [gone], None, CONFIG, standing=True)
+    assert held.gap_m == 0.0 and held.obstacle_id == 0
+    assert clearance(path, 10.0, [gone], None, CONFIG) == CLEAR  # moving: it is passed
+    seen = Obstacle(0, 11.0, 1.0, 0.0, 0.0, 0.25, hits=10)  # its points speak for it
+    assert clearance(path, 10.0, [seen], None, CONFIG, standing=True) == CLEAR
 
 
 def test_the_corridor_runs_on_past_the_seam_of_a_loop() -> None:
@@ -117,3 +136,64 @@ def test_the_cybercar_stops_min_distance_short_of_a_standing_obstacle(cruise: fl
     assert not table.emergency.any()
     decel = -np.diff(table.speed.to_numpy()) * 30.0
     assert decel.max() < 3.0  # a comfortable stop, not an emergency one
+
+
+RING = ("front",) * 3 + ("left",) * 3 + ("right",) * 3 + ("rear",) * 3
+RING_CONFIG = AnticollisionConfig(**{**{f: getattr(CONFIG, f) for f in CONFIG.__slots__},
+                                     "proximity_groups": RING})
+
+
+def echoes(**nearest: float) -> ProximityReading:
+    ranges = np.full(len(RING), np.nan)
+    for group, value in nearest.items():
+        ranges[RING.index(group)] = value
+    return ProximityReading(0.0, ranges)
+
+
+def test_the_nearest_echo_ahead_or_beside_ignores_the_rear() -> None:
+    assert nearest_echo(echoes(left=0.7, front=1.1), RING_CONFIG) == pytest.approx(0.7)
+    assert nearest_echo(echoes(rear=0.2), RING_CONFIG) == math.inf
+    assert nearest_echo(None, RING_CONFIG) == math.inf
+    assert nearest_echo(echoes(left=0.2), CONFIG) == math.inf  # no ring fitted
+
+
+def test_the_ring_holds_a_standing_vehicle_and_stops_a_moving_one() -> None:
+    free = CLEAR
+    hold, stop = RING_CONFIG.proximity_hold_m, RING_CONFIG.proximity_stop_m
+    between = 0.5 * (hold + stop)
+    for group in ("front", "left", "right"):
+        assert proximity_guard(free, echoes(**{group: between}), 0.0, RING_CONFIG
+                               ).speed_mps == 0.0
+    assert proximity_guard(free, echoes(rear=0.5 * stop), 0.0, RING_CONFIG) is free
+    assert proximity_guard(free, echoes(left=hold + 0.01), 0.0, RING_CONFIG) is free
+    # moving: passing by something is fine, nearing something ahead is not
+    assert proximity_guard(free, echoes(front=between), 1.0, RING_CONFIG) is free
+    assert proximity_guard(free, echoes(left=0.5 * stop), 1.0, RING_CONFIG) is free
+    stopped = proximity_guard(free, echoes(front=0.5 * stop), 1.0, RING_CONFIG)
+    assert stopped.speed_mps == 0.0 and stopped.gap_m == 0.0
+    # gap zero at speed: beyond the planned braking, the emergency brake
+    assert stopping_deceleration(stopped.gap_m, 1.0, RING_CONFIG) == math.inf
+    assert proximity_guard(free, None, 0.0, RING_CONFIG) is free
+
+
+@pytest.mark.parametrize("ring", [True, False])
+def test_a_pedestrian_beside_the_standing_cybercar_keeps_it_standing(ring: bool) -> None:
+    """A pedestrian 0.3 m off the cybercar's left side, behind the scanner: only the ring
+    sees it. With the ring the cybercar stays put; without, it drives off (into it)."""
+    spec = CybercarSpec.model_validate({"id": "cc", "route": {"edges": ["road"]},
+                                        "sensors": {"proximity": {"enabled": ring}}})
+    start = plan_path(spec, load_network(STRAIGHT_NET)).message
+    x0, y0 = float(start.x_m[0]), float(start.y_m[0])  # heading east, along the lane
+    params = spec.vehicle.to_params()
+    side = 0.5 * params.width_m + 0.3 + 0.25
+    users = RoadUsers((), np.zeros(0), np.zeros(0), np.zeros(0), np.zeros(0), np.zeros(0),
+                      np.zeros(0), (), ("walker",),
+                      np.array([x0 + params.rear_axle_to_centre_m]), np.array([y0 + side]),
+                      np.zeros(1), np.array([0.25]), np.zeros(1))
+    run = drive(spec, Path(STRAIGHT_NET), STRAIGHT_NET.parent / "poles.geojson", 20.0, 3,
+                road_users=users)
+    travelled = float(run.trajectory.column("odometer")[-1].as_py())
+    if ring:
+        assert travelled < 0.05
+    else:
+        assert travelled > 10.0

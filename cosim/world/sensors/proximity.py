@@ -1,0 +1,100 @@
+"""The ultrasonic proximity ring: short-range echoes all around the body, 10 Hz.
+
+The LADAR of the emulated vehicle looks ahead only: whatever stands beside or behind the
+body is out of its sight. Low-speed automated shuttles carry a ring of ultrasonic
+transducers for that blind zone, and so does the cybercar here (a design addition to the
+2002 vehicle): three on the front bumper, three on each side and three on the rear bumper.
+
+Each transducer reports the distance to the nearest surface in its cone (a fan of rays over
+the true scene: persons, vehicles, poles, other cybercars), with Gaussian noise; nothing
+nearer than its blind distance is resolved, and nothing beyond its range is reported.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from cosim.geometry import FloatArray
+from cosim.messages import ProximityReading
+from cosim.world.physics import VehicleParams
+from cosim.world.raycast import cast
+from cosim.world.sensors.ladar import ScanScene
+
+GROUPS = ("front", "left", "right", "rear")
+"""Which way a transducer faces, in the order of the layout."""
+
+
+@dataclass(frozen=True, slots=True)
+class Transducer:
+    """One transducer on the body, in the vehicle frame (origin M, x forward, y left)."""
+
+    group: str
+    x_m: float
+    y_m: float
+    boresight_rad: float
+
+
+@dataclass(frozen=True, slots=True)
+class ProximityParams:
+    """Cone, range and errors of every transducer of the ring."""
+
+    max_range_m: float = 2.0
+    """Farthest echo reported [m]."""
+    blind_m: float = 0.15
+    """Nearer echoes read as this distance [m]."""
+    half_angle_rad: float = math.radians(30.0)
+    """Half the opening of a transducer's cone [rad]."""
+    rays: int = 7
+    """Rays cast over a cone."""
+    noise_m: float = 0.01
+    """Standard deviation of the range noise [m]."""
+
+
+def ring_layout(params: VehicleParams) -> tuple[Transducer, ...]:
+    """Where the twelve transducers sit on a body of these dimensions."""
+    front, rear = params.rear_axle_to_front_m, -params.rear_overhang_m
+    half = 0.5 * params.width_m
+    corner = max(half - 0.1, 0.0)
+    inset = min(0.4, 0.25 * (front - rear))
+    side_x = (rear + inset, 0.5 * (front + rear), front - inset)
+    tilt = math.radians(35.0)
+    out = [Transducer("front", front, y, a) for y, a in ((corner, tilt), (0.0, 0.0),
+                                                         (-corner, -tilt))]
+    out += [Transducer("left", x, half, 0.5 * math.pi) for x in side_x]
+    out += [Transducer("right", x, -half, -0.5 * math.pi) for x in side_x]
+    out += [Transducer("rear", rear, y, a) for y, a in ((corner, math.pi - tilt),
+                                                        (0.0, math.pi),
+                                                        (-corner, tilt - math.pi))]
+    return tuple(out)
+
+
+class ProximityRing:
+    """The ring of ultrasonic transducers of one body, with its own random generator."""
+
+    def __init__(self, layout: tuple[Transducer, ...], params: ProximityParams,
+                 rng: np.random.Generator) -> None:
+        self.layout = layout
+        self.params = params
+        self._rng = rng
+        self._fan: FloatArray = np.linspace(-params.half_angle_rad, params.half_angle_rad,
+                                            params.rays)
+
+    def read(self, t_s: float, x_m: float, y_m: float, heading_rad: float,
+             scene: ScanScene) -> ProximityReading:
+        """One reading of every transducer for a body at pose (x, y, heading) of M."""
+        p = self.params
+        c, s = math.cos(heading_rad), math.sin(heading_rad)
+        ranges = np.full(len(self.layout), np.nan)
+        for i, tr in enumerate(self.layout):
+            ox = x_m + c * tr.x_m - s * tr.y_m
+            oy = y_m + s * tr.x_m + c * tr.y_m
+            hits, _ = cast(ox, oy, heading_rad + tr.boresight_rad + self._fan, scene.scene,
+                           p.max_range_m)
+            if not np.isnan(hits).all():
+                ranges[i] = float(np.nanmin(hits))
+        noisy = ranges + p.noise_m * self._rng.standard_normal(len(ranges))
+        noisy = np.where(np.isnan(ranges), np.nan, np.clip(noisy, p.blind_m, p.max_range_m))
+        return ProximityReading(t_s, noisy)
