@@ -20,7 +20,7 @@ demo: $(INSTALLED)
 test: lint unit
 
 lint: $(INSTALLED)
-	$(BIN)/ruff check cosim poles_gis tests networks
+	$(BIN)/ruff check cosim poles_gis tests networks benchmarks
 	$(BIN)/mypy
 
 unit: $(INSTALLED)

@@ -46,12 +46,17 @@ def rectangle_corners(
     """
     c, s = np.cos(heading_rad), np.sin(heading_rad)
     hl, hw = 0.5 * np.asarray(length_m), 0.5 * np.asarray(width_m)
-    local = np.array([[1.0, -1.0], [1.0, 1.0], [-1.0, 1.0], [-1.0, -1.0]])
-    lx = local[None, :, 0] * hl[..., None]
-    ly = local[None, :, 1] * hw[..., None]
-    x = cx_m[..., None] + c[..., None] * lx - s[..., None] * ly
-    y = cy_m[..., None] + s[..., None] * lx + c[..., None] * ly
-    return np.stack([x, y], axis=-1)
+    # half-length and half-width vectors of each rectangle
+    ux, uy = (c * hl)[..., None], (s * hl)[..., None]
+    vx, vy = (-s * hw)[..., None], (c * hw)[..., None]
+    out = np.empty((*np.shape(cx_m), 4, 2))
+    out[..., 0] = cx_m[..., None] + ux * _ALONG + vx * _ACROSS
+    out[..., 1] = cy_m[..., None] + uy * _ALONG + vy * _ACROSS
+    return out
+
+
+_ALONG = np.array([1.0, 1.0, -1.0, -1.0])
+_ACROSS = np.array([-1.0, 1.0, 1.0, -1.0])
 
 
 def rectangles_overlap(corners_a: FloatArray, corners_b: FloatArray) -> NDArray[np.bool_]:
@@ -168,6 +173,9 @@ class PolylineCursor:
 
     BEHIND = 4
     AHEAD = 40
+    LOCAL_M = 0.5
+    """A foot point found on the last segment or the next two, nearer than this, is the
+    foot point: within a path's radius of curvature the projection is unique."""
 
     def __init__(self, x_m: FloatArray, y_m: FloatArray, s_m: FloatArray, loop: bool,
                  relocate_m: float = 3.0) -> None:
@@ -176,6 +184,31 @@ class PolylineCursor:
         self.index = 0
         self.laps = 0
         self._located = False
+        # plain floats for the scalar fast path (numpy item access costs more than the maths)
+        self._xs: list[float] = x_m.tolist()
+        self._ys: list[float] = y_m.tolist()
+        self._ss: list[float] = s_m.tolist()
+
+    def _near_last(self, px: float, py: float) -> tuple[float, float] | None:
+        """The foot point on the last segment or the next two, if it is one (see LOCAL_M)."""
+        xs, ys = self._xs, self._ys
+        for i in range(self.index, min(self.index + 3, len(xs) - 1)):
+            ax, ay = xs[i], ys[i]
+            ex, ey = xs[i + 1] - ax, ys[i + 1] - ay
+            seg2 = ex * ex + ey * ey
+            if seg2 <= 0.0:
+                continue
+            t = ((px - ax) * ex + (py - ay) * ey) / seg2
+            if not 0.0 <= t <= 1.0:
+                continue
+            fx, fy = ax + t * ex, ay + t * ey
+            d = math.sqrt((px - fx) ** 2 + (py - fy) ** 2)
+            if d >= self.LOCAL_M:
+                return None
+            self.index = i
+            s = self._ss[i] + t * (self._ss[i + 1] - self._ss[i])
+            return s, math.copysign(d, ex * (py - ay) - ey * (px - ax))
+        return None
 
     def locate(self, px_m: float, py_m: float) -> tuple[float, float]:
         """Foot point of (px, py) near the last one: (arc length [m], lateral offset [m]).
@@ -185,6 +218,9 @@ class PolylineCursor:
         if not self._located:
             self._located = True
             return self._global(px_m, py_m)
+        near = self._near_last(px_m, py_m)
+        if near is not None:
+            return near
         last = len(self.s_m) - 1
         lo = max(self.index - self.BEHIND, 0)
         hi = self.index + self.AHEAD

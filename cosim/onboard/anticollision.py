@@ -34,6 +34,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+from numba import njit
 
 from cosim.geometry import FloatArray
 from cosim.messages import PathMessage, ProximityReading
@@ -119,25 +120,65 @@ def allowed_speed(gap_m: float, config: AnticollisionConfig) -> float:
     return math.sqrt((a * tr) ** 2 + 2.0 * a * room) - a * tr
 
 
+class _Segments:
+    """A path's segments, computed once per path for the corridor projections."""
+
+    __slots__ = ("ax", "ay", "ds", "ex", "ey", "inv_seg2", "s")
+
+    def __init__(self, path: PathMessage) -> None:
+        self.s = path.s_m
+        self.ax, self.ay = path.x_m[:-1], path.y_m[:-1]
+        self.ex, self.ey = np.diff(path.x_m), np.diff(path.y_m)
+        self.inv_seg2 = 1.0 / np.maximum(self.ex * self.ex + self.ey * self.ey, 1e-12)
+        self.ds = np.diff(path.s_m)
+
+
+_SEGMENTS: dict[int, tuple[PathMessage, _Segments]] = {}
+
+
+def _segments(path: PathMessage) -> _Segments:
+    entry = _SEGMENTS.get(id(path))
+    if entry is None or entry[0] is not path:
+        if len(_SEGMENTS) > 256:
+            _SEGMENTS.clear()
+        entry = (path, _Segments(path))
+        _SEGMENTS[id(path)] = entry
+    return entry[1]
+
+
 def _along_and_across(path: PathMessage, s_from: float, s_to: float, x: FloatArray,
                       y: FloatArray) -> tuple[FloatArray, FloatArray]:
     """Arc length and lateral offset of points near the stretch [s_from, s_to] of a path."""
-    s = path.s_m
-    lo = max(int(np.searchsorted(s, s_from)) - 1, 0)
-    hi = min(int(np.searchsorted(s, s_to)) + 2, len(s))
-    px, py, ps = path.x_m[lo:hi], path.y_m[lo:hi], s[lo:hi]
-    if len(ps) < 2:
-        return np.full(len(x), np.inf), np.full(len(x), np.inf)
-    ax, ay = px[:-1], py[:-1]
-    ex, ey = np.diff(px), np.diff(py)
-    seg2 = np.maximum(ex * ex + ey * ey, 1e-12)
-    t = np.clip(((x[:, None] - ax) * ex + (y[:, None] - ay) * ey) / seg2, 0.0, 1.0)
-    fx, fy = ax + t * ex, ay + t * ey
-    d2 = (x[:, None] - fx) ** 2 + (y[:, None] - fy) ** 2
-    k = np.argmin(d2, axis=1)
-    rows = np.arange(len(x))
-    along = ps[k] + t[rows, k] * np.diff(ps)[k]
-    return along, np.sqrt(d2[rows, k])
+    g = _segments(path)
+    lo = max(int(np.searchsorted(g.s, s_from)) - 1, 0)
+    hi = min(int(np.searchsorted(g.s, s_to)) + 1, len(g.s) - 1)
+    along = np.full(len(x), np.inf)
+    across = np.full(len(x), np.inf)
+    if hi > lo:
+        _project_kernel(g.s, g.ax, g.ay, g.ex, g.ey, g.inv_seg2, g.ds, lo, hi,
+                        np.ascontiguousarray(x, dtype=np.float64),
+                        np.ascontiguousarray(y, dtype=np.float64), along, across)
+    return along, across
+
+
+@njit(cache=True, nogil=True)
+def _project_kernel(s: FloatArray, ax: FloatArray, ay: FloatArray, ex: FloatArray,
+                    ey: FloatArray, inv_seg2: FloatArray, ds: FloatArray, lo: int, hi: int,
+                    x: FloatArray, y: FloatArray, along: FloatArray,
+                    across: FloatArray) -> None:
+    """Foot point of each point on the segments lo..hi-1: the nearest, first on ties."""
+    for p in range(x.shape[0]):
+        best = math.inf
+        for k in range(lo, hi):
+            wx, wy = x[p] - ax[k], y[p] - ay[k]
+            t = min(max((wx * ex[k] + wy * ey[k]) * inv_seg2[k], 0.0), 1.0)
+            wx -= t * ex[k]
+            wy -= t * ey[k]
+            d2 = wx * wx + wy * wy
+            if d2 < best:
+                best = d2
+                along[p] = s[k] + t * ds[k]
+        across[p] = math.sqrt(best)
 
 
 def clearance(path: PathMessage, progress_m: float, obstacles: list[Obstacle],
@@ -161,7 +202,11 @@ def clearance(path: PathMessage, progress_m: float, obstacles: list[Obstacle],
         if inside.any():
             gap = max(float(along[inside].min()) - front, 0.0)
             best = Clearance(allowed_speed(gap, config), gap, None)
+    # every obstacle that counts, each at its predicted positions: one projection for all
     steps = np.linspace(0.0, config.prediction_s, int(config.prediction_s / 0.25) + 1)
+    counted: list[tuple[Obstacle, int]] = []
+    xs: list[FloatArray] = []
+    ys: list[FloatArray] = []
     for ob in obstacles:
         moving = ob.hits >= config.min_hits and ob.speed_mps > config.moving_above_mps
         if ob.seen and not moving:
@@ -169,15 +214,25 @@ def clearance(path: PathMessage, progress_m: float, obstacles: list[Obstacle],
         times = steps if moving else steps[:1]
         if ob.seen:
             times = times[1:]
-        x = ob.x_m + ob.vx_mps * times
-        y = ob.y_m + ob.vy_mps * times
-        along, across = _corridor_coordinates(path, rear, end, x, y)
-        inside = (across - ob.radius_m <= half) & (along + ob.radius_m > rear) & (along < end)
-        if not inside.any():
-            continue
-        gap = max(float(along[inside].min()) - ob.radius_m - front, 0.0)
-        if gap < best.gap_m:
-            best = Clearance(allowed_speed(gap, config), gap, ob.id)
+        xs.append(ob.x_m + ob.vx_mps * times)
+        ys.append(ob.y_m + ob.vy_mps * times)
+        counted.append((ob, len(times)))
+    if not counted:
+        return best
+    along, across = _corridor_coordinates(path, rear, end, np.concatenate(xs),
+                                          np.concatenate(ys))
+    radius = np.repeat([ob.radius_m for ob, _ in counted], [n for _, n in counted])
+    inside = (across - radius <= half) & (along + radius > rear) & (along < end)
+    if not inside.any():
+        return best
+    first = 0
+    for ob, n in counted:
+        mine = inside[first:first + n]
+        if mine.any():
+            gap = max(float(along[first:first + n][mine].min()) - ob.radius_m - front, 0.0)
+            if gap < best.gap_m:
+                best = Clearance(allowed_speed(gap, config), gap, ob.id)
+        first += n
     return best
 
 

@@ -13,6 +13,7 @@ zero exactly at the end. The obstacles on the path lower it further (`anticollis
 
 from __future__ import annotations
 
+import bisect
 import math
 from dataclasses import dataclass
 
@@ -84,6 +85,24 @@ class TargetPlanner:
         self._cursor = PolylineCursor(path.x_m, path.y_m, path.s_m, path.loop)
         self._heading = np.unwrap(path.heading_rad)
         self._blocked_s = -math.inf
+        # plain floats: one interpolation per planning cycle does not pay numpy's overhead
+        self._s: list[float] = path.s_m.tolist()
+        self._x: list[float] = path.x_m.tolist()
+        self._y: list[float] = path.y_m.tolist()
+        self._h: list[float] = self._heading.tolist()
+        self._v: list[float] = path.speed_mps.tolist()
+
+    def _interp(self, s_m: float, values: list[float]) -> float:
+        """np.interp(s_m, path.s_m, values) (clamped at both ends)."""
+        s = self._s
+        if s_m <= s[0]:
+            return values[0]
+        if s_m >= s[-1]:
+            return values[-1]
+        i = bisect.bisect_right(s, s_m) - 1
+        span = s[i + 1] - s[i]
+        f = (s_m - s[i]) / span if span > 0.0 else 0.0
+        return values[i] + f * (values[i + 1] - values[i])
 
     def plan(self, t_s: float, pose: PoseEstimate, speed_mps: float,
              obstacles: list[Obstacle] | None = None, points: ScanPoints | None = None,
@@ -129,9 +148,8 @@ class TargetPlanner:
             h = float(path.heading_rad[-1])
             return (float(path.x_m[-1]) + extra * math.cos(h),
                     float(path.y_m[-1]) + extra * math.sin(h), h)
-        return (float(np.interp(s_m, path.s_m, path.x_m)),
-                float(np.interp(s_m, path.s_m, path.y_m)),
-                float(np.interp(s_m, path.s_m, self._heading)))
+        return (self._interp(s_m, self._x), self._interp(s_m, self._y),
+                self._interp(s_m, self._h))
 
     def _speed_ahead(self, s_m: float, preview_m: float) -> float:
         """The lower of the allowed speeds here and `preview_m` further on [m/s]."""
@@ -139,4 +157,4 @@ class TargetPlanner:
         here, ahead = s_m, s_m + preview_m
         if path.loop:
             here, ahead = here % path.length_m, ahead % path.length_m
-        return float(np.interp([here, ahead], path.s_m, path.speed_mps).min())
+        return min(self._interp(here, self._v), self._interp(ahead, self._v))

@@ -21,7 +21,13 @@ import numpy as np
 from cosim.messages import FloatArray, GpsFix, GyroReading, PoseFix
 from cosim.onboard.odometry import OdometryIncrement
 from cosim.onboard.perception import PoleDetection
-from cosim.onboard.pole_matching import Match, SensorGeometry, Verdict, match_poles
+from cosim.onboard.pole_matching import (
+    CandidateCache,
+    Match,
+    SensorGeometry,
+    Verdict,
+    match_poles,
+)
 from cosim.onboard.pose_filter import FilterModel, PoseFilter
 from poles_gis.database import PoleDatabase
 
@@ -163,6 +169,7 @@ class FilterLocaliser:
         self._started = False
         self._unmatched_scans = 0
         self._observations: list[PoleObservation] = []
+        self._candidates = CandidateCache()
         self.relocalisations = 0
 
     def start(self, t_s: float, x_m: float, y_m: float, heading_rad: float) -> None:
@@ -199,7 +206,7 @@ class FilterLocaliser:
             return
         assert self.database is not None
         matches = match_poles(detections, self.filter, self.database, self.config.sensor,
-                              self._gate2)
+                              self._gate2, self._candidates)
         matched = False
         for m in matches:
             nis = None

@@ -112,21 +112,36 @@ def clusters(points: ScanPoints) -> list[Cluster]:
     gx, gy, r = points.x_m, points.y_m, points.range_m
     jump = np.abs(np.diff(r)) > RANGE_JUMP_M
     gap = np.hypot(np.diff(gx), np.diff(gy)) > POINT_GAP_M
-    breaks = np.flatnonzero(jump | gap | (np.diff(points.beam) > 2)) + 1
-    out = []
-    for part in np.split(np.arange(len(r)), breaks):
-        px, py = gx[part], gy[part]
-        cx, cy = float(px.mean()), float(py.mean())
-        radius = max(float(np.hypot(px - cx, py - cy).max()), MIN_RADIUS_M)
-        out.append(Cluster(cx, cy, radius, len(part)))
-    return out
+    split = jump | gap | (np.diff(points.beam) > 2)
+    label = np.concatenate([[0], np.cumsum(split)])
+    n = int(label[-1]) + 1
+    count = np.bincount(label, minlength=n)
+    cx = np.bincount(label, weights=gx, minlength=n) / count
+    cy = np.bincount(label, weights=gy, minlength=n) / count
+    radius = np.zeros(n)
+    np.maximum.at(radius, label, np.hypot(gx - cx[label], gy - cy[label]))
+    radius = np.maximum(radius, MIN_RADIUS_M)
+    return [Cluster(x, y, rad, k) for x, y, rad, k in
+            zip(cx.tolist(), cy.tolist(), radius.tolist(), count.tolist(), strict=True)]
 
 
-@dataclass
+@dataclass(slots=True)
 class _Track:
+    """A constant-velocity filter on (x, vx) and (y, vy).
+
+    The two axes are independent, start with the same variances and see the same noises,
+    so they share one 2 x 2 covariance [[pp, pv], [pv, vv]] (position, velocity): the
+    filter is four scalar equations, not 4 x 4 matrix products.
+    """
+
     id: int
-    x: FloatArray
-    P: FloatArray
+    x: float
+    y: float
+    vx: float
+    vy: float
+    pp: float
+    pv: float
+    vv: float
     radius: float
     t_s: float
     hits: int = 1
@@ -145,21 +160,26 @@ class ObstacleTracker:
         """Predict every track to `t_s`, associate the clusters, update; the tracks now."""
         for track in self._tracks:
             self._predict(track, t_s)
-        free = list(range(len(found)))
-        pairs = sorted(
-            ((math.hypot(track.x[0] - found[k].x_m, track.x[1] - found[k].y_m), i, k)
-             for i, track in enumerate(self._tracks) for k in free),
-            key=lambda p: p[0])
         used_tracks: set[int] = set()
         used_clusters: set[int] = set()
-        for distance, i, k in pairs:
-            if i in used_tracks or k in used_clusters:
-                continue
-            if distance > self.config.gate_m + self._tracks[i].radius:
-                continue
-            self._correct(self._tracks[i], found[k])
-            used_tracks.add(i)
-            used_clusters.add(k)
+        if self._tracks and found:
+            # nearest pairs first, each track and each cluster used once (greedy)
+            tx = np.array([t.x for t in self._tracks])
+            ty = np.array([t.y for t in self._tracks])
+            reach = self.config.gate_m + np.array([t.radius for t in self._tracks])
+            cx = np.array([c.x_m for c in found])
+            cy = np.array([c.y_m for c in found])
+            distance = np.hypot(tx[:, None] - cx[None, :], ty[:, None] - cy[None, :])
+            within = distance <= reach[:, None]
+            order = np.argsort(np.where(within, distance, np.inf), axis=None, kind="stable")
+            n_within = int(within.sum())
+            for flat in order[:n_within].tolist():
+                i, k = divmod(flat, len(found))
+                if i in used_tracks or k in used_clusters:
+                    continue
+                self._correct(self._tracks[i], found[k])
+                used_tracks.add(i)
+                used_clusters.add(k)
         for i, track in enumerate(self._tracks):
             if i not in used_tracks:
                 track.missed += 1
@@ -167,46 +187,51 @@ class ObstacleTracker:
         for k, cluster in enumerate(found):
             if k not in used_clusters:
                 self._start(t_s, cluster)
-        return [Obstacle(t.id, float(t.x[0]), float(t.x[1]), float(t.x[2]), float(t.x[3]),
-                         t.radius, t.hits, t.missed == 0) for t in self._tracks]
+        return [Obstacle(t.id, t.x, t.y, t.vx, t.vy, t.radius, t.hits, t.missed == 0)
+                for t in self._tracks]
 
     def _patience(self, track: _Track, pose: PoseEstimate) -> int:
         """Scans a track may go unseen: longer beside the vehicle, behind the scanner."""
         cfg = self.config
-        dx, dy = track.x[0] - pose.x_m, track.x[1] - pose.y_m
+        dx, dy = track.x - pose.x_m, track.y - pose.y_m
         ahead = dx * math.cos(pose.heading_rad) + dy * math.sin(pose.heading_rad)
         beside = math.hypot(dx, dy) <= cfg.blind_radius_m and ahead < cfg.mount_x_m
         return cfg.blind_missed_scans if beside else cfg.max_missed_scans
 
     def _start(self, t_s: float, cluster: Cluster) -> None:
-        sigma = self.config.measurement_std_m
-        P = np.diag([sigma**2, sigma**2, 2.0**2, 2.0**2])
-        self._tracks.append(_Track(self._next_id, np.array([cluster.x_m, cluster.y_m, 0.0,
-                                                            0.0]), P, cluster.radius_m, t_s))
+        sigma2 = self.config.measurement_std_m**2
+        self._tracks.append(_Track(self._next_id, cluster.x_m, cluster.y_m, 0.0, 0.0, sigma2,
+                                   0.0, 2.0**2, cluster.radius_m, t_s))
         self._next_id += 1
 
     def _predict(self, track: _Track, t_s: float) -> None:
+        """x += v dt; P = F P F^T + q G G^T with G = [dt^2 / 2, dt] (white acceleration)."""
         dt = t_s - track.t_s
         if dt <= 0.0:
             return
-        F = np.eye(4)
-        F[0, 2] = F[1, 3] = dt
         q = self.config.accel_std_mps2**2
-        G = np.array([[0.5 * dt * dt, 0.0], [0.0, 0.5 * dt * dt], [dt, 0.0], [0.0, dt]])
-        track.x = F @ track.x
-        track.P = F @ track.P @ F.T + q * (G @ G.T)
+        pp, pv, vv = track.pp, track.pv, track.vv
+        track.x += track.vx * dt
+        track.y += track.vy * dt
+        track.pp = pp + 2.0 * dt * pv + dt * dt * vv + 0.25 * q * dt**4
+        track.pv = pv + dt * vv + 0.5 * q * dt**3
+        track.vv = vv + q * dt * dt
         track.t_s = t_s
 
     def _correct(self, track: _Track, cluster: Cluster) -> None:
-        H = np.zeros((2, 4))
-        H[0, 0] = H[1, 1] = 1.0
-        R = np.eye(2) * self.config.measurement_std_m**2
-        residual = np.array([cluster.x_m, cluster.y_m]) - H @ track.x
-        S = H @ track.P @ H.T + R
-        K = track.P @ H.T @ np.linalg.inv(S)
-        track.x = track.x + K @ residual
-        I_KH = np.eye(4) - K @ H
-        track.P = I_KH @ track.P @ I_KH.T + K @ R @ K.T
+        """The cluster's centre observes the position: gain [pp, pv] / (pp + r)."""
+        r = self.config.measurement_std_m**2
+        pp, pv, vv = track.pp, track.pv, track.vv
+        S = pp + r
+        kp, kv = pp / S, pv / S
+        ex, ey = cluster.x_m - track.x, cluster.y_m - track.y
+        track.x += kp * ex
+        track.y += kp * ey
+        track.vx += kv * ex
+        track.vy += kv * ey
+        track.pp = pp * r / S
+        track.pv = pv * r / S
+        track.vv = vv - pv * pv / S
         track.radius = 0.7 * track.radius + 0.3 * cluster.radius_m
         track.hits += 1
         track.missed = 0

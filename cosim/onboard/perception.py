@@ -39,9 +39,10 @@ def pole_detections(scan: LadarScan, pole_radius_m: float) -> list[PoleDetection
     ranges = scan.ranges_m
     index = np.flatnonzero(reflective)
     breaks = (np.diff(index) > 1) | (np.abs(np.diff(ranges[index])) > RUN_RANGE_JUMP_M)
-    runs = np.split(index, np.flatnonzero(breaks) + 1)
-    out = []
-    for run in runs:
-        bearing = scan.angle_min_rad + scan.angle_step_rad * float(run.mean())
-        out.append(PoleDetection(float(ranges[run].mean()) + pole_radius_m, bearing, len(run)))
-    return out
+    run = np.concatenate([[0], np.cumsum(breaks)])
+    beams = np.bincount(run)
+    centre = np.bincount(run, weights=index.astype(np.float64)) / beams
+    mean_range = np.bincount(run, weights=ranges[index]) / beams
+    bearing = scan.angle_min_rad + scan.angle_step_rad * centre
+    return [PoleDetection(r + pole_radius_m, b, n) for r, b, n in
+            zip(mean_range.tolist(), bearing.tolist(), beams.tolist(), strict=True)]

@@ -16,6 +16,7 @@ from dataclasses import dataclass
 from enum import Enum
 
 import numpy as np
+from numpy.typing import NDArray
 
 from cosim.geometry import FloatArray
 from cosim.onboard.perception import PoleDetection
@@ -75,8 +76,38 @@ def measured_in_vehicle_frame(detection: PoleDetection, sensor: SensorGeometry
     return z, R
 
 
+class CandidateCache:
+    """The database's poles around the scanner, queried again only after it has moved.
+
+    A query covers `margin_m` more than asked; while the scanner stays within half of that
+    margin of the last query's centre, the poles within reach are a subset of the last
+    answer, found with one distance computation instead of a spatial-index query.
+    """
+
+    def __init__(self, margin_m: float = 10.0) -> None:
+        self.margin_m = margin_m
+        self._centre = (math.inf, math.inf)
+        self._radius = -math.inf
+        self._poles = np.zeros(0, dtype=np.intp)
+
+    def within(self, database: PoleDatabase, x: float, y: float, radius_m: float
+               ) -> NDArray[np.intp]:
+        """`database.within(x, y, radius_m)`: same poles, same order (nearest first)."""
+        moved = math.hypot(x - self._centre[0], y - self._centre[1])
+        if moved + radius_m > self._radius:
+            self._centre = (x, y)
+            self._radius = radius_m + self.margin_m
+            self._poles = database.within(x, y, self._radius)
+        xy = database.xy[self._poles]
+        distance = np.hypot(xy[:, 0] - x, xy[:, 1] - y)
+        inside = distance <= radius_m
+        poles, distance = self._poles[inside], distance[inside]
+        return np.asarray(poles[np.lexsort((poles, distance))], dtype=np.intp)
+
+
 def match_poles(detections: list[PoleDetection], pose_filter: PoseFilter,
-                database: PoleDatabase, sensor: SensorGeometry, gate: float) -> list[Match]:
+                database: PoleDatabase, sensor: SensorGeometry, gate: float,
+                cache: CandidateCache | None = None) -> list[Match]:
     """Match each detection of one scan against the database."""
     if not detections:
         return []
@@ -85,17 +116,39 @@ def match_poles(detections: list[PoleDetection], pose_filter: PoseFilter,
     spread = 3.0 * math.sqrt(max(P[0, 0], P[1, 1]))
     cx = x + sensor.mount_x_m * math.cos(heading)
     cy = y + sensor.mount_x_m * math.sin(heading)
-    candidates = database.within(cx, cy, sensor.max_range_m + spread + 1.0)
-    xy = database.xy
-    matches = []
-    for detection in detections:
-        z, R = measured_in_vehicle_frame(detection, sensor)
-        d2 = []
-        for i in candidates:
-            h, H = pose_filter.pole_model(float(xy[i, 0]), float(xy[i, 1]))
-            d2.append(pose_filter.innovation(z - h, H, R).nis)
-        matches.append(_verdict(detection, candidates, np.array(d2), gate, z, R))
+    reach = sensor.max_range_m + spread + 1.0
+    candidates = (cache.within(database, cx, cy, reach) if cache is not None
+                  else database.within(cx, cy, reach))
+    measured = [measured_in_vehicle_frame(d, sensor) for d in detections]
+    d2 = _mahalanobis2(pose_filter, database.xy[candidates],
+                       np.array([z for z, _ in measured]), np.array([R for _, R in measured]))
+    matches = [_verdict(detection, candidates, d2[k], gate, z, R)
+               for k, (detection, (z, R)) in enumerate(zip(detections, measured, strict=True))]
     return _one_claim_per_pole(matches)
+
+
+def _mahalanobis2(pose_filter: PoseFilter, poles_xy: FloatArray, z: FloatArray,
+                  R: FloatArray) -> FloatArray:
+    """Squared Mahalanobis distance of every detection to every candidate, shape (D, K).
+
+    The same quantity as `PoseFilter.innovation(z - h, H, R).nis` for each pair, computed
+    for all pairs at once: the pole Jacobian (eq. 9) touches (x, y, psi) only.
+    """
+    x, y, heading = pose_filter.pose
+    c, s = math.cos(heading), math.sin(heading)
+    dx, dy = poles_xy[:, 0] - x, poles_xy[:, 1] - y
+    hx, hy = c * dx + s * dy, -s * dx + c * dy
+    k = len(hx)
+    H = np.empty((k, 2, 3))
+    H[:, 0, 0], H[:, 0, 1], H[:, 0, 2] = -c, -s, hy
+    H[:, 1, 0], H[:, 1, 1], H[:, 1, 2] = s, -c, -hx
+    HPH = np.einsum("kij,jl,kml->kim", H, pose_filter.P[:3, :3], H)
+    S = HPH[None, :, :, :] + R[:, None, :, :]
+    r0 = z[:, None, 0] - hx[None, :]
+    r1 = z[:, None, 1] - hy[None, :]
+    a, b, cc, d = S[..., 0, 0], S[..., 0, 1], S[..., 1, 0], S[..., 1, 1]
+    out: FloatArray = (d * r0 * r0 - (b + cc) * r0 * r1 + a * r1 * r1) / (a * d - b * cc)
+    return out
 
 
 def _verdict(detection: PoleDetection, candidates: np.ndarray, d2: FloatArray, gate: float,

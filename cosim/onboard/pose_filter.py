@@ -15,8 +15,16 @@ extended), in this order:
 Prediction at 30 Hz from the encoder distance and the odometric heading increment
 (eq. 2-3, 7); the gyro at 30 Hz; GPS position and course at 1 Hz; each matched pole at 10 Hz
 (eq. 9) with its measurement model and Jacobian. After every update the error is folded
-into the nominal state and reset to zero. filterpy's `predict` and `update` do the Kalman
-algebra (Joseph-form covariance update); residuals are computed here, angles wrapped.
+into the nominal state and reset to zero. Residuals are computed here, angles wrapped.
+
+The Kalman algebra: the rare updates (GPS position and course, 1 Hz) go through filterpy's
+`update` (Joseph form). The hot paths, run 30 or 10 times a second per cybercar, are written
+for their structure instead, because numpy's per-call overhead on 9 x 9 matrices dwarfs the
+arithmetic: the prediction's F and Q and the propagation F P F^T + Q are compiled (numba),
+skipping F's zeros; the gyro update is a compiled scalar update (a rank-one correction of
+P, exactly symmetric); a pole's Jacobian touches only (x, y, psi), so its update works on
+three columns of P and inverts S (2 x 2) in closed form. tests/onboard/test_pose_filter.py
+checks each against filterpy's `predict` and `update` to 1e-12.
 
 Why the extensions: a low-cost GPS error is correlated over tens of seconds, and fed to the
 filter as white noise it makes the filter overconfident, so that the pole gate then rejects
@@ -34,7 +42,8 @@ from collections import deque
 from dataclasses import dataclass
 
 import numpy as np
-from filterpy.kalman import predict, update
+from filterpy.kalman import update
+from numba import njit
 
 from cosim.geometry import FloatArray, wrap_angle
 from cosim.onboard import heading_filter as hf
@@ -73,6 +82,12 @@ class Innovation:
 
 def nis_of(residual: FloatArray, S: FloatArray) -> float:
     """Normalised innovation squared, residual^T S^-1 residual."""
+    if S.shape == (1, 1):
+        return float(residual[0] * residual[0] / S[0, 0])
+    if S.shape == (2, 2):
+        a, b, c, d = float(S[0, 0]), float(S[0, 1]), float(S[1, 0]), float(S[1, 1])
+        r0, r1 = float(residual[0]), float(residual[1])
+        return (d * r0 * r0 - (b + c) * r0 * r1 + a * r1 * r1) / (a * d - b * c)
     return float(residual @ np.linalg.solve(S, residual))
 
 
@@ -85,10 +100,16 @@ class PoseFilter:
         self.nominal = np.zeros(N)
         self.P = np.zeros((N, N))
         self._zero = np.zeros(N)
+        self._eye = np.eye(N)
         # odometric track (sum of increments), to refer a late GPS fix to its own time
         self._odometric = [0.0, 0.0]
         self._history: deque[tuple[float, float, float]] = deque(maxlen=int(5.0 / dt_s))
         self._phi_gps = math.exp(-dt_s / model.gps_bias_time_constant_s)
+        # the process noise that does not depend on the motion: gyro-bias walk, GPS error
+        self._q_constant = np.zeros((N, N))
+        self._q_constant[BIAS, BIAS] = model.gyro_bias_walk_radps_per_sqrt_s**2 * dt_s
+        self._q_constant[EX, EX] = self._q_constant[EY, EY] = (
+            model.gps_bias_std_m**2 * (1.0 - self._phi_gps**2))
 
     # ------------------------------------------------------------------ set-up
 
@@ -109,49 +130,32 @@ class PoseFilter:
 
     def predict(self, t_s: float, distance_m: float, heading_increment_rad: float) -> None:
         """Eq. 2-3 and 7: move the nominal pose by one odometry increment, grow P."""
-        m, dt = self.model, self.dt_s
-        n = self.nominal
-        k = n[SCALE]
+        F, Q = self.transition(distance_m, heading_increment_rad)
+        dt, phi = self.dt_s, self._phi_gps
+        x, y, psi, _, bias, k, ex, ey, gyro_scale = self.nominal.tolist()
         dl = distance_m * (1.0 + k)
         dpsi = heading_increment_rad * (1.0 + k)
-        mid = n[PSI] + 0.5 * dpsi
+        mid = psi + 0.5 * dpsi
         c, s = math.cos(mid), math.sin(mid)
-        n[X] += dl * c
-        n[Y] += dl * s
         self._odometric[0] += dl * c
         self._odometric[1] += dl * s
-        n[PSI] = wrap_angle(n[PSI] + dpsi)
-        n[OMEGA] = dpsi / dt
-        n[EX] *= self._phi_gps
-        n[EY] *= self._phi_gps
-        F = np.eye(N)
-        F[X, PSI] = -dl * s
-        F[Y, PSI] = dl * c
-        F[X, SCALE] = distance_m * c - 0.5 * dl * s * heading_increment_rad
-        F[Y, SCALE] = distance_m * s + 0.5 * dl * c * heading_increment_rad
-        F[PSI, SCALE] = heading_increment_rad
-        F[OMEGA, OMEGA] = 0.0
-        F[OMEGA, SCALE] = heading_increment_rad / dt
-        F[EX, EX] = F[EY, EY] = self._phi_gps
-        # the odometric increment error e moves heading, rate and (half a tick) position
+        self.nominal = np.array([x + dl * c, y + dl * s, wrap_angle(psi + dpsi), dpsi / dt,
+                                 bias, k, ex * phi, ey * phi, gyro_scale])
+        self.P = _propagate(self.P, F, Q)
+        self._history.append((t_s, self._odometric[0], self._odometric[1]))
+
+    def transition(self, distance_m: float, heading_increment_rad: float
+                   ) -> tuple[FloatArray, FloatArray]:
+        """Jacobian F of the error state and process noise Q of one increment, from here."""
+        m, dt = self.model, self.dt_s
         e_std = hf.heading_increment_std(distance_m, heading_increment_rad,
                                          m.steering_noise_rad, m.wheelbase_m,
                                          m.turn_noise_fraction)
         g_psi, g_omega = hf.increment_error_gain(dt)
-        g = np.zeros(N)
-        g[PSI], g[OMEGA] = g_psi, g_omega
-        g[X], g[Y] = -0.5 * dl * s, 0.5 * dl * c
-        Q = e_std * e_std * np.outer(g, g)
-        q_pos = m.position_noise_m_per_sqrt_m**2 * abs(distance_m)
-        Q[X, X] += q_pos
-        Q[Y, Y] += q_pos
-        Q[BIAS, BIAS] += m.gyro_bias_walk_radps_per_sqrt_s**2 * dt
-        Q[SCALE, SCALE] += 1e-10 * abs(distance_m)
-        q_gps = m.gps_bias_std_m**2 * (1.0 - self._phi_gps**2)
-        Q[EX, EX] += q_gps
-        Q[EY, EY] += q_gps
-        _, self.P = predict(self._zero, self.P, F, Q)
-        self._history.append((t_s, self._odometric[0], self._odometric[1]))
+        return _transition(float(self.nominal[PSI]), float(self.nominal[SCALE]), distance_m,
+                           heading_increment_rad, dt, self._phi_gps, e_std, g_psi, g_omega,
+                           m.position_noise_m_per_sqrt_m**2 * abs(distance_m),
+                           1e-10 * abs(distance_m), self._q_constant)
 
     # ------------------------------------------------------------------ updates
 
@@ -166,12 +170,18 @@ class PoseFilter:
         S = H @ self.P @ H.T + R
         return Innovation(residual, S, nis_of(residual, S))
 
+    def _scalar_update(self, h: FloatArray, residual: float, r: float) -> None:
+        """A scalar measurement with observation row h (shape (N,)) and variance r."""
+        _scalar_update(self.P, self.nominal, h, residual, r)
+        self.nominal[PSI] = wrap_angle(float(self.nominal[PSI]))
+
     def gyro(self, rate_radps: float) -> None:
         """Eq. 5, second row: the gyro observes its scaled yaw rate plus its bias."""
         n = self.nominal
-        H = hf.gyro_row(N, float(n[OMEGA]), float(n[GYRO_SCALE]))
-        residual = np.array([rate_radps - (1.0 + n[GYRO_SCALE]) * n[OMEGA] - n[BIAS]])
-        self._apply(residual, H, np.array([[self.model.gyro_noise_radps**2]]))
+        omega, scale = float(n[OMEGA]), float(n[GYRO_SCALE])
+        h = hf.gyro_row(N, omega, scale)[0]
+        residual = rate_radps - (1.0 + scale) * omega - float(n[BIAS])
+        self._scalar_update(h, residual, self.model.gyro_noise_radps**2)
 
     def gps_position(self, t_fix_s: float, x_m: float, y_m: float, gate: float
                      ) -> Innovation | None:
@@ -229,12 +239,25 @@ class PoseFilter:
 
     def pole(self, measured: FloatArray, pole_x_m: float, pole_y_m: float, R: FloatArray
              ) -> Innovation:
-        """Update with a matched pole (measured position in the vehicle frame, eq. 9)."""
+        """Update with a matched pole (measured position in the vehicle frame, eq. 9).
+
+        The Jacobian has non-zero columns (x, y, psi) only: P H^T is three columns of P.
+        """
         h, H = self.pole_model(pole_x_m, pole_y_m)
         residual = measured - h
-        inn = self.innovation(residual, H, R)
-        self._apply(residual, H, R)
-        return inn
+        H3 = H[:, :3]
+        PHt = self.P[:, :3] @ H3.T
+        S = H3 @ PHt[:3] + R
+        S = 0.5 * (S + S.T)
+        a, b, d = float(S[0, 0]), float(S[0, 1]), float(S[1, 1])
+        det = a * d - b * b
+        S_inv = np.array([[d, -b], [-b, a]]) / det
+        K = PHt @ S_inv
+        self.nominal += K @ residual
+        self.nominal[PSI] = wrap_angle(float(self.nominal[PSI]))
+        P = self.P - K @ PHt.T
+        self.P = 0.5 * (P + P.T)
+        return Innovation(residual, S, nis_of(residual, S))
 
     def widen(self, position_std_m: float, heading_std_rad: float) -> None:
         """Admit being lost: add uncertainty to the pose so that gates open again."""
@@ -265,3 +288,80 @@ class PoseFilter:
     def pose_covariance(self) -> FloatArray:
         """3x3 covariance of (x, y, heading)."""
         return self.P[:3, :3].copy()
+
+
+# ---------------------------------------------------------------------- compiled algebra
+
+@njit(cache=True, nogil=True)
+def _transition(psi: float, k: float, distance: float, increment: float, dt: float,
+                phi: float, e_std: float, g_psi: float, g_omega: float, q_pos: float,
+                q_scale: float, q_constant: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """F and Q of one odometry increment (see `PoseFilter.predict`)."""
+    dl = distance * (1.0 + k)
+    mid = psi + 0.5 * increment * (1.0 + k)
+    c, s = math.cos(mid), math.sin(mid)
+    F = np.eye(N)
+    F[X, PSI] = -dl * s
+    F[Y, PSI] = dl * c
+    F[X, SCALE] = distance * c - 0.5 * dl * s * increment
+    F[Y, SCALE] = distance * s + 0.5 * dl * c * increment
+    F[PSI, SCALE] = increment
+    F[OMEGA, OMEGA] = 0.0
+    F[OMEGA, SCALE] = increment / dt
+    F[EX, EX] = phi
+    F[EY, EY] = phi
+    # the odometric increment error e moves heading, rate and (half a tick) position:
+    # Q = var(e) g g^T on (x, y, psi, omega), plus the random walks of the other states
+    g = np.array([-0.5 * dl * s, 0.5 * dl * c, g_psi, g_omega]) * e_std
+    Q = q_constant.copy()
+    for i in range(4):
+        for j in range(4):
+            Q[i, j] += g[i] * g[j]
+    Q[X, X] += q_pos
+    Q[Y, Y] += q_pos
+    Q[SCALE, SCALE] += q_scale
+    return F, Q
+
+
+@njit(cache=True, nogil=True)
+def _propagate(P: FloatArray, F: FloatArray, Q: FloatArray) -> FloatArray:
+    """F P F^T + Q."""
+    n = P.shape[0]
+    FP = np.zeros((n, n))
+    for i in range(n):
+        for k in range(n):
+            f = F[i, k]
+            if f != 0.0:
+                for j in range(n):
+                    FP[i, j] += f * P[k, j]
+    out = Q.copy()
+    for i in range(n):
+        for j in range(n):
+            acc = 0.0
+            for k in range(n):
+                acc += FP[i, k] * F[j, k]
+            out[i, j] += acc
+    return out
+
+
+@njit(cache=True, nogil=True)
+def _scalar_update(P: FloatArray, nominal: FloatArray, h: FloatArray, residual: float,
+                   r: float) -> None:
+    """Kalman update with one scalar measurement, in place: P - P h h^T P / S."""
+    n = P.shape[0]
+    ph = np.zeros(n)
+    for i in range(n):
+        acc = 0.0
+        for j in range(n):
+            acc += P[i, j] * h[j]
+        ph[i] = acc
+    s = r
+    for i in range(n):
+        s += h[i] * ph[i]
+    inv = 1.0 / s
+    for i in range(n):
+        nominal[i] += ph[i] * (residual * inv)
+    for i in range(n):
+        for j in range(n):
+            # the product of a vector with itself, in the same order: exactly symmetric
+            P[i, j] -= (ph[i] * ph[j]) * inv

@@ -76,8 +76,8 @@ class JsonlWriter:
 class ColumnWriter:
     """Buffers rows of a fixed schema and writes them to Parquet in row groups.
 
-    Rows are appended column-wise into Python lists (cheap in the hot loop) and handed to
-    Arrow every `row_group_rows` rows; the file appears under its name on `close`.
+    Rows are kept as they come (one list append in the hot loop), turned into columns and
+    handed to Arrow every `row_group_rows` rows; the file appears under its name on `close`.
     """
 
     def __init__(self, path: Path, schema: pa.Schema, row_group_rows: int = 65_536) -> None:
@@ -86,27 +86,32 @@ class ColumnWriter:
         self._tmp = _tmp(path)
         self._writer: pq.ParquetWriter | None = pq.ParquetWriter(
             self._tmp, schema, compression="zstd")
-        self._columns: list[list[Any]] = [[] for _ in schema.names]
+        self._rows: list[Sequence[Any]] = []
+        self._width = len(schema.names)
         self._row_group_rows = row_group_rows
         self.rows = 0
 
     def append(self, row: Sequence[Any]) -> None:
         """Append one row, values in schema order."""
-        for column, value in zip(self._columns, row, strict=True):
-            column.append(value)
+        self._rows.append(row)
         self.rows += 1
-        if len(self._columns[0]) >= self._row_group_rows:
+        if len(self._rows) >= self._row_group_rows:
             self._flush()
 
     def _flush(self) -> None:
-        if not self._columns[0] or self._writer is None:
+        if not self._rows or self._writer is None:
             return
+        rows, self._rows = self._rows, []
+        bad = next((r for r in rows if len(r) != self._width), None)
+        if bad is not None:
+            raise ValueError(f"{self.path.name}: a row of {len(bad)} values for "
+                             f"{self._width} columns")
+        columns = list(zip(*rows, strict=True))
         table = pa.Table.from_arrays(
-            [pa.array(col, type=field.type) for col, field in zip(self._columns, self.schema,
+            [pa.array(col, type=field.type) for col, field in zip(columns, self.schema,
                                                                    strict=True)],
             schema=self.schema)
         self._writer.write_table(table)
-        self._columns = [[] for _ in self.schema.names]
 
     def close(self) -> None:
         """Write what is buffered and give the file its final name (idempotent)."""

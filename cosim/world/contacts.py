@@ -8,6 +8,7 @@ is reported once, when it begins.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -72,23 +73,41 @@ class ContactMonitor:
 
     def update(self, state: VehicleState, params: VehicleParams, users: RoadUsers
                ) -> list[Contact]:
-        """Contacts that begin now."""
-        corners = footprint(state, params)
+        """Contacts that begin now.
+
+        Only the road users whose bounding circle meets the cybercar's are tested exactly:
+        in a crowd, most of them are metres away.
+        """
+        c = params.rear_axle_to_centre_m
+        cx = state.x_m + c * math.cos(state.heading_rad)
+        cy = state.y_m + c * math.sin(state.heading_rad)
+        reach = 0.5 * math.hypot(params.length_m, params.width_m)
+        near_v = np.flatnonzero(
+            np.hypot(users.vehicle_x_m - cx, users.vehicle_y_m - cy)
+            <= reach + 0.5 * np.hypot(users.vehicle_length_m, users.vehicle_width_m))
+        near_p = np.flatnonzero(np.hypot(users.person_x_m - cx, users.person_y_m - cy)
+                                <= reach + users.person_radius_m)
         now: dict[str, Contact] = {}
-        if users.vehicle_ids:
-            others = rectangle_corners(users.vehicle_x_m, users.vehicle_y_m,
-                                       users.vehicle_heading_rad, users.vehicle_length_m,
-                                       users.vehicle_width_m)
-            hit = np.flatnonzero(rectangles_overlap(corners, others))
+        if len(near_v) == 0 and len(near_p) == 0:
+            self.touching = set()
+            return []
+        corners = footprint(state, params)
+        if len(near_v):
+            others = rectangle_corners(users.vehicle_x_m[near_v], users.vehicle_y_m[near_v],
+                                       users.vehicle_heading_rad[near_v],
+                                       users.vehicle_length_m[near_v],
+                                       users.vehicle_width_m[near_v])
+            hit = near_v[rectangles_overlap(corners, others)]
             closing = closing_speeds(state, params, corners, users.vehicle_x_m[hit],
                                      users.vehicle_y_m[hit])
             for i, toward in zip(hit, closing, strict=True):
                 vid = users.vehicle_ids[i]
                 now[vid] = Contact(vid, users.vehicle_class[i], state.speed_mps,
                                    float(users.vehicle_speed_mps[i]), float(toward))
-        if users.person_ids:
-            gap = rectangle_circle_distance(corners, users.person_x_m, users.person_y_m)
-            hit = np.flatnonzero(gap < users.person_radius_m)
+        if len(near_p):
+            gap = rectangle_circle_distance(corners, users.person_x_m[near_p],
+                                            users.person_y_m[near_p])
+            hit = near_p[gap < users.person_radius_m[near_p]]
             closing = closing_speeds(state, params, corners, users.person_x_m[hit],
                                      users.person_y_m[hit])
             for i, toward in zip(hit, closing, strict=True):

@@ -171,3 +171,73 @@ def test_the_odometric_scale_error_is_learnt_from_poles() -> None:
             f.pole(np.array([pole - x_true, 2.0]), pole, 2.0, R)
     assert f.nominal[SCALE] == pytest.approx(0.01, abs=0.002)
     assert f.pose[0] == pytest.approx(x_true, abs=0.02)
+
+
+# ---------------------------------------------------------------------- against filterpy
+# The hot paths are written for their structure; filterpy's general predict/update is the
+# reference they must agree with.
+
+def _wandered(seed: int) -> PoseFilter:
+    """A filter with a full, correlated covariance: driven, turned, fixed by GPS."""
+    rng = np.random.default_rng(seed)
+    f = started(x=3.0, y=-2.0, heading=0.4, std=0.3)
+    for k in range(90):
+        f.predict((k + 1) * DT, 0.13 + 0.01 * rng.standard_normal(), 0.004 * math.sin(k / 9))
+        f.gyro(0.12 * math.sin(k / 9) + 0.002 * rng.standard_normal())
+    f.gps_position(90 * DT, 14.0, 3.0, gate=1e9)
+    return f
+
+
+def _close(a: np.ndarray, b: np.ndarray) -> None:
+    scale = max(float(np.abs(b).max()), 1e-300)
+    assert float(np.abs(a - b).max()) <= 1e-12 * scale
+
+
+@pytest.mark.parametrize("seed", [1, 2, 3])
+def test_prediction_equals_filterpy_predict(seed: int) -> None:
+    from filterpy.kalman import predict
+
+    f = _wandered(seed)
+    P0 = f.P.copy()
+    F, Q = f.transition(0.15, 0.006)
+    assert F[X, PSI] == pytest.approx(-0.15 * (1 + f.nominal[SCALE]) * math.sin(
+        f.nominal[PSI] + 0.003 * (1 + f.nominal[SCALE])))
+    assert np.allclose(Q, Q.T, rtol=0.0, atol=0.0)
+    f.predict(4.0, 0.15, 0.006)
+    _, P_ref = predict(np.zeros(9), P0, F, Q)
+    _close(f.P, P_ref)
+
+
+@pytest.mark.parametrize("seed", [1, 2, 3])
+def test_gyro_update_equals_filterpy_update(seed: int) -> None:
+    from filterpy.kalman import update
+
+    from cosim.onboard import heading_filter as hf
+
+    f = _wandered(seed)
+    P0, n0 = f.P.copy(), f.nominal.copy()
+    f.gyro(0.05)
+    H = hf.gyro_row(9, float(n0[OMEGA]), float(n0[GYRO_SCALE]))
+    residual = np.array([0.05 - (1.0 + n0[GYRO_SCALE]) * n0[OMEGA] - n0[BIAS]])
+    delta, P_ref = update(np.zeros(9), P0, residual, np.array([[MODEL.gyro_noise_radps**2]]),
+                          H)
+    _close(f.P, P_ref)
+    _close(f.nominal - n0, delta)
+
+
+@pytest.mark.parametrize("seed", [1, 2, 3])
+def test_pole_update_equals_filterpy_update(seed: int) -> None:
+    from filterpy.kalman import update
+
+    f = _wandered(seed)
+    P0, n0 = f.P.copy(), f.nominal.copy()
+    R = np.array([[0.0004, 0.0001], [0.0001, 0.0009]])
+    h, H = f.pole_model(20.0, 8.0)
+    measured = h + np.array([0.05, -0.03])
+    inn = f.pole(measured, 20.0, 8.0, R)
+    delta, P_ref = update(np.zeros(9), P0, measured - h, R, H)
+    _close(f.P, P_ref)
+    _close(f.nominal - n0, delta)
+    S = H @ P0 @ H.T + R
+    expected_nis = float((measured - h) @ np.linalg.solve(S, measured - h))
+    assert inn.nis == pytest.approx(expected_nis, rel=1e-12)

@@ -18,7 +18,7 @@ from numpy.typing import NDArray
 
 from cosim.geometry import FloatArray, rectangle_corners
 from cosim.messages import BoolArray, LadarScan
-from cosim.world.raycast import NO_HIT, Scene, cast
+from cosim.world.raycast import NO_HIT, Scene, cast_fan
 from cosim.world.sumo_bridge import RoadUsers
 
 
@@ -64,6 +64,9 @@ class ScanScene:
     reflective: BoolArray
 
 
+_NEXT_CORNER = np.array([1, 2, 3, 0])
+
+
 def _empty() -> FloatArray:
     return np.zeros(0)
 
@@ -85,7 +88,7 @@ def build_scene(x_m: float, y_m: float, radius_m: float, poles: TruePoles,
                                     users.vehicle_heading_rad, users.vehicle_length_m,
                                     users.vehicle_width_m)
         a = corners.reshape(-1, 2)
-        b = np.roll(corners, -1, axis=1).reshape(-1, 2)
+        b = corners[:, _NEXT_CORNER].reshape(-1, 2)
         seg = (a[:, 0], a[:, 1], b[:, 0], b[:, 1])
         seg_owner = n_poles + n_persons + np.repeat(np.arange(n_vehicles), 4)
     else:
@@ -119,7 +122,9 @@ class Ladar:
         """One scan from a vehicle at pose (x, y, heading) of M."""
         p = self.params
         ox, oy = self.origin(x_m, y_m, heading_rad)
-        ranges, owner = cast(ox, oy, heading_rad + self._bearings, scene.scene, p.max_range_m)
+        angles = heading_rad + self._bearings
+        ranges, owner = cast_fan(ox, oy, float(angles[0]), p.step_rad, np.cos(angles),
+                                 np.sin(angles), scene.scene, p.max_range_m)
         hit = owner != NO_HIT
         noisy = ranges + p.range_noise_m * self._rng.standard_normal(len(ranges))
         noisy = np.clip(noisy, 0.0, p.max_range_m)

@@ -20,7 +20,7 @@ import numpy as np
 from cosim.geometry import FloatArray
 from cosim.messages import ProximityReading
 from cosim.world.physics import VehicleParams
-from cosim.world.raycast import cast
+from cosim.world.raycast import cast_near
 from cosim.world.sensors.ladar import ScanScene
 
 GROUPS = ("front", "left", "right", "rear")
@@ -79,22 +79,32 @@ class ProximityRing:
         self.layout = layout
         self.params = params
         self._rng = rng
-        self._fan: FloatArray = np.linspace(-params.half_angle_rad, params.half_angle_rad,
-                                            params.rays)
+        fan = np.linspace(-params.half_angle_rad, params.half_angle_rad, params.rays)
+        # every ray of every transducer, in the vehicle frame: origin and direction
+        self._ray_x: FloatArray = np.repeat([t.x_m for t in layout], params.rays)
+        self._ray_y: FloatArray = np.repeat([t.y_m for t in layout], params.rays)
+        self._ray_angle: FloatArray = (np.repeat([t.boresight_rad for t in layout],
+                                                 params.rays) + np.tile(fan, len(layout)))
+        # nothing farther than this from M can echo
+        self._reach_m = params.max_range_m + max(
+            (math.hypot(t.x_m, t.y_m) for t in layout), default=0.0)
 
     def read(self, t_s: float, x_m: float, y_m: float, heading_rad: float,
              scene: ScanScene) -> ProximityReading:
         """One reading of every transducer for a body at pose (x, y, heading) of M."""
         p = self.params
-        c, s = math.cos(heading_rad), math.sin(heading_rad)
         ranges = np.full(len(self.layout), np.nan)
-        for i, tr in enumerate(self.layout):
-            ox = x_m + c * tr.x_m - s * tr.y_m
-            oy = y_m + s * tr.x_m + c * tr.y_m
-            hits, _ = cast(ox, oy, heading_rad + tr.boresight_rad + self._fan, scene.scene,
-                           p.max_range_m)
-            if not np.isnan(hits).all():
-                ranges[i] = float(np.nanmin(hits))
+        c, s = math.cos(heading_rad), math.sin(heading_rad)
+        ox = x_m + c * self._ray_x - s * self._ray_y
+        oy = y_m + s * self._ray_x + c * self._ray_y
+        hits, _ = cast_near(x_m, y_m, self._reach_m, ox, oy, heading_rad + self._ray_angle,
+                            scene.scene, p.max_range_m)
+        per = hits.reshape(len(self.layout), p.rays)
+        seen = ~np.isnan(per).all(axis=1)
+        if seen.any():
+            ranges[seen] = np.nanmin(per[seen], axis=1)
+        # one draw per transducer and reading, echo or not: the stream does not depend on
+        # what is around
         noisy = ranges + p.noise_m * self._rng.standard_normal(len(ranges))
         noisy = np.where(np.isnan(ranges), np.nan, np.clip(noisy, p.blind_m, p.max_range_m))
         return ProximityReading(t_s, noisy)
