@@ -149,6 +149,7 @@ def measure(scenario_file: Path, overrides: dict[str, Any], repeats: int,
     steps = window / alone[0]["step_s"]
     return {
         "window_s": window,
+        "steps": steps,
         "sumo_alone_wall_s": a,
         "cosim_wall_s": c,
         "ratio": c / a if a > 0 else None,

@@ -37,6 +37,8 @@ class BaselineRun:
     """Wall time since the loop started at the end of each step [s]."""
     max_persons: int
     max_vehicles: int
+    stand_ins_departed: tuple[str, ...]
+    """The stand-ins SUMO inserted, in order of departure."""
 
 
 def write_stand_ins(scenario: Scenario, out: Path) -> Path:
@@ -89,12 +91,14 @@ def run_sumo_alone(scenario: Scenario, work_dir: Path,
     work_dir.mkdir(parents=True, exist_ok=True)
     routes = generate_demand(scenario.demand, scenario.network, scenario.duration_s,
                              scenario.seed, work_dir / "demand")
-    stand_ins = write_stand_ins(scenario, work_dir / "stand_ins.rou.xml")
+    stand_in_file = write_stand_ins(scenario, work_dir / "stand_ins.rou.xml")
     steps = round(scenario.duration_s / scenario.step_length_s)
     bridge = SumoBridge()
     ends: list[float] = []
     max_persons = max_vehicles = 0
-    bridge.start(scenario.network, [*routes, stand_ins], step_length_s=scenario.step_length_s,
+    stand_ins = {c.id for c in scenario.cybercars}
+    departed: list[str] = []
+    bridge.start(scenario.network, [*routes, stand_in_file], step_length_s=scenario.step_length_s,
                  seed=scenario.seed, log_file=work_dir / "sumo.log",
                  extra_args=("--pedestrian.striping.jamtime",
                              repr(scenario.demand.pedestrian_jam_time_s)))
@@ -102,6 +106,7 @@ def run_sumo_alone(scenario: Scenario, work_dir: Path,
         start = time.perf_counter()
         for step in range(steps):
             bridge.step()
+            departed += [v for v in bridge.departed_ids() if v in stand_ins]
             persons, vehicles = bridge.counts()
             max_persons = max(max_persons, persons)
             max_vehicles = max(max_vehicles, vehicles)
@@ -110,7 +115,8 @@ def run_sumo_alone(scenario: Scenario, work_dir: Path,
                 progress((step + 1) * scenario.step_length_s, scenario.duration_s)
     finally:
         bridge.close()
-    return BaselineRun(steps, ends[-1] if ends else 0.0, ends, max_persons, max_vehicles)
+    return BaselineRun(steps, ends[-1] if ends else 0.0, ends, max_persons, max_vehicles,
+                       tuple(departed))
 
 
 __all__ = ["STAND_IN_TYPE", "BaselineRun", "SumoError", "run_sumo_alone", "write_stand_ins"]

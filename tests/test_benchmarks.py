@@ -20,3 +20,62 @@ def test_localisation_benchmark_smoke(tmp_path: Path) -> None:
     assert len(result["runs"]["ekf"]) == 2  # two cybercars of the demo, one seed
     assert result["checks"]["ekf_every_run_within_targets"] is True
     assert "gps_odometry / ekf median position RMSE" in done.stdout
+
+
+def _bench(script: str, *args: str) -> subprocess.CompletedProcess[str]:
+    return subprocess.run([sys.executable, str(ROOT / "benchmarks" / script), *args],
+                          capture_output=True, text=True, check=False, timeout=600)
+
+
+def test_overhead_benchmark_smoke(tmp_path: Path) -> None:
+    out = tmp_path / "overhead.json"
+    done = _bench("overhead.py", "--scenario", str(ROOT / "scenarios" / "demo.yaml"),
+                  "--duration", "40", "--repeats", "1", "--out", str(out))
+    assert done.returncode == 0, done.stdout + done.stderr
+    result = json.loads(out.read_text())
+    assert result["window_s"] == 20.0  # from the first departure (20 s) to the end
+    assert result["sumo_alone_wall_s"] > 0.0
+    assert result["ratio"] == result["cosim_wall_s"] / result["sumo_alone_wall_s"]
+    # both cybercars drive (after calibration) for at most the 20 s of the window
+    assert 0.0 < result["cybercar_seconds"] <= 2 * 20.0 + 1e-9
+    assert len(result["runs"]["cosim"]) == len(result["runs"]["sumo_alone"]) == 1
+    assert result["machine"]["cores"] >= 1
+    assert "ratio" in done.stdout and "cybercar-seconds per wall-second" in done.stdout
+
+
+def test_overhead_benchmark_refuses_a_bad_variant(tmp_path: Path) -> None:
+    # 10 s of simulation: the demo's cybercars would depart after the end
+    done = _bench("overhead.py", "--scenario", str(ROOT / "scenarios" / "demo.yaml"),
+                  "--duration", "10", "--out", str(tmp_path / "o.json"))
+    assert done.returncode == 2
+    assert done.stderr.count("\n") == 1 and "depart" in done.stderr
+    assert not (tmp_path / "o.json").exists()
+
+
+def test_scaling_benchmark_smoke(tmp_path: Path) -> None:
+    out = tmp_path / "scaling.json"
+    done = _bench("scaling.py", "--scenario", str(ROOT / "scenarios" / "demo.yaml"),
+                  "--duration", "30", "--cars", "1", "--densities", "low",
+                  "--density-cars", "1", "--out", str(out))
+    assert done.returncode == 0, done.stdout + done.stderr
+    result = json.loads(out.read_text())
+    assert [r["cybercars"] for r in result["series"]["cybercars"]] == [1]
+    assert [r["pedestrians"] for r in result["series"]["pedestrians"]] == [0.25]
+    assert set(result["fits"]) == {"extra_ms_per_step_vs_cybercars",
+                                   "cost_per_cybercar_vs_near_objects",
+                                   "cost_per_cybercar_vs_persons_in_network"}
+    assert out.with_suffix(".png").stat().st_size > 10_000
+
+
+def test_kernels_benchmark_smoke(tmp_path: Path) -> None:
+    out = tmp_path / "kernels.json"
+    done = _bench("kernels.py", "--warmup", "5", "--steps", "10", "--repeats", "2",
+                  "--out", str(out))
+    assert done.returncode == 0, done.stdout + done.stderr
+    figures = json.loads(out.read_text())["figures"]
+    for key in ("ladar_scan_s", "ray_cast_s", "filter_predict_s", "filter_gyro_update_s",
+                "pole_matching_s", "target_planning_s", "sumo_sync_s", "sumo_step_s"):
+        assert 0.0 < figures[key] < 1.0, key
+    assert figures["ladar_beams"] == 721 and figures["scene_objects"] == 30
+    assert figures["ray_cast_s"] < figures["ladar_scan_s"]
+    assert "a SUMO step costs" in done.stdout

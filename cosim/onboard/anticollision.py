@@ -203,37 +203,54 @@ def clearance(path: PathMessage, progress_m: float, obstacles: list[Obstacle],
             gap = max(float(along[inside].min()) - front, 0.0)
             best = Clearance(allowed_speed(gap, config), gap, None)
     # every obstacle that counts, each at its predicted positions: one projection for all
-    steps = np.linspace(0.0, config.prediction_s, int(config.prediction_s / 0.25) + 1)
-    counted: list[tuple[Obstacle, int]] = []
-    xs: list[FloatArray] = []
-    ys: list[FloatArray] = []
-    for ob in obstacles:
-        moving = ob.hits >= config.min_hits and ob.speed_mps > config.moving_above_mps
-        if ob.seen and not moving:
-            continue  # its points speak for it
-        times = steps if moving else steps[:1]
-        if ob.seen:
-            times = times[1:]
-        xs.append(ob.x_m + ob.vx_mps * times)
-        ys.append(ob.y_m + ob.vy_mps * times)
-        counted.append((ob, len(times)))
-    if not counted:
+    if not obstacles:
         return best
-    along, across = _corridor_coordinates(path, rear, end, np.concatenate(xs),
-                                          np.concatenate(ys))
-    radius = np.repeat([ob.radius_m for ob, _ in counted], [n for _, n in counted])
-    inside = (across - radius <= half) & (along + radius > rear) & (along < end)
+    steps = _prediction_steps(config.prediction_s)
+    hits = np.array([ob.hits for ob in obstacles])
+    speed = np.array([ob.speed_mps for ob in obstacles])
+    seen = np.array([ob.seen for ob in obstacles])
+    moving = (hits >= config.min_hits) & (speed > config.moving_above_mps)
+    # which predicted instants count: a moving obstacle all of them (from the next one if
+    # its points are in this scan), an unseen standing one where it is; a seen standing
+    # one none (its points speak for it)
+    use = np.zeros((len(obstacles), len(steps)), dtype=bool)
+    use[moving, 1:] = True
+    use[moving & ~seen, 0] = True
+    use[~moving & ~seen, 0] = True
+    if not use.any():
+        return best
+    x0 = np.array([ob.x_m for ob in obstacles])
+    y0 = np.array([ob.y_m for ob in obstacles])
+    vx = np.array([ob.vx_mps for ob in obstacles])
+    vy = np.array([ob.vy_mps for ob in obstacles])
+    radius = np.array([ob.radius_m for ob in obstacles])
+    which = np.nonzero(use)[0]
+    x = (x0[:, None] + vx[:, None] * steps[None, :])[use]
+    y = (y0[:, None] + vy[:, None] * steps[None, :])[use]
+    along, across = _corridor_coordinates(path, rear, end, x, y)
+    r = radius[which]
+    inside = (across - r <= half) & (along + r > rear) & (along < end)
     if not inside.any():
         return best
-    first = 0
-    for ob, n in counted:
-        mine = inside[first:first + n]
-        if mine.any():
-            gap = max(float(along[first:first + n][mine].min()) - ob.radius_m - front, 0.0)
-            if gap < best.gap_m:
-                best = Clearance(allowed_speed(gap, config), gap, ob.id)
-        first += n
+    gaps = np.full(len(obstacles), np.inf)
+    np.minimum.at(gaps, which[inside], along[inside] - r[inside] - front)
+    k = int(np.argmin(gaps))
+    gap = max(float(gaps[k]), 0.0)
+    if gap < best.gap_m:
+        best = Clearance(allowed_speed(gap, config), gap, obstacles[k].id)
     return best
+
+
+_STEPS: dict[float, FloatArray] = {}
+
+
+def _prediction_steps(prediction_s: float) -> FloatArray:
+    """Instants at which the obstacles' positions are predicted: every 0.25 s [s]."""
+    steps = _STEPS.get(prediction_s)
+    if steps is None:
+        steps = np.linspace(0.0, prediction_s, int(prediction_s / 0.25) + 1)
+        _STEPS[prediction_s] = steps
+    return steps
 
 
 def nearest_echo(reading: ProximityReading | None, config: AnticollisionConfig,

@@ -225,6 +225,10 @@ class SumoBridge:
             raise SumoError(_one_line(exc)) from None
         self._fresh.clear()
 
+    def departed_ids(self) -> tuple[str, ...]:
+        """Vehicles SUMO inserted in the last step."""
+        return tuple(libsumo.simulation.getDepartedIDList())
+
     def counts(self) -> tuple[int, int]:
         """Persons and vehicles currently in the simulation (cybercars included)."""
         return int(libsumo.person.getIDCount()), int(libsumo.vehicle.getIDCount())

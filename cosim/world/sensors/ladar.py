@@ -14,6 +14,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+from numba import njit
 from numpy.typing import NDArray
 
 from cosim.geometry import FloatArray, rectangle_corners
@@ -89,7 +90,8 @@ def build_scene(x_m: float, y_m: float, radius_m: float, poles: TruePoles,
                                     users.vehicle_width_m)
         a = corners.reshape(-1, 2)
         b = corners[:, _NEXT_CORNER].reshape(-1, 2)
-        seg = (a[:, 0], a[:, 1], b[:, 0], b[:, 1])
+        seg = (np.ascontiguousarray(a[:, 0]), np.ascontiguousarray(a[:, 1]),
+               np.ascontiguousarray(b[:, 0]), np.ascontiguousarray(b[:, 1]))
         seg_owner = n_poles + n_persons + np.repeat(np.arange(n_vehicles), 4)
     else:
         seg = (_empty(), _empty(), _empty(), _empty())
@@ -125,12 +127,26 @@ class Ladar:
         angles = heading_rad + self._bearings
         ranges, owner = cast_fan(ox, oy, float(angles[0]), p.step_rad, np.cos(angles),
                                  np.sin(angles), scene.scene, p.max_range_m)
-        hit = owner != NO_HIT
-        noisy = ranges + p.range_noise_m * self._rng.standard_normal(len(ranges))
-        noisy = np.clip(noisy, 0.0, p.max_range_m)
-        if p.range_resolution_m > 0.0:
-            noisy = p.range_resolution_m * np.round(noisy / p.range_resolution_m)
-        noisy = np.where(hit, noisy, np.nan)
+        noise = self._rng.standard_normal(len(ranges))
+        noisy = np.empty(len(ranges))
         reflective: NDArray[np.bool_] = np.zeros(len(ranges), dtype=bool)
-        reflective[hit] = scene.reflective[owner[hit]]
+        _measure(ranges, owner, noise, p.range_noise_m, p.max_range_m, p.range_resolution_m,
+                 scene.reflective, noisy, reflective)
         return LadarScan(t_s, float(self._bearings[0]), p.step_rad, noisy, reflective)
+
+
+@njit(cache=True, nogil=True)
+def _measure(ranges: FloatArray, owner: NDArray[np.int64], noise: FloatArray, noise_m: float,
+             max_range_m: float, resolution_m: float, reflective_owner: BoolArray,
+             out: FloatArray, reflective: BoolArray) -> None:
+    """What the scanner reports of the true ranges: noise, clipping, quantisation; NaN
+    where no beam came back; whether the surface met is reflective."""
+    for k in range(ranges.shape[0]):
+        if owner[k] == NO_HIT:
+            out[k] = math.nan
+            continue
+        r = min(max(ranges[k] + noise_m * noise[k], 0.0), max_range_m)
+        if resolution_m > 0.0:
+            r = resolution_m * np.round(r / resolution_m)
+        out[k] = r
+        reflective[k] = reflective_owner[owner[k]]
