@@ -44,6 +44,9 @@ _SPEED_MODE_NO_CHECKS = 32
 _LANE_CHANGE_MODE_OFF = 0
 _KEEP_ROUTE_EXACT = 2
 """moveToXY keepRoute: exact position (lateral offset included), any lane of the network."""
+_MATCH_NEAR_M = 5.0
+"""moveToXY looks for lanes this close first: a driven vehicle is on or next to its lane,
+and SUMO's default search radius (100 m) costs twice as much in a dense junction."""
 _PERSON_VARS = (tc.VAR_POSITION, tc.VAR_ANGLE, tc.VAR_SPEED, tc.VAR_TYPE)
 _VEHICLE_VARS = (tc.VAR_POSITION, tc.VAR_ANGLE, tc.VAR_SPEED, tc.VAR_LENGTH, tc.VAR_WIDTH,
                  tc.VAR_VEHICLECLASS)
@@ -278,8 +281,7 @@ class SumoBridge:
             edge, _, idx = lane_hint.rpartition("_")
             index = int(idx)
         try:
-            libsumo.vehicle.moveToXY(car_id, edge, index, xf, yf, compass_deg(heading),
-                                     keepRoute=_KEEP_ROUTE_EXACT)
+            _move_vehicle(car_id, edge, index, xf, yf, compass_deg(heading))
             libsumo.vehicle.setSpeed(car_id, speed_mps)
         except libsumo.TraCIException as exc:
             raise SumoError(_one_line(exc)) from None
@@ -402,8 +404,7 @@ class SumoBridge:
         xf = cx_m + 0.5 * length_m * math.cos(heading)
         yf = cy_m + 0.5 * length_m * math.sin(heading)
         try:
-            libsumo.vehicle.moveToXY(vehicle_id, "", -1, xf, yf, compass_deg(heading),
-                                     keepRoute=_KEEP_ROUTE_EXACT)
+            _move_vehicle(vehicle_id, "", -1, xf, yf, compass_deg(heading))
             libsumo.vehicle.setSpeed(vehicle_id, speed_mps)
         except libsumo.TraCIException as exc:
             raise SumoError(_one_line(exc)) from None
@@ -462,6 +463,17 @@ class SumoBridge:
                                libsumo.vehicletype.getLength(type_id))
             self._person_radius[type_id] = radius
         return radius
+
+
+def _move_vehicle(vehicle_id: str, edge: str, lane_index: int, x_m: float, y_m: float,
+                  angle_deg: float) -> None:
+    """moveToXY with an exact position, searching the lanes near it first, then farther."""
+    try:
+        libsumo.vehicle.moveToXY(vehicle_id, edge, lane_index, x_m, y_m, angle_deg,
+                                 keepRoute=_KEEP_ROUTE_EXACT, matchThreshold=_MATCH_NEAR_M)
+    except libsumo.TraCIException:
+        libsumo.vehicle.moveToXY(vehicle_id, edge, lane_index, x_m, y_m, angle_deg,
+                                 keepRoute=_KEEP_ROUTE_EXACT)
 
 
 def _one_line(exc: BaseException) -> str:

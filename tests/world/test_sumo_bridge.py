@@ -57,6 +57,16 @@ def test_a_cybercar_is_reported_where_it_was_put(bridge: SumoBridge, x: float, y
         assert abs(math.degrees(math.remainder(rh - heading, 2 * math.pi))) < 0.1
 
 
+def test_a_cybercar_far_off_its_lane_is_still_put_where_it_is(bridge: SumoBridge) -> None:
+    # 9 m beside the eastbound lane: beyond the near lane search, found by the wide one
+    bridge.insert("cc", ["w2c"], 150.0, 198.4, 0.0, 0.0, PARAMS, 30.0)
+    bridge.step()
+    bridge.place("cc", 150.0, 189.4, 0.0, 1.0)
+    bridge.step()
+    rx, ry, _, _ = bridge.reported_pose("cc")
+    assert math.hypot(rx - 150.0, ry - 189.4) < 0.01
+
+
 def planned_follower(*edges: str) -> PathFollower:
     """The path of a cybercar along `edges` of the tiny network, followed from its start."""
     spec = CybercarSpec.model_validate({"id": "cc", "route": {"edges": list(edges)}})
