@@ -147,8 +147,13 @@ def _segments(path: PathMessage) -> _Segments:
 
 
 def _along_and_across(path: PathMessage, s_from: float, s_to: float, x: FloatArray,
-                      y: FloatArray) -> tuple[FloatArray, FloatArray]:
-    """Arc length and lateral offset of points near the stretch [s_from, s_to] of a path."""
+                      y: FloatArray, reach_m: float = math.inf
+                      ) -> tuple[FloatArray, FloatArray]:
+    """Arc length and lateral offset of points near the stretch [s_from, s_to] of a path.
+
+    Points farther than `reach_m` from the stretch's bounding box are not projected: both
+    their coordinates are inf.
+    """
     g = _segments(path)
     lo = max(int(np.searchsorted(g.s, s_from)) - 1, 0)
     hi = min(int(np.searchsorted(g.s, s_to)) + 1, len(g.s) - 1)
@@ -157,17 +162,25 @@ def _along_and_across(path: PathMessage, s_from: float, s_to: float, x: FloatArr
     if hi > lo:
         _project_kernel(g.s, g.ax, g.ay, g.ex, g.ey, g.inv_seg2, g.ds, lo, hi,
                         np.ascontiguousarray(x, dtype=np.float64),
-                        np.ascontiguousarray(y, dtype=np.float64), along, across)
+                        np.ascontiguousarray(y, dtype=np.float64), reach_m, along, across)
     return along, across
 
 
 @njit(cache=True, nogil=True)
 def _project_kernel(s: FloatArray, ax: FloatArray, ay: FloatArray, ex: FloatArray,
                     ey: FloatArray, inv_seg2: FloatArray, ds: FloatArray, lo: int, hi: int,
-                    x: FloatArray, y: FloatArray, along: FloatArray,
+                    x: FloatArray, y: FloatArray, reach: float, along: FloatArray,
                     across: FloatArray) -> None:
     """Foot point of each point on the segments lo..hi-1: the nearest, first on ties."""
+    x0, x1 = ax[lo] + min(ex[lo], 0.0), ax[lo] + max(ex[lo], 0.0)
+    y0, y1 = ay[lo] + min(ey[lo], 0.0), ay[lo] + max(ey[lo], 0.0)
+    for k in range(lo + 1, hi):
+        x0, x1 = min(x0, ax[k] + min(ex[k], 0.0)), max(x1, ax[k] + max(ex[k], 0.0))
+        y0, y1 = min(y0, ay[k] + min(ey[k], 0.0)), max(y1, ay[k] + max(ey[k], 0.0))
+    x0, x1, y0, y1 = x0 - reach, x1 + reach, y0 - reach, y1 + reach
     for p in range(x.shape[0]):
+        if x[p] < x0 or x[p] > x1 or y[p] < y0 or y[p] > y1:
+            continue
         best = math.inf
         for k in range(lo, hi):
             wx, wy = x[p] - ax[k], y[p] - ay[k]
@@ -197,7 +210,7 @@ def clearance(path: PathMessage, progress_m: float, obstacles: list[Obstacle],
     half = config.half_width_m + config.margin_m
     best = CLEAR
     if points is not None and len(points.x_m):
-        along, across = _corridor_coordinates(path, rear, end, points.x_m, points.y_m)
+        along, across = _corridor_coordinates(path, rear, end, points.x_m, points.y_m, half)
         inside = (across <= half) & (along > rear) & (along < end)
         if inside.any():
             gap = max(float(along[inside].min()) - front, 0.0)
@@ -227,8 +240,8 @@ def clearance(path: PathMessage, progress_m: float, obstacles: list[Obstacle],
     which = np.nonzero(use)[0]
     x = (x0[:, None] + vx[:, None] * steps[None, :])[use]
     y = (y0[:, None] + vy[:, None] * steps[None, :])[use]
-    along, across = _corridor_coordinates(path, rear, end, x, y)
     r = radius[which]
+    along, across = _corridor_coordinates(path, rear, end, x, y, half + float(r.max()))
     inside = (across - r <= half) & (along + r > rear) & (along < end)
     if not inside.any():
         return best
@@ -282,11 +295,13 @@ def proximity_guard(clear: Clearance, reading: ProximityReading | None, speed_mp
 
 
 def _corridor_coordinates(path: PathMessage, start_m: float, end_m: float, x: FloatArray,
-                          y: FloatArray) -> tuple[FloatArray, FloatArray]:
-    """Arc length and distance from the path of points, over the corridor's stretch."""
-    along, across = _along_and_across(path, start_m - 1.0, end_m, x, y)
+                          y: FloatArray, reach_m: float = math.inf
+                          ) -> tuple[FloatArray, FloatArray]:
+    """Arc length and distance from the path of points, over the corridor's stretch (inf
+    for points beyond `reach_m` of it, which cannot be in the corridor)."""
+    along, across = _along_and_across(path, start_m - 1.0, end_m, x, y, reach_m)
     if path.loop and end_m > path.length_m:  # the corridor runs on past the seam
-        along2, across2 = _along_and_across(path, 0.0, end_m - path.length_m, x, y)
+        along2, across2 = _along_and_across(path, 0.0, end_m - path.length_m, x, y, reach_m)
         nearer = across2 < across
         along = np.where(nearer, along2 + path.length_m, along)
         across = np.where(nearer, across2, across)
