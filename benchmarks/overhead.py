@@ -10,7 +10,10 @@ their ratio, the real-time factors, and the cost of one cybercar: simulated cybe
 per wall-second of co-simulation beyond SUMO alone.
 
     python benchmarks/overhead.py [--scenario scenarios/rush_hour.yaml] [--duration 600]
-        [--cybercars 10] [--pedestrians 1.0] [--repeats 3] [--out FILE.json]
+        [--cybercars 10] [--pedestrians 1.0] [--repeats 3] [--floor] [--out FILE.json]
+
+With --floor, a third run per repeat moves the cybercars along their paths with nothing
+onboard (no sensors, software or physics), to measure the price of the coupling alone.
 """
 
 from __future__ import annotations
@@ -108,6 +111,40 @@ def run_cosim(scenario_file: str, overrides: dict[str, Any]) -> dict[str, Any]:
     }
 
 
+def run_floor(scenario_file: str, overrides: dict[str, Any]) -> dict[str, Any]:
+    """The co-simulation with cybercars that cost nothing onboard (in a child process).
+
+    Each cybercar is moved along its planned path at its cruise speed, with no sensor,
+    no onboard software and no physics; SUMO, the bridge, the contact checks and the
+    records run as usual. What this costs beyond SUMO alone is the price of the coupling
+    itself: the floor under any onboard software.
+    """
+    import bisect
+
+    from cosim.agent import CybercarAgent
+    from cosim.world.physics import VehicleState
+
+    def along_path(self: Any, tick: int, t_s: float) -> tuple[Any, ...]:
+        m = self.planned.message
+        if not hasattr(self, "_floor"):
+            self._floor = (m.s_m.tolist(), m.x_m.tolist(), m.y_m.tolist(),
+                           m.heading_rad.tolist(), [0.0])
+        s_list, xs, ys, hs, travelled = self._floor
+        travelled[0] = min(travelled[0] + self.spec.cruise_speed_mps / 30.0, s_list[-1])
+        i = max(min(bisect.bisect_right(s_list, travelled[0]) - 1, len(s_list) - 2), 0)
+        span = s_list[i + 1] - s_list[i]
+        f = (travelled[0] - s_list[i]) / span if span > 0 else 0.0
+        x, y = xs[i] + f * (xs[i + 1] - xs[i]), ys[i] + f * (ys[i + 1] - ys[i])
+        speed = 0.0 if travelled[0] >= s_list[-1] else self.spec.cruise_speed_mps
+        self.body.state = VehicleState(x, y, hs[i], speed)
+        nan = float("nan")
+        return (t_s, self.spec.id, x, y, hs[i], speed, 0.0, travelled[0], 0.0,
+                *(nan,) * 7, 0.0, speed, nan, False)
+
+    CybercarAgent.tick = along_path  # type: ignore[method-assign]
+    return run_cosim(scenario_file, overrides)
+
+
 def run_alone(scenario_file: str, overrides: dict[str, Any]) -> dict[str, Any]:
     """SUMO alone on the same demand (in a child process)."""
     from cosim.baseline import run_sumo_alone
@@ -132,15 +169,20 @@ def _child(fn: Any, *args: Any) -> Any:
 
 
 def measure(scenario_file: Path, overrides: dict[str, Any], repeats: int,
-            log: Any = print) -> dict[str, Any]:
-    """Alternate SUMO alone and the co-simulation `repeats` times; medians and ratios."""
+            log: Any = print, floor: bool = False) -> dict[str, Any]:
+    """Alternate SUMO alone and the co-simulation `repeats` times (and, with `floor`, the
+    co-simulation with cybercars that cost nothing onboard); medians and ratios."""
     alone: list[dict[str, Any]] = []
     cosim: list[dict[str, Any]] = []
+    coupling: list[dict[str, Any]] = []
     for k in range(repeats):
         alone.append(_child(run_alone, str(scenario_file), overrides))
         log(f"  [{k + 1}/{repeats}] SUMO alone      {alone[-1]['window_wall_s']:8.2f} s")
         cosim.append(_child(run_cosim, str(scenario_file), overrides))
         log(f"  [{k + 1}/{repeats}] co-simulation   {cosim[-1]['window_wall_s']:8.2f} s")
+        if floor:
+            coupling.append(_child(run_floor, str(scenario_file), overrides))
+            log(f"  [{k + 1}/{repeats}] coupling floor  {coupling[-1]['window_wall_s']:8.2f} s")
     a = statistics.median(r["window_wall_s"] for r in alone)
     c = statistics.median(r["window_wall_s"] for r in cosim)
     window = alone[0]["window_s"]
@@ -163,7 +205,11 @@ def measure(scenario_file: Path, overrides: dict[str, Any], repeats: int,
         "max_persons": cosim[0]["max_persons"],
         "max_vehicles": cosim[0]["max_vehicles"],
         "cosim_total_wall_s": statistics.median(r["total_wall_s"] for r in cosim),
-        "runs": {"sumo_alone": alone, "cosim": cosim},
+        "floor_wall_s": (statistics.median(r["window_wall_s"] for r in coupling)
+                         if coupling else None),
+        "floor_ratio": (statistics.median(r["window_wall_s"] for r in coupling) / a
+                        if coupling and a > 0 else None),
+        "runs": {"sumo_alone": alone, "cosim": cosim, "coupling_floor": coupling},
     }
 
 
@@ -220,6 +266,9 @@ def report(result: dict[str, Any]) -> str:
         f"cybercar-seconds per wall-second ({_fmt(r['wall_ms_per_cybercar_second'])} ms per "
         f"cybercar-second; {r['cybercar_seconds']:.0f} cybercar-seconds driven, "
         f"{r['near_objects_mean']:.0f} road users within 30 m on average)",
+        *([f"coupling floor       {r['floor_wall_s']:.2f} s wall, ratio {r['floor_ratio']:.3f} "
+           "(cybercars moved along their paths, nothing onboard)"]
+          if r.get("floor_wall_s") is not None else []),
     ])
 
 
@@ -239,6 +288,8 @@ def main(argv: list[str] | None = None) -> int:
                         help="pedestrian demand as a multiple of the scenario's")
     parser.add_argument("--seed", type=int, default=1)
     parser.add_argument("--repeats", type=int, default=3)
+    parser.add_argument("--floor", action="store_true",
+                        help="also run the cybercars with nothing onboard: the coupling's cost")
     parser.add_argument("--out", type=Path, default=ROOT / "benchmarks" / "overhead.json")
     args = parser.parse_args(argv)
     if args.repeats < 1 or (args.cybercars is not None and args.cybercars < 1):
@@ -249,7 +300,7 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     print(f"{args.scenario.name}: {args.repeats} x (SUMO alone, co-simulation), "
           f"{args.duration:.0f} s each")
-    result = measure(args.scenario, overrides, args.repeats)
+    result = measure(args.scenario, overrides, args.repeats, floor=args.floor)
     result |= {"scenario": args.scenario.name, "duration_s": args.duration,
                "cybercars": args.cybercars or len(yaml.safe_load(
                    args.scenario.read_text(encoding="utf-8")).get("cybercars", [])),

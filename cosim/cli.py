@@ -21,6 +21,8 @@ from cosim import __version__, argtypes, poles_cli, sweep
 from cosim.errors import InputError, RunError
 
 EXIT_OK, EXIT_FAILURE, EXIT_BAD_INPUT = 0, 1, 2
+EXIT_INTERRUPTED = 130
+"""A run stopped by Ctrl-C or SIGTERM (the shell's code for an interrupted command)."""
 
 
 class _Parser(argparse.ArgumentParser):
@@ -88,6 +90,10 @@ def _cmd_run(args: argparse.Namespace, console: Console) -> int:
         summary = simulation.run()
     if not args.quiet:
         _print_summary(console, summary, run_dir)
+    if not summary["complete"]:
+        sys.stderr.write(f"{summary['reason']}: what was recorded is in {run_dir} "
+                         "(summary.json: complete false)\n")
+        return EXIT_INTERRUPTED
     return EXIT_OK
 
 
@@ -140,15 +146,16 @@ def _print_summary(console: Console, summary: dict[str, Any], run_dir: Path) -> 
 
 def _cmd_validate(args: argparse.Namespace, console: Console) -> int:
     from cosim.scenario import load_scenario
-    from cosim.simulation import plan_cybercars
-    from cosim.world.network import load_network
+    from cosim.simulation import check_events, check_route_files, open_network, plan_cybercars
     from cosim.world.poles import load_layout
 
     scenario = load_scenario(args.scenario)
-    network = load_network(scenario.network)
+    network = open_network(scenario, args.scenario)
+    check_route_files(scenario, args.scenario)
     poles = (load_layout(scenario.poles, network, source=args.scenario)
              if scenario.poles is not None else [])
     planned = plan_cybercars(scenario, network, args.scenario)
+    check_events(scenario, planned, args.scenario)
     lengths = ", ".join(f"{car.id} {p.message.length_m:.0f} m"
                         for car, p in zip(scenario.cybercars, planned, strict=True))
     console.print(f"{args.scenario}: valid; {len(planned)} cybercar(s)"
@@ -186,7 +193,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         return EXIT_FAILURE
     except KeyboardInterrupt:
         errors.print("interrupted", markup=False)
-        return EXIT_FAILURE
+        return EXIT_INTERRUPTED
     except OSError as exc:
         errors.print(f"error: {exc.filename or ''}: {exc.strerror or exc}", markup=False)
         return EXIT_FAILURE

@@ -18,11 +18,15 @@ cybercar stands.
 
 from __future__ import annotations
 
+import contextlib
 import hashlib
 import json
 import math
+import signal
+import threading
 import time
-from collections.abc import Callable
+import xml.etree.ElementTree as ET
+from collections.abc import Callable, Iterator
 from pathlib import Path
 from typing import Any
 
@@ -33,7 +37,7 @@ import pyarrow.parquet as pq
 from cosim import __version__
 from cosim.agent import NEIGHBOUR_SCHEMA, TRAJECTORY_SCHEMA, CybercarAgent, Status
 from cosim.clock import Clock
-from cosim.errors import RunError
+from cosim.errors import InputError, RunError
 from cosim.metrics.localisation import localisation_metrics
 from cosim.metrics.safety import (
     SAFETY_KEYS,
@@ -79,6 +83,60 @@ def plan_cybercars(scenario: Scenario, network: RoadNetwork, source: Path | None
             for i, car in enumerate(scenario.cybercars)]
 
 
+def open_network(scenario: Scenario, source: Path | None) -> RoadNetwork:
+    """The scenario's network.
+
+    Raises:
+        InputError: naming the scenario file and its `network` field, when the file is not
+            a readable SUMO network.
+    """
+    try:
+        return load_network(scenario.network)
+    except InputError as exc:
+        raise InputError(f"{scenario.network}: {exc.message}", source=source,
+                         field="network") from None
+
+
+def check_route_files(scenario: Scenario, source: Path | None) -> None:
+    """Each of the scenario's own route files is a SUMO route file (well-formed XML whose
+    root is `routes`), so that SUMO does not fail on it in the middle of starting.
+
+    Raises:
+        InputError: naming the scenario file and the `demand.route_files` item.
+    """
+    for i, path in enumerate(scenario.demand.route_files):
+        field = f"demand.route_files[{i}]"
+        root = None
+        try:
+            for event, element in ET.iterparse(path, events=("start", "end")):
+                if root is None:
+                    root = element
+                elif event == "end":
+                    element.clear()  # a whole demand file need not sit in memory
+        except ET.ParseError as exc:
+            raise InputError(f"{path}: not well-formed XML ({exc})", source=source,
+                             field=field) from None
+        except OSError as exc:
+            raise InputError(f"{path}: cannot be read ({exc.strerror})", source=source,
+                             field=field) from None
+        if root is None or root.tag != "routes":
+            tag = root.tag if root is not None else "nothing"
+            raise InputError(f"{path}: not a SUMO route file (its root is <{tag}>, expected "
+                             "<routes>)", source=source, field=field)
+
+
+def check_events(scenario: Scenario, planned: list[PlannedPath],
+                 source: Path | None) -> list[Actor]:
+    """The actors of the scenario's events, placed on the planned paths.
+
+    Raises:
+        InputError: an event that does not fit its cybercar's path.
+    """
+    return actors_of(scenario.events,
+                     {c.id: p.message for c, p in zip(scenario.cybercars, planned, strict=True)},
+                     {c.id: c.vehicle.width_m for c in scenario.cybercars}, source=source)
+
+
 def true_poles(poles: list[Pole]) -> TruePoles:
     """The poles as they stand in the world."""
     xy = np.array([(p.x, p.y) for p in poles], dtype=np.float64).reshape(-1, 2)
@@ -104,7 +162,8 @@ class Simulation:
         self.progress = progress
         self.phase = phase
         self.clock = Clock.for_step(scenario.step_length_s)
-        self.network = load_network(scenario.network)
+        self.network = open_network(scenario, source)
+        check_route_files(scenario, source)
         layout = (load_layout(scenario.poles, self.network, source=source)
                   if scenario.poles is not None else [])
         world_poles = true_poles(layout)
@@ -112,9 +171,7 @@ class Simulation:
         planned = plan_cybercars(scenario, self.network, source)
         self.cars = [CybercarAgent(spec, plan, self.clock, scenario.seed, world_poles, database)
                      for spec, plan in zip(scenario.cybercars, planned, strict=True)]
-        self.actors = actors_of(scenario.events, {c.id: c.planned.message for c in self.cars},
-                                {c.id: c.spec.vehicle.width_m for c in self.cars},
-                                source=source)
+        self.actors = check_events(scenario, planned, source)
         self._actor_states: dict[str, ActorState] = {}
         self.bridge = SumoBridge()
         self.max_persons = 0
@@ -124,6 +181,10 @@ class Simulation:
 
     def run(self) -> dict[str, Any]:
         """Run to the end; returns the summary (also written to summary.json).
+
+        Ctrl-C (SIGINT) or SIGTERM stops the run at the end of the current step: what was
+        recorded is written out and measured, and summary.json says `"complete": false`
+        with the reason. A second signal stops at once, without a summary.
 
         Raises:
             InputError: the demand cannot be generated on this network.
@@ -143,6 +204,8 @@ class Simulation:
         neighbours = ColumnWriter(self.run_dir / "neighbours.parquet", NEIGHBOUR_SCHEMA)
         events = JsonlWriter(self.run_dir / "events.jsonl")
         steps = round(scenario.duration_s / scenario.step_length_s)
+        done = 0
+        stop: list[str] = []
         try:
             try:
                 self._announce("starting SUMO")
@@ -153,11 +216,14 @@ class Simulation:
                                               repr(scenario.demand.pedestrian_jam_time_s)))
                 self._insert_actors()
                 self._announce("running")
-                for step in range(steps):
-                    self._step(step, trajectories, neighbours, events)
-                    if self.progress is not None:
-                        self.progress((step + 1) * scenario.step_length_s,
-                                      scenario.duration_s)
+                with _stop_requests() as stop:
+                    for step in range(steps):
+                        if stop:
+                            break
+                        self._step(step, trajectories, neighbours, events)
+                        done = step + 1
+                        if self.progress is not None:
+                            self.progress(done * scenario.step_length_s, scenario.duration_s)
             except SumoError as exc:
                 raise RunError(f"SUMO failed: {exc}") from None
             finally:
@@ -170,7 +236,9 @@ class Simulation:
             events.close()
         wall = time.perf_counter() - wall_start
         self._announce("writing the summary")
-        summary = self._summary(steps * scenario.step_length_s, wall, safety)
+        reason = (f"interrupted by {stop[0]} at t = {done * scenario.step_length_s:g} s"
+                  if stop else None)
+        summary = self._summary(done * scenario.step_length_s, wall, safety, reason)
         write_json(self.run_dir / "summary.json", summary)
         return summary
 
@@ -332,8 +400,8 @@ class Simulation:
         finally:
             writer.close()
 
-    def _summary(self, sim_time_s: float, wall_s: float,
-                 safety: dict[str, dict[str, Any]]) -> dict[str, Any]:
+    def _summary(self, sim_time_s: float, wall_s: float, safety: dict[str, dict[str, Any]],
+                 reason: str | None = None) -> dict[str, Any]:
         scenario = self.scenario
         table = pq.read_table(self.run_dir / "trajectories.parquet")
         events = _read_events(self.run_dir / "events.jsonl")
@@ -354,7 +422,8 @@ class Simulation:
                               [c.id for c in self.cars], true_poles_xy(self.cars[0].poles))
         scenario_json = json.dumps(scenario.model_dump(mode="json"), sort_keys=True)
         return {
-            "complete": True,
+            "complete": reason is None,
+            "reason": reason,
             "scenario": scenario.name,
             "seed": scenario.seed,
             "sim_time_s": sim_time_s,
@@ -369,6 +438,32 @@ class Simulation:
             "sumo": {"max_persons": self.max_persons, "max_vehicles": self.max_vehicles},
             "cybercars": cars,
         }
+
+
+@contextlib.contextmanager
+def _stop_requests() -> Iterator[list[str]]:
+    """While inside, SIGINT and SIGTERM ask for a stop instead of killing the process.
+
+    The name of the first signal is put in the yielded list, which the loop checks between
+    steps; a second signal raises KeyboardInterrupt at once. Outside the main thread
+    (where Python cannot handle signals) nothing is installed.
+    """
+    requested: list[str] = []
+    if threading.current_thread() is not threading.main_thread():
+        yield requested
+        return
+
+    def ask(signum: int, _frame: Any) -> None:
+        if requested:
+            raise KeyboardInterrupt
+        requested.append(signal.Signals(signum).name)
+
+    previous = {s: signal.signal(s, ask) for s in (signal.SIGINT, signal.SIGTERM)}
+    try:
+        yield requested
+    finally:
+        for sig, handler in previous.items():
+            signal.signal(sig, handler)
 
 
 def true_poles_xy(poles: TruePoles) -> np.ndarray:

@@ -484,6 +484,9 @@ def execute(spec: RunSpec) -> RunOutcome:
             scenario = load_scenario(spec.scenario, spec.overrides)
             run_scenario(scenario, spec.run_dir, source=spec.scenario)
             summary = json.loads((spec.run_dir / "summary.json").read_text(encoding="utf-8"))
+            if summary.get("complete") is not True:  # stopped by a signal
+                return RunOutcome(spec, FAILED, _one_line(str(summary.get("reason"))),
+                                  _wall(summary))
             return RunOutcome(spec, OK, None, _wall(summary), summary)
         except InputError as exc:
             error = exc.one_line()

@@ -30,7 +30,7 @@ def _bench(script: str, *args: str) -> subprocess.CompletedProcess[str]:
 def test_overhead_benchmark_smoke(tmp_path: Path) -> None:
     out = tmp_path / "overhead.json"
     done = _bench("overhead.py", "--scenario", str(ROOT / "scenarios" / "demo.yaml"),
-                  "--duration", "40", "--repeats", "1", "--out", str(out))
+                  "--duration", "40", "--repeats", "1", "--floor", "--out", str(out))
     assert done.returncode == 0, done.stdout + done.stderr
     result = json.loads(out.read_text())
     assert result["window_s"] == 20.0  # from the first departure (20 s) to the end
@@ -39,6 +39,9 @@ def test_overhead_benchmark_smoke(tmp_path: Path) -> None:
     # both cybercars drive (after calibration) for at most the 20 s of the window
     assert 0.0 < result["cybercar_seconds"] <= 2 * 20.0 + 1e-9
     assert len(result["runs"]["cosim"]) == len(result["runs"]["sumo_alone"]) == 1
+    # with nothing onboard, the co-simulation costs less than with its cybercars' software
+    assert result["floor_wall_s"] < result["cosim_wall_s"]
+    assert result["runs"]["coupling_floor"][0]["cybercar_seconds"] > 0.0
     assert result["machine"]["cores"] >= 1
     assert "ratio" in done.stdout and "cybercar-seconds per wall-second" in done.stdout
 

@@ -1,0 +1,8 @@
+# expect: valid list
+name: corpus
+network: ../../networks/tiny/tiny.net.xml
+poles: ../../networks/tiny/poles.geojson
+duration_s: 60
+seed: 1
+demand: {pedestrians_per_hour: 100}
+cybercars: cc0

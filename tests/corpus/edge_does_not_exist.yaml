@@ -1,0 +1,11 @@
+# expect: nowhere
+name: corpus
+network: ../../networks/tiny/tiny.net.xml
+poles: ../../networks/tiny/poles.geojson
+duration_s: 60
+seed: 1
+demand: {pedestrians_per_hour: 100}
+cybercars:
+  - id: cc0
+    route: {edges: [w2c, nowhere]}
+    depart_s: 2

@@ -1,0 +1,2 @@
+# expect: YAML mapping
+# nothing here

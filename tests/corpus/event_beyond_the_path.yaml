@@ -1,0 +1,13 @@
+# expect: at_path_distance_m
+name: corpus
+network: ../../networks/tiny/tiny.net.xml
+poles: ../../networks/tiny/poles.geojson
+duration_s: 60
+seed: 1
+demand: {pedestrians_per_hour: 100}
+cybercars:
+  - id: cc0
+    route: {edges: [w2c, c2e, e2x]}
+    depart_s: 2
+events:
+  - {type: pedestrian_crossing, cybercar: cc0, at_path_distance_m: 5000, side: near, overlap: 0.5, trigger: {time_s: 5}}

@@ -1,0 +1,11 @@
+# expect: nowhere
+name: corpus
+network: ../../networks/tiny/tiny.net.xml
+poles: ../../networks/tiny/poles.geojson
+duration_s: 60
+seed: 1
+demand: {pedestrians_per_hour: 100}
+cybercars:
+  - id: cc0
+    route: {from_edge: nowhere, to_edge: e2x}
+    depart_s: 2

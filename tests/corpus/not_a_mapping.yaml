@@ -1,0 +1,3 @@
+# expect: YAML mapping
+- name: corpus
+- seed: 1

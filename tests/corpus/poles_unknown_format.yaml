@@ -1,0 +1,11 @@
+# expect: poles
+name: corpus
+network: ../../networks/tiny/tiny.net.xml
+poles: data/poles.txt
+duration_s: 60
+seed: 1
+demand: {pedestrians_per_hour: 100}
+cybercars:
+  - id: cc0
+    route: {edges: [w2c, c2e, e2x]}
+    depart_s: 2

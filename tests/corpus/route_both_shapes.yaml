@@ -1,0 +1,11 @@
+# expect: not both
+name: corpus
+network: ../../networks/tiny/tiny.net.xml
+poles: ../../networks/tiny/poles.geojson
+duration_s: 60
+seed: 1
+demand: {pedestrians_per_hour: 100}
+cybercars:
+  - id: cc0
+    route: {from_edge: w2c, to_edge: e2x, edges: [w2c]}
+    depart_s: 2

@@ -1,0 +1,11 @@
+# expect: not a SUMO route file
+name: corpus
+network: ../../networks/tiny/tiny.net.xml
+poles: ../../networks/tiny/poles.geojson
+duration_s: 60
+seed: 1
+demand: {pedestrians_per_hour: 100, route_files: [data/not_routes.xml]}
+cybercars:
+  - id: cc0
+    route: {edges: [w2c, c2e, e2x]}
+    depart_s: 2

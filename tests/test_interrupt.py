@@ -1,0 +1,58 @@
+"""Ctrl-C and SIGTERM stop a run cleanly: what was recorded is kept, and marked incomplete."""
+
+import json
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pyarrow.parquet as pq
+import pytest
+
+from tests.conftest import TINY_NET
+
+
+def _scenario(tmp_path: Path) -> Path:
+    path = tmp_path / "long.yaml"
+    path.write_text(f"""\
+name: long
+network: {TINY_NET}
+poles: {TINY_NET.parent / "poles.geojson"}
+duration_s: 3000
+seed: 2
+demand: {{pedestrians_per_hour: 600, vehicles_per_hour: 200}}
+cybercars:
+  - id: loop
+    route: {{edges: [n2p, p2q, q2r, r2n], loop: true}}
+    depart_s: 1
+""")
+    return path
+
+
+@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM])
+def test_a_signal_stops_the_run_and_keeps_what_was_recorded(tmp_path: Path,
+                                                            sig: signal.Signals) -> None:
+    run_dir = tmp_path / "run"
+    process = subprocess.Popen(
+        [sys.executable, "-m", "cosim.cli", "run", str(_scenario(tmp_path)), "--out",
+         str(run_dir), "--quiet"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    deadline = time.monotonic() + 60
+    while not (run_dir / "sumo.log").exists() and time.monotonic() < deadline:
+        time.sleep(0.1)
+    time.sleep(2.0)  # well into the stepping loop
+    process.send_signal(sig)
+    _, err = process.communicate(timeout=120)
+    assert process.returncode == 130, err
+    assert err.count("\n") == 1
+    assert f"interrupted by {sig.name} at t = " in err
+    summary = json.loads((run_dir / "summary.json").read_text())
+    assert summary["complete"] is False
+    assert summary["reason"].startswith(f"interrupted by {sig.name} at t = ")
+    assert 0.0 < summary["sim_time_s"] < 3000.0
+    # every output was written out whole, under its final name
+    assert not list(run_dir.glob("*.tmp"))
+    rows = pq.read_table(run_dir / "trajectories.parquet")
+    assert rows.num_rows > 0
+    assert max(rows["t"].to_pylist()) <= summary["sim_time_s"] + 1e-9
+    assert summary["cybercars"]["loop"]["distance_m"] > 0.0
