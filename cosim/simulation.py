@@ -173,6 +173,8 @@ class Simulation:
                      for spec, plan in zip(scenario.cybercars, planned, strict=True)]
         self.actors = check_events(scenario, planned, source)
         self._actor_states: dict[str, ActorState] = {}
+        self._held: set[str] = set()
+        """Scripted vehicles that stand at a SUMO stop (no longer moved every step)."""
         self.bridge = SumoBridge()
         self.max_persons = 0
         self.max_vehicles = 0
@@ -338,9 +340,14 @@ class Simulation:
             state = actor.state(t_next)
             if actor.kind == "person":
                 self.bridge.move_person(actor.id, state.x_m, state.y_m, state.heading_rad)
-            else:
+            elif actor.id not in self._held:
                 self.bridge.move_vehicle(actor.id, state.x_m, state.y_m, state.heading_rad,
                                          state.speed_mps, actor.length_m)
+                # scripted vehicles stand still: once SUMO has them on a lane, a stop keeps
+                # them there for good (a waiting vehicle is teleported away after 300 s)
+                if t_next > 0.0 and state.speed_mps == 0.0 and self.bridge.hold_vehicle(
+                        actor.id):
+                    self._held.add(actor.id)
             self._actor_states[actor.id] = state
 
     def _depart(self, car: CybercarAgent, t: float, events: JsonlWriter) -> None:

@@ -120,3 +120,27 @@ def test_another_seed_gives_other_traffic(tiny_run: Path, tmp_path: Path) -> Non
     run_scenario(load_scenario(scenario_file, {"seed": 4}), other, source=scenario_file)
     assert ((other / "demand" / "pedestrians.rou.xml").read_bytes()
             != (tiny_run / "demand" / "pedestrians.rou.xml").read_bytes())
+
+
+def test_a_stopped_vehicle_stays_for_longer_than_sumos_teleport_time(tmp_path: Path) -> None:
+    # SUMO teleports a vehicle that has waited 300 s; a scripted one must stay put
+    from tests.conftest import TINY_NET
+
+    path = tmp_path / "long.yaml"
+    path.write_text(f"""\
+name: long_stop
+network: {TINY_NET}
+duration_s: 330
+demand: {{vehicles_per_hour: 300}}
+cybercars:
+  - id: cc0
+    route: {{edges: [w2c, c2e]}}
+    localisation: {{mode: ground_truth}}
+events:
+  - {{type: stopped_vehicle, cybercar: cc0, at_path_distance_m: 60}}
+""")
+    summary = run_scenario(load_scenario(path), tmp_path / "run", source=path)
+    assert summary["complete"] is True
+    assert summary["cybercars"]["cc0"]["completed"] is False  # it waits behind the car
+    log = (tmp_path / "run" / "sumo.log").read_text()
+    assert "Teleporting vehicle 'stopped_vehicle0'" not in log

@@ -396,7 +396,29 @@ class SumoBridge:
             libsumo.vehicle.setLaneChangeMode(vehicle_id, _LANE_CHANGE_MODE_OFF)
         except libsumo.TraCIException as exc:
             raise SumoError(_one_line(exc)) from None
+        self._fresh.add(vehicle_id)
         self.move_vehicle(vehicle_id, x_m, y_m, heading, 0.0, length_m)
+
+    def hold_vehicle(self, vehicle_id: str) -> bool:
+        """Keep a standing scripted vehicle where it is with an open-ended stop.
+
+        A vehicle that SUMO sees waiting on a lane for `--time-to-teleport` (300 s) is
+        teleported away and removed, even one moved by moveToXY; one at a stop is not. Call
+        after the vehicle has been through a step. Returns False if SUMO refused the stop
+        (the vehicle is then still moved every step).
+        """
+        if vehicle_id in self._fresh:
+            return False
+        try:
+            lane = str(libsumo.vehicle.getLaneID(vehicle_id))
+            edge, _, index = lane.rpartition("_")
+            if not edge or edge.startswith(":"):
+                return False
+            libsumo.vehicle.setStop(vehicle_id, edge, libsumo.vehicle.getLanePosition(
+                vehicle_id), int(index), duration=1e7)
+        except (libsumo.TraCIException, ValueError):
+            return False
+        return True
 
     def move_vehicle(self, vehicle_id: str, cx_m: float, cy_m: float, heading: float,
                      speed_mps: float, length_m: float) -> None:
