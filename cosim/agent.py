@@ -30,6 +30,7 @@ from cosim.onboard.tracking import ControllerConfig
 from cosim.scenario import CybercarSpec
 from cosim.world.central import PathFollower, PlannedPath
 from cosim.world.contacts import ContactMonitor
+from cosim.world.faults import NO_FAULTS, SensorFaults
 from cosim.world.sensors.ladar import ScanScene, TruePoles, build_scene
 from cosim.world.sensors.proximity import ring_layout
 from cosim.world.sumo_bridge import RoadUsers
@@ -190,6 +191,8 @@ class CybercarAgent:
     contact_log: list[dict[str, Any]] = field(default_factory=list)
     """The collision events of this cybercar."""
     users: RoadUsers = EMPTY_ROAD
+    faults: SensorFaults = NO_FAULTS
+    """What its sensors suffer (the scenario's faults)."""
 
     def __post_init__(self) -> None:
         diameter = (float(np.median(self.database.diameter_m))
@@ -209,7 +212,7 @@ class CybercarAgent:
         start = placed_at_start(self.spec, float(path.x_m[0]), float(path.y_m[0]),
                                 float(path.heading_rad[0]), self.seed)
         self.body = CybercarBody(self.spec, start, self.seed, self.clock.dt_s,
-                                 self.clock.base_rate_hz)
+                                 self.clock.base_rate_hz, self.faults)
         self.status = Status.DRIVING
         self.depart_time_s = t_s
         self.onboard.receive(replace(path, t_s=t_s))

@@ -558,6 +558,80 @@ Event = Annotated[
 ]
 
 
+class _CybercarFault(StrictModel):
+    cybercar: str | None = None
+    """The cybercar whose sensor fails (every cybercar when omitted)."""
+
+
+class GpsOutageFault(_CybercarFault):
+    """No GPS fix during a time window, or inside a zone (an urban canyon)."""
+
+    type: Literal["gps_outage"]
+    window: TimeWindow | None = None
+    """When [s]."""
+    zone: Zone | None = None
+    """Where."""
+
+    @model_validator(mode="after")
+    def _when_or_where(self) -> Self:
+        if (self.window is None) == (self.zone is None):
+            raise ValueError("give either window or zone")
+        return self
+
+
+class GpsMultipathFault(_CybercarFault):
+    """During a time window every fix is off by a fixed jump (a reflected signal)."""
+
+    type: Literal["gps_multipath"]
+    window: TimeWindow
+    """When [s]."""
+    jump_m: float = Field(gt=0.0, le=1000.0)
+    """Size of the jump [m]."""
+    direction_deg: float = Field(0.0, ge=-360.0, le=360.0)
+    """Direction of the jump, counter-clockwise from east [deg]."""
+
+
+class LadarDropoutFault(_CybercarFault):
+    """The laser scanner delivers no scan during a time window."""
+
+    type: Literal["ladar_dropout"]
+    window: TimeWindow
+    """When [s]."""
+
+
+class GyroStuckFault(_CybercarFault):
+    """From a time on, the gyro repeats its last reading."""
+
+    type: Literal["gyro_stuck"]
+    window: TimeWindow
+    """When [s] (`end_s` beyond the run for a gyro that never recovers)."""
+
+
+class PolesMissingFault(StrictModel):
+    """Poles of the layout that do not stand in the world (the database still has them)."""
+
+    type: Literal["poles_missing"]
+    fraction: float = Field(gt=0.0, le=1.0)
+    """Fraction of the poles, drawn at random from the scenario seed."""
+
+
+class PolesMovedFault(StrictModel):
+    """Poles that stand away from where the database puts them."""
+
+    type: Literal["poles_moved"]
+    fraction: float = Field(gt=0.0, le=1.0)
+    """Fraction of the poles, drawn at random from the scenario seed."""
+    distance_m: float = Field(gt=0.0, le=50.0)
+    """How far each of them stands from its database position, in a random direction [m]."""
+
+
+Fault = Annotated[
+    GpsOutageFault | GpsMultipathFault | LadarDropoutFault | GyroStuckFault | PolesMissingFault
+    | PolesMovedFault,
+    Field(discriminator="type"),
+]
+
+
 class DemandSpec(StrictModel):
     """SUMO background traffic, generated reproducibly from the scenario seed."""
 
@@ -598,6 +672,21 @@ class Scenario(StrictModel):
     events: list[Event] = Field(default_factory=list, max_length=1000)
     """Scripted pedestrians and vehicles, placed relative to a cybercar's path; each is a
     real SUMO person or vehicle moved by the co-simulation."""
+    faults: list[Fault] = Field(default_factory=list, max_length=1000)
+    """Sensor and map faults injected in the world (the onboard software is not told)."""
+
+    @field_validator("faults")
+    @classmethod
+    def _faults_name_cybercars(cls, faults: list[Any], info: ValidationInfo) -> list[Any]:
+        cars = {c.id for c in info.data.get("cybercars", [])}
+        for i, fault in enumerate(faults):
+            car = getattr(fault, "cybercar", None)
+            if car is not None and car not in cars:
+                raise ValueError(f"faults[{i}].cybercar: no cybercar {car!r} "
+                                 f"(cybercars: {', '.join(sorted(cars)) or 'none'})")
+            if fault.type.startswith("poles_") and info.data.get("poles") is None:
+                raise ValueError(f"faults[{i}]: {fault.type} needs the scenario's poles")
+        return faults
 
     @field_validator("events")
     @classmethod

@@ -53,6 +53,7 @@ from cosim.scenario import Scenario, file_sha256, input_files
 from cosim.world.actors import Actor, ActorState, actors_of, with_truth
 from cosim.world.central import PlannedPath, plan_path
 from cosim.world.demand import generate_demand
+from cosim.world.faults import poles_in_the_world, sensor_faults
 from cosim.world.network import RoadNetwork, load_network
 from cosim.world.poles import load_layout
 from cosim.world.sensors.ladar import TruePoles
@@ -166,10 +167,11 @@ class Simulation:
         check_route_files(scenario, source)
         layout = (load_layout(scenario.poles, self.network, source=source)
                   if scenario.poles is not None else [])
-        world_poles = true_poles(layout)
+        world_poles = poles_in_the_world(true_poles(layout), scenario.faults, scenario.seed)
         database = PoleDatabase.from_poles(layout) if layout else None
         planned = plan_cybercars(scenario, self.network, source)
-        self.cars = [CybercarAgent(spec, plan, self.clock, scenario.seed, world_poles, database)
+        self.cars = [CybercarAgent(spec, plan, self.clock, scenario.seed, world_poles, database,
+                                   faults=sensor_faults(scenario.faults, spec.id))
                      for spec, plan in zip(scenario.cybercars, planned, strict=True)]
         self.actors = check_events(scenario, planned, source)
         self._actor_states: dict[str, ActorState] = {}

@@ -144,3 +144,30 @@ events:
     assert summary["cybercars"]["cc0"]["completed"] is False  # it waits behind the car
     log = (tmp_path / "run" / "sumo.log").read_text()
     assert "Teleporting vehicle 'stopped_vehicle0'" not in log
+
+
+def test_faults_reach_the_sensors_of_a_run(tmp_path: Path) -> None:
+    from tests.conftest import TINY_NET
+
+    path = tmp_path / "faulty.yaml"
+    path.write_text(f"""\
+name: faulty
+network: {TINY_NET}
+poles: {TINY_NET.parent / "poles.geojson"}
+duration_s: 40
+cybercars:
+  - id: cc0
+    route: {{edges: [n2p, p2q, q2r, r2n], loop: true}}
+    cruise_speed_mps: 3.0
+faults:
+  - {{type: ladar_dropout, window: {{start_s: 15, end_s: 25}}}}
+  - {{type: gps_outage, cybercar: cc0, window: {{start_s: 0, end_s: 40}}}}
+""")
+    run_dir = tmp_path / "run"
+    summary = run_scenario(load_scenario(path), run_dir, source=path)
+    assert summary["complete"] is True
+    events = [json.loads(line) for line in (run_dir / "events.jsonl").read_text().splitlines()]
+    pole_times = [e["t"] for e in events if e["type"] == "pole"]
+    assert pole_times, "poles are seen outside the dropout"
+    assert not [t for t in pole_times if 15.0 <= t < 25.0]
+    assert [t for t in pole_times if t >= 25.0], "and again after it"

@@ -17,6 +17,7 @@ from cosim.messages import (
 )
 from cosim.scenario import CybercarSpec
 from cosim.world import physics
+from cosim.world.faults import NO_FAULTS, SensorFaults
 from cosim.world.physics import VehicleParams, VehicleState
 from cosim.world.sensors import sensor_rng
 from cosim.world.sensors.gps import Gps, GpsParams, OutageZone
@@ -33,23 +34,25 @@ LADAR_DIVIDER = 3
 """The scanner and the proximity ring run every 3rd base tick (10 Hz)."""
 
 
-def gyro_params(spec: CybercarSpec) -> GyroParams:
-    """The gyro's error model in SI units."""
+def gyro_params(spec: CybercarSpec, faults: SensorFaults = NO_FAULTS) -> GyroParams:
+    """The gyro's error model in SI units, and its faults."""
     g = spec.sensors.gyro
     return GyroParams(math.radians(g.turn_on_bias_std_degps),
                       math.radians(g.bias_walk_degps_per_sqrt_s),
-                      math.radians(g.noise_std_degps), g.scale_error_std)
+                      math.radians(g.noise_std_degps), g.scale_error_std, faults.gyro_stuck_s)
 
 
-def gps_params(spec: CybercarSpec) -> GpsParams:
-    """The GPS receiver's error model."""
+def gps_params(spec: CybercarSpec, faults: SensorFaults = NO_FAULTS) -> GpsParams:
+    """The GPS receiver's error model, its outages and its faults."""
     g = spec.sensors.gps
     return GpsParams(
         bias_std_m=g.bias_std_m, bias_time_constant_s=g.bias_time_constant_s,
         noise_std_m=g.noise_std_m, latency_s=g.latency_s,
         course_min_distance_m=g.course_min_distance_m,
-        outages_s=tuple((w.start_s, w.end_s) for w in g.outages),
-        outage_zones=tuple(OutageZone(z.x_m, z.y_m, z.radius_m) for z in g.outage_zones))
+        outages_s=tuple((w.start_s, w.end_s) for w in g.outages) + faults.gps_outages_s,
+        outage_zones=(tuple(OutageZone(z.x_m, z.y_m, z.radius_m) for z in g.outage_zones)
+                      + faults.gps_outage_zones),
+        jumps=faults.gps_jumps)
 
 
 def ladar_params(spec: CybercarSpec) -> LadarParams:
@@ -87,7 +90,7 @@ class CybercarBody:
     """
 
     def __init__(self, spec: CybercarSpec, start: VehicleState, seed: int, dt_s: float,
-                 gps_divider: int) -> None:
+                 gps_divider: int, faults: SensorFaults = NO_FAULTS) -> None:
         self.params: VehicleParams = spec.vehicle.to_params()
         self.state = start
         self.odometer_m = 0.0
@@ -100,8 +103,9 @@ class CybercarBody:
         self.steering_sensor = SteeringPotentiometer(
             math.radians(pot.offset_deg), math.radians(pot.noise_deg),
             math.radians(pot.resolution_deg), sensor_rng(seed, spec.id, "steering"))
-        self.gyro = Gyro(gyro_params(spec), dt_s, sensor_rng(seed, spec.id, "gyro"))
-        self.gps = Gps(gps_params(spec), sensor_rng(seed, spec.id, "gps"))
+        self.faults = faults
+        self.gyro = Gyro(gyro_params(spec, faults), dt_s, sensor_rng(seed, spec.id, "gyro"))
+        self.gps = Gps(gps_params(spec, faults), sensor_rng(seed, spec.id, "gps"))
         self.ladar = Ladar(ladar_params(spec), sensor_rng(seed, spec.id, "ladar"))
         self.proximity = (
             ProximityRing(ring_layout(self.params), proximity_params(spec),
@@ -128,7 +132,9 @@ class CybercarBody:
         out += self.gps.deliver(t_s)
         if tick % LADAR_DIVIDER == 0:
             seen = scene()
-            out.append(self.ladar.scan(t_s, state.x_m, state.y_m, state.heading_rad, seen))
+            if not self.faults.ladar_out(t_s):
+                out.append(self.ladar.scan(t_s, state.x_m, state.y_m, state.heading_rad,
+                                           seen))
             if self.proximity is not None:
                 out.append(self.proximity.read(t_s, state.x_m, state.y_m, state.heading_rad,
                                                seen))

@@ -11,7 +11,7 @@ import zlib
 import numpy as np
 
 SENSOR_STREAMS = {"encoder": 1, "steering": 2, "pose": 3, "gyro": 4, "gps": 5, "ladar": 6,
-                  "placement": 7, "proximity": 8}
+                  "placement": 7, "proximity": 8, "poles": 9}
 """Fixed stream number of each sensor kind inside a cybercar's seed sequence."""
 
 

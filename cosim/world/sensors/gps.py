@@ -51,6 +51,8 @@ class GpsParams:
     """Time windows (start, end) without fixes [s]."""
     outage_zones: tuple[OutageZone, ...] = field(default=())
     """Places without fixes."""
+    jumps: tuple[tuple[float, float, float, float], ...] = ()
+    """Multipath: (start [s], end [s], east [m], north [m]) added to every fix between."""
 
 
 class Gps:
@@ -80,6 +82,9 @@ class Gps:
             return
         fx = x_m + float(self._bias[0]) + p.noise_std_m * float(draws[2])
         fy = y_m + float(self._bias[1]) + p.noise_std_m * float(draws[3])
+        for start, end, jx, jy in p.jumps:
+            if start <= t_s < end:
+                fx, fy = fx + jx, fy + jy
         course = None
         if self._last_fix is not None:
             dx, dy = fx - self._last_fix[0], fy - self._last_fix[1]

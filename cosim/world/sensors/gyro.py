@@ -28,6 +28,8 @@ class GyroParams:
     """Standard deviation of the white noise of one reading [rad/s]."""
     scale_error_std: float = 0.005
     """Standard deviation of the scale-factor error (fraction)."""
+    stuck_s: tuple[tuple[float, float], ...] = ()
+    """Windows (start, end) [s] during which the gyro repeats its last reading (a fault)."""
 
 
 class Gyro:
@@ -39,6 +41,7 @@ class Gyro:
         self._rng = rng
         self.bias_radps = params.turn_on_bias_std_radps * float(rng.standard_normal())
         self.scale = 1.0 + params.scale_error_std * float(rng.standard_normal())
+        self._last = 0.0
 
     def read(self, t_s: float, true_rate_radps: float) -> GyroReading:
         """One reading; the bias walks by one base period first."""
@@ -47,4 +50,7 @@ class Gyro:
         self.bias_radps += p.bias_walk_radps_per_sqrt_s * math.sqrt(self.dt_s) * float(draws[0])
         value = self.scale * true_rate_radps + self.bias_radps + p.noise_std_radps * float(
             draws[1])
+        if any(start <= t_s < end for start, end in p.stuck_s):
+            value = self._last
+        self._last = value
         return GyroReading(t_s, value)

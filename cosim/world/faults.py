@@ -1,0 +1,100 @@
+"""Faults injected in the world (the `faults:` of a scenario).
+
+Sensor faults change what a cybercar's sensors report; map faults change which poles
+stand in the world, while the cybercars' GIS database keeps the layout as it was planned.
+The onboard software is never told: it has to find out from its measurements.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from cosim.scenario import (
+    Fault,
+    GpsMultipathFault,
+    GpsOutageFault,
+    GyroStuckFault,
+    LadarDropoutFault,
+    PolesMissingFault,
+    PolesMovedFault,
+)
+from cosim.world.sensors import sensor_rng
+from cosim.world.sensors.gps import OutageZone
+from cosim.world.sensors.ladar import TruePoles
+
+Window = tuple[float, float]
+"""A time window (start, end) [s]."""
+
+
+@dataclass(frozen=True, slots=True)
+class SensorFaults:
+    """What the sensors of one cybercar suffer."""
+
+    gps_outages_s: tuple[Window, ...] = ()
+    gps_outage_zones: tuple[OutageZone, ...] = ()
+    gps_jumps: tuple[tuple[float, float, float, float], ...] = ()
+    """Multipath windows: (start [s], end [s], jump east [m], jump north [m])."""
+    ladar_dropouts_s: tuple[Window, ...] = ()
+    gyro_stuck_s: tuple[Window, ...] = ()
+
+    def ladar_out(self, t_s: float) -> bool:
+        """The scanner delivers nothing at `t_s`."""
+        return _within(self.ladar_dropouts_s, t_s)
+
+
+NO_FAULTS = SensorFaults()
+"""A cybercar whose sensors work."""
+
+
+def _within(windows: tuple[Window, ...], t_s: float) -> bool:
+    return any(start <= t_s < end for start, end in windows)
+
+
+def sensor_faults(faults: list[Fault], cybercar_id: str) -> SensorFaults:
+    """The sensor faults of one cybercar (those naming it, and those naming none)."""
+    mine = [f for f in faults if getattr(f, "cybercar", cybercar_id) in (None, cybercar_id)]
+    outages: list[Window] = []
+    zones: list[OutageZone] = []
+    jumps: list[tuple[float, float, float, float]] = []
+    dropouts: list[Window] = []
+    stuck: list[Window] = []
+    for f in mine:
+        if isinstance(f, GpsOutageFault):
+            if f.window is not None:
+                outages.append((f.window.start_s, f.window.end_s))
+            if f.zone is not None:
+                zones.append(OutageZone(f.zone.x_m, f.zone.y_m, f.zone.radius_m))
+        elif isinstance(f, GpsMultipathFault):
+            a = math.radians(f.direction_deg)
+            jumps.append((f.window.start_s, f.window.end_s, f.jump_m * math.cos(a),
+                          f.jump_m * math.sin(a)))
+        elif isinstance(f, LadarDropoutFault):
+            dropouts.append((f.window.start_s, f.window.end_s))
+        elif isinstance(f, GyroStuckFault):
+            stuck.append((f.window.start_s, f.window.end_s))
+    return SensorFaults(tuple(outages), tuple(zones), tuple(jumps), tuple(dropouts),
+                        tuple(stuck))
+
+
+def poles_in_the_world(poles: TruePoles, faults: list[Fault], seed: int) -> TruePoles:
+    """The poles that stand in the world once the map faults are applied.
+
+    Which poles are missing or moved, and where to, is drawn from the scenario seed: the
+    same seed, the same faulty world.
+    """
+    rng = sensor_rng(seed, "world", "poles")
+    x, y, r = poles.x_m.copy(), poles.y_m.copy(), poles.radius_m.copy()
+    keep = np.ones(len(x), dtype=bool)
+    for f in faults:
+        if isinstance(f, PolesMovedFault):
+            chosen = rng.permutation(len(x))[:round(f.fraction * len(x))]
+            direction = rng.uniform(-math.pi, math.pi, len(chosen))
+            x[chosen] += f.distance_m * np.cos(direction)
+            y[chosen] += f.distance_m * np.sin(direction)
+        elif isinstance(f, PolesMissingFault):
+            standing = np.flatnonzero(keep)
+            keep[rng.permutation(standing)[:round(f.fraction * len(standing))]] = False
+    return TruePoles(x[keep], y[keep], r[keep])

@@ -1,0 +1,122 @@
+"""Injected faults: each changes what it says it changes, and nothing else."""
+
+import math
+
+import numpy as np
+import pytest
+from pydantic import TypeAdapter, ValidationError
+
+from cosim.scenario import CybercarSpec, Fault
+from cosim.world.faults import NO_FAULTS, poles_in_the_world, sensor_faults
+from cosim.world.physics import VehicleState
+from cosim.world.sensors import sensor_rng
+from cosim.world.sensors.gps import Gps, GpsParams
+from cosim.world.sensors.gyro import Gyro, GyroParams
+from cosim.world.sensors.ladar import TruePoles
+from cosim.world.vehicle import CybercarBody
+
+FAULTS = TypeAdapter(list[Fault])
+
+
+def faults(*items: dict) -> list:
+    return FAULTS.validate_python(list(items))
+
+
+def test_faults_apply_to_the_named_cybercar_or_to_all() -> None:
+    given = faults({"type": "ladar_dropout", "cybercar": "a", "window": {"start_s": 1,
+                                                                        "end_s": 2}},
+                   {"type": "gyro_stuck", "window": {"start_s": 5, "end_s": 9}})
+    a, b = sensor_faults(given, "a"), sensor_faults(given, "b")
+    assert a.ladar_dropouts_s == ((1.0, 2.0),) and b.ladar_dropouts_s == ()
+    assert a.gyro_stuck_s == b.gyro_stuck_s == ((5.0, 9.0),)
+    assert sensor_faults([], "a") == NO_FAULTS
+
+
+def test_a_gps_outage_needs_a_window_or_a_zone() -> None:
+    with pytest.raises(ValidationError, match="either window or zone"):
+        faults({"type": "gps_outage"})
+
+
+def test_multipath_moves_every_fix_of_its_window_by_the_jump() -> None:
+    jump = sensor_faults(faults({"type": "gps_multipath", "window": {"start_s": 10,
+                                                                      "end_s": 20},
+                                 "jump_m": 15.0, "direction_deg": 90.0}), "cc").gps_jumps
+    clean = Gps(GpsParams(), np.random.default_rng(4))
+    faulty = Gps(GpsParams(jumps=jump), np.random.default_rng(4))
+    for t in range(30):
+        clean.measure(float(t), 100.0, 50.0)
+        faulty.measure(float(t), 100.0, 50.0)
+        a, b = clean.deliver(float(t)), faulty.deliver(float(t))
+        assert len(a) == len(b) == 1
+        dx, dy = b[0].x_m - a[0].x_m, b[0].y_m - a[0].y_m
+        expected = (0.0, 15.0) if 10 <= t < 20 else (0.0, 0.0)
+        assert (dx, dy) == pytest.approx(expected, abs=1e-9)
+
+
+def test_a_stuck_gyro_repeats_its_last_reading_then_recovers() -> None:
+    clean = Gyro(GyroParams(), 1 / 30, np.random.default_rng(2))
+    stuck = Gyro(GyroParams(stuck_s=((1.0, 2.0),)), 1 / 30, np.random.default_rng(2))
+    values = []
+    for k in range(90):
+        t = k / 30
+        rate = 0.2 * math.sin(t)
+        c, s = clean.read(t, rate).rate_radps, stuck.read(t, rate).rate_radps
+        values.append((t, c, s))
+    before = [s for t, _, s in values if t < 1.0][-1]
+    assert all(s == before for t, _, s in values if 1.0 <= t < 2.0)
+    # the same draws were taken: after the window the two gyros agree again
+    assert all(c == s for t, c, s in values if t >= 2.0)
+    assert all(c == s for t, c, s in values if t < 1.0)
+
+
+def test_a_ladar_dropout_delivers_no_scan_in_its_window() -> None:
+    from cosim.world.sensors.ladar import ScanScene, build_scene
+    from cosim.world.sumo_bridge import RoadUsers
+
+    spec = CybercarSpec.model_validate({"id": "cc", "route": {"edges": ["a"]}})
+    body = CybercarBody(spec, VehicleState(0.0, 0.0, 0.0), 1, 1 / 30, 30,
+                        sensor_faults(faults({"type": "ladar_dropout",
+                                              "window": {"start_s": 1.0, "end_s": 2.0}}),
+                                      "cc"))
+    empty = RoadUsers((), np.zeros(0), np.zeros(0), np.zeros(0), np.zeros(0), np.zeros(0),
+                      np.zeros(0), (), (), np.zeros(0), np.zeros(0), np.zeros(0),
+                      np.zeros(0), np.zeros(0))
+    scene: ScanScene = build_scene(0.0, 0.0, 25.0, TruePoles(np.zeros(0), np.zeros(0),
+                                                               np.zeros(0)), empty)
+    scans = {}
+    for tick in range(0, 90, 3):
+        t = tick / 30
+        kinds = [type(m).__name__ for m in body.sense(tick, t, lambda: scene)]
+        scans[round(t, 3)] = "LadarScan" in kinds
+    assert not any(seen for t, seen in scans.items() if 1.0 <= t < 2.0)
+    assert all(seen for t, seen in scans.items() if t < 1.0 or t >= 2.0)
+
+
+def poles(n: int) -> TruePoles:
+    return TruePoles(np.arange(n, dtype=float) * 50.0, np.zeros(n), np.full(n, 0.025))
+
+
+def test_missing_poles_are_a_seeded_fraction_of_the_layout() -> None:
+    layout = poles(322)
+    given = faults({"type": "poles_missing", "fraction": 0.2})
+    world = poles_in_the_world(layout, given, seed=3)
+    assert len(world.x_m) == 322 - 64
+    assert set(world.x_m.tolist()) <= set(layout.x_m.tolist())
+    again = poles_in_the_world(layout, given, seed=3)
+    assert np.array_equal(world.x_m, again.x_m)
+    other = poles_in_the_world(layout, given, seed=4)
+    assert not np.array_equal(world.x_m, other.x_m)
+
+
+def test_moved_poles_stand_their_distance_away() -> None:
+    layout = poles(100)
+    world = poles_in_the_world(layout, faults({"type": "poles_moved", "fraction": 0.3,
+                                               "distance_m": 2.0}), seed=1)
+    moved = np.hypot(world.x_m - layout.x_m, world.y_m - layout.y_m)
+    assert int((moved > 1e-9).sum()) == 30
+    assert moved[moved > 1e-9] == pytest.approx(2.0)
+
+
+def test_sensor_streams_of_the_world_are_their_own() -> None:
+    # the poles' faults draw from their own stream, not from any cybercar's
+    assert sensor_rng(1, "world", "poles").random() != sensor_rng(1, "world", "gps").random()
