@@ -607,6 +607,30 @@ class GyroStuckFault(_CybercarFault):
     """When [s] (`end_s` beyond the run for a gyro that never recovers)."""
 
 
+class EncoderSlipFault(_CybercarFault):
+    """On a wet patch the driven wheels slip: the encoder counts more than the distance
+    travelled."""
+
+    type: Literal["encoder_slip"]
+    zone: Zone
+    """Where."""
+    slip: float = Field(gt=0.0, le=1.0)
+    """Extra rotation as a fraction of the distance travelled (0.1: 10 % more counts)."""
+
+
+class SpuriousReflectorsFault(StrictModel):
+    """Reflective objects that are not poles (shop signs, a reflective jacket on a bollard)
+    beside the cybercars' paths: in the world, not in the database."""
+
+    type: Literal["spurious_reflectors"]
+    per_km: float = Field(gt=0.0, le=1000.0)
+    """How many per kilometre of path."""
+    offset_m: float = Field(2.0, gt=0.0, le=20.0)
+    """Distance from the path, on either side at random [m]."""
+    diameter_m: float = Field(0.05, gt=0.0, le=2.0)
+    """Their width [m] (a pole-sized reflector by default)."""
+
+
 class PolesMissingFault(StrictModel):
     """Poles of the layout that do not stand in the world (the database still has them)."""
 
@@ -626,8 +650,8 @@ class PolesMovedFault(StrictModel):
 
 
 Fault = Annotated[
-    GpsOutageFault | GpsMultipathFault | LadarDropoutFault | GyroStuckFault | PolesMissingFault
-    | PolesMovedFault,
+    GpsOutageFault | GpsMultipathFault | LadarDropoutFault | GyroStuckFault | EncoderSlipFault
+    | PolesMissingFault | PolesMovedFault | SpuriousReflectorsFault,
     Field(discriminator="type"),
 ]
 
@@ -684,7 +708,7 @@ class Scenario(StrictModel):
             if car is not None and car not in cars:
                 raise ValueError(f"faults[{i}].cybercar: no cybercar {car!r} "
                                  f"(cybercars: {', '.join(sorted(cars)) or 'none'})")
-            if fault.type.startswith("poles_") and info.data.get("poles") is None:
+            if fault.type in ("poles_missing", "poles_moved") and info.data.get("poles") is None:
                 raise ValueError(f"faults[{i}]: {fault.type} needs the scenario's poles")
         return faults
 

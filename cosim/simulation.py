@@ -167,9 +167,10 @@ class Simulation:
         check_route_files(scenario, source)
         layout = (load_layout(scenario.poles, self.network, source=source)
                   if scenario.poles is not None else [])
-        world_poles = poles_in_the_world(true_poles(layout), scenario.faults, scenario.seed)
-        database = PoleDatabase.from_poles(layout) if layout else None
         planned = plan_cybercars(scenario, self.network, source)
+        world_poles = poles_in_the_world(true_poles(layout), scenario.faults, scenario.seed,
+                                         tuple(p.message for p in planned))
+        database = PoleDatabase.from_poles(layout) if layout else None
         self.cars = [CybercarAgent(spec, plan, self.clock, scenario.seed, world_poles, database,
                                    faults=sensor_faults(scenario.faults, spec.id))
                      for spec, plan in zip(scenario.cybercars, planned, strict=True)]

@@ -12,7 +12,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from cosim.messages import PathMessage
 from cosim.scenario import (
+    EncoderSlipFault,
     Fault,
     GpsMultipathFault,
     GpsOutageFault,
@@ -20,6 +22,7 @@ from cosim.scenario import (
     LadarDropoutFault,
     PolesMissingFault,
     PolesMovedFault,
+    SpuriousReflectorsFault,
 )
 from cosim.world.sensors import sensor_rng
 from cosim.world.sensors.gps import OutageZone
@@ -39,10 +42,17 @@ class SensorFaults:
     """Multipath windows: (start [s], end [s], jump east [m], jump north [m])."""
     ladar_dropouts_s: tuple[Window, ...] = ()
     gyro_stuck_s: tuple[Window, ...] = ()
+    encoder_slips: tuple[tuple[OutageZone, float], ...] = ()
+    """Wet patches: (zone, slip fraction)."""
 
     def ladar_out(self, t_s: float) -> bool:
         """The scanner delivers nothing at `t_s`."""
         return _within(self.ladar_dropouts_s, t_s)
+
+    def slip(self, x_m: float, y_m: float) -> float:
+        """Extra encoder rotation, as a fraction of the distance, at (x, y)."""
+        return sum(s for z, s in self.encoder_slips
+                   if math.hypot(x_m - z.x_m, y_m - z.y_m) <= z.radius_m)
 
 
 NO_FAULTS = SensorFaults()
@@ -61,6 +71,7 @@ def sensor_faults(faults: list[Fault], cybercar_id: str) -> SensorFaults:
     jumps: list[tuple[float, float, float, float]] = []
     dropouts: list[Window] = []
     stuck: list[Window] = []
+    slips: list[tuple[OutageZone, float]] = []
     for f in mine:
         if isinstance(f, GpsOutageFault):
             if f.window is not None:
@@ -75,15 +86,18 @@ def sensor_faults(faults: list[Fault], cybercar_id: str) -> SensorFaults:
             dropouts.append((f.window.start_s, f.window.end_s))
         elif isinstance(f, GyroStuckFault):
             stuck.append((f.window.start_s, f.window.end_s))
+        elif isinstance(f, EncoderSlipFault):
+            slips.append((OutageZone(f.zone.x_m, f.zone.y_m, f.zone.radius_m), f.slip))
     return SensorFaults(tuple(outages), tuple(zones), tuple(jumps), tuple(dropouts),
-                        tuple(stuck))
+                        tuple(stuck), tuple(slips))
 
 
-def poles_in_the_world(poles: TruePoles, faults: list[Fault], seed: int) -> TruePoles:
-    """The poles that stand in the world once the map faults are applied.
+def poles_in_the_world(poles: TruePoles, faults: list[Fault], seed: int,
+                       paths: tuple[PathMessage, ...] = ()) -> TruePoles:
+    """The reflectors that stand in the world once the map faults are applied: the poles
+    (some missing, some moved) and spurious reflectors beside the `paths`.
 
-    Which poles are missing or moved, and where to, is drawn from the scenario seed: the
-    same seed, the same faulty world.
+    Which, and where, is drawn from the scenario seed: the same seed, the same faulty world.
     """
     rng = sensor_rng(seed, "world", "poles")
     x, y, r = poles.x_m.copy(), poles.y_m.copy(), poles.radius_m.copy()
@@ -97,4 +111,23 @@ def poles_in_the_world(poles: TruePoles, faults: list[Fault], seed: int) -> True
         elif isinstance(f, PolesMissingFault):
             standing = np.flatnonzero(keep)
             keep[rng.permutation(standing)[:round(f.fraction * len(standing))]] = False
-    return TruePoles(x[keep], y[keep], r[keep])
+    x, y, r = x[keep], y[keep], r[keep]
+    for f in faults:
+        if isinstance(f, SpuriousReflectorsFault):
+            for path in paths:
+                sx, sy = _beside(path, f.per_km, f.offset_m, rng)
+                x, y = np.concatenate([x, sx]), np.concatenate([y, sy])
+                r = np.concatenate([r, np.full(len(sx), 0.5 * f.diameter_m)])
+    return TruePoles(x, y, r)
+
+
+def _beside(path: PathMessage, per_km: float, offset_m: float, rng: np.random.Generator
+            ) -> tuple[np.ndarray, np.ndarray]:
+    """Points at random along a path, `offset_m` to its left or right."""
+    n = round(per_km * path.length_m / 1000.0)
+    s = np.sort(rng.uniform(0.0, path.length_m, n))
+    side = np.where(rng.random(n) < 0.5, -1.0, 1.0)
+    x = np.interp(s, path.s_m, path.x_m)
+    y = np.interp(s, path.s_m, path.y_m)
+    h = np.interp(s, path.s_m, np.unwrap(path.heading_rad))
+    return x - side * offset_m * np.sin(h), y + side * offset_m * np.cos(h)

@@ -151,4 +151,6 @@ class CybercarBody:
         self.odometer_m += result.distance_m
         self.yaw_rate_radps = math.remainder(self.state.heading_rad - before,
                                              2.0 * math.pi) / self.dt_s
-        self.encoder.advance(result.distance_m)
+        slip = self.faults.slip(self.state.x_m, self.state.y_m) if self.faults.encoder_slips \
+            else 0.0
+        self.encoder.advance(result.distance_m * (1.0 + slip))

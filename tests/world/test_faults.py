@@ -120,3 +120,35 @@ def test_moved_poles_stand_their_distance_away() -> None:
 def test_sensor_streams_of_the_world_are_their_own() -> None:
     # the poles' faults draw from their own stream, not from any cybercar's
     assert sensor_rng(1, "world", "poles").random() != sensor_rng(1, "world", "gps").random()
+
+
+def test_encoder_slip_adds_counts_only_on_the_wet_patch() -> None:
+    spec = CybercarSpec.model_validate({"id": "cc", "route": {"edges": ["a"]}})
+    wet = sensor_faults(faults({"type": "encoder_slip", "zone": {"x_m": 0.0, "y_m": 0.0,
+                                                                  "radius_m": 5.0},
+                                "slip": 0.1}), "cc")
+    assert wet.slip(1.0, 1.0) == 0.1 and wet.slip(10.0, 0.0) == 0.0
+    from cosim.messages import ActuatorCommand
+
+    counts = {}
+    for name, f in (("dry", NO_FAULTS), ("wet", wet)):
+        body = CybercarBody(spec, VehicleState(-2.0, 0.0, 0.0, 2.0), 1, 1 / 30, 30, f)
+        for _ in range(30):  # 1 s at 2 m/s, all on the patch
+            body.actuate(ActuatorCommand(0.0, 0.0, 0.0))
+        counts[name] = body.encoder.read(1.0).count
+    assert counts["wet"] == pytest.approx(1.1 * counts["dry"], rel=0.01)
+
+
+def test_spurious_reflectors_stand_beside_the_paths_and_not_in_the_layout() -> None:
+    from cosim.messages import PathMessage
+
+    s = np.linspace(0.0, 1000.0, 2001)
+    zero = np.zeros_like(s)
+    path = PathMessage(0.0, s, s.copy(), zero, zero, zero, np.full_like(s, 4.0), False)
+    layout = poles(3)
+    world = poles_in_the_world(layout, faults({"type": "spurious_reflectors", "per_km": 5,
+                                               "offset_m": 2.0}), seed=1, paths=(path,))
+    extra = len(world.x_m) - 3
+    assert extra == 5
+    assert np.abs(world.y_m[3:]) == pytest.approx(2.0)
+    assert np.all((world.x_m[3:] >= 0.0) & (world.x_m[3:] <= 1000.0))
