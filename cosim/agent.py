@@ -165,7 +165,7 @@ def anticollision_config(spec: CybercarSpec) -> AnticollisionConfig | None:
         margin_m=a.corridor_margin_m,
         min_distance_m=a.min_distance_m, reaction_time_s=a.reaction_time_s,
         braking_mps2=a.braking_mps2, range_m=a.range_m, prediction_s=a.prediction_s,
-        restart_delay_s=a.restart_delay_s,
+        restart_delay_s=a.restart_delay_s, scan_timeout_s=a.scan_timeout_s,
         proximity_groups=(tuple(t.group for t in ring_layout(vehicle))
                           if spec.sensors.proximity.enabled else ()),
         proximity_hold_m=a.proximity_hold_m, proximity_stop_m=a.proximity_stop_m)

@@ -399,6 +399,9 @@ class AnticollisionSpec(StrictModel):
     """How far ahead the tracks of moving obstacles are continued [s]."""
     restart_delay_s: float = Field(1.0, ge=0.0, le=30.0)
     """Time the corridor must stay clear before a stopped cybercar moves off [s]."""
+    scan_timeout_s: float = Field(0.35, gt=0.1, le=10.0)
+    """With no scan for this long the corridor cannot be watched: the cybercar stops
+    (comfortably, on its path) until scans come back [s]."""
     proximity_hold_m: float = Field(0.4, ge=0.0, le=3.0)
     """A stopped cybercar does not move off while the proximity ring reads anything nearer
     than this ahead or beside it [m]."""

@@ -177,6 +177,7 @@ class Simulation:
         self.actors = check_events(scenario, planned, source)
         self._actor_states: dict[str, ActorState] = {}
         self._held: set[str] = set()
+        self._degraded: dict[str, str | None] = {}
         """Scripted vehicles that stand at a SUMO stop (no longer moved every step)."""
         self.bridge = SumoBridge()
         self.max_persons = 0
@@ -300,12 +301,22 @@ class Simulation:
         for car in self.cars:
             if car.status is Status.DRIVING:
                 _write_observations(car, events)
+                self._watch_degraded(car, t_next, events)
                 self._sync(car, t_next, events)
         self._move_actors(t_next, events)
         self.bridge.step()
         persons, vehicles = self.bridge.counts()
         self.max_persons = max(self.max_persons, persons)
         self.max_vehicles = max(self.max_vehicles, vehicles)
+
+    def _watch_degraded(self, car: CybercarAgent, t: float, events: JsonlWriter) -> None:
+        """An event when a cybercar enters degraded mode (with why) and when it leaves it."""
+        now = car.onboard.degraded
+        before = self._degraded.get(car.id)
+        if (now is None) != (before is None):
+            events.write({"t": t, "type": "degraded" if now is not None else "recovered",
+                          "cybercar": car.id, "reason": now})
+        self._degraded[car.id] = now
 
     def _insert_actors(self) -> None:
         for actor in self.actors:

@@ -19,6 +19,7 @@ from cosim.onboard.localisation import PoleObservation
 from cosim.scenario import CybercarSpec
 from cosim.simulation import true_poles
 from cosim.world.central import plan_path
+from cosim.world.faults import NO_FAULTS, SensorFaults
 from cosim.world.network import load_network
 from cosim.world.poles import load_layout
 from cosim.world.sumo_bridge import RoadUsers
@@ -38,15 +39,15 @@ class TrackRun:
 
 
 def drive(spec: CybercarSpec, net_file: Path, poles_file: Path, duration_s: float,
-          seed: int, step_length_s: float = 0.1, road_users: RoadUsers = EMPTY_ROAD
-          ) -> TrackRun:
+          seed: int, step_length_s: float = 0.1, road_users: RoadUsers = EMPTY_ROAD,
+          faults: SensorFaults = NO_FAULTS) -> TrackRun:
     """Drive one cybercar along its route for `duration_s` (or to the end of its path),
     among `road_users` that stand still where they are."""
     clock = Clock.for_step(step_length_s)
     network = load_network(net_file)
     layout = load_layout(poles_file, network)
     agent = CybercarAgent(spec, plan_path(spec, network), clock, seed, true_poles(layout),
-                          PoleDatabase.from_poles(layout))
+                          PoleDatabase.from_poles(layout), faults=faults)
     agent.depart(0.0)
     agent.users = road_users
     columns: list[list[object]] = [[] for _ in TRAJECTORY_SCHEMA.names]

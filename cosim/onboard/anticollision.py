@@ -70,6 +70,8 @@ class AnticollisionConfig:
     """Scans a track needs before its velocity is trusted."""
     restart_delay_s: float = 1.0
     """Time the corridor must stay clear before a stopped vehicle moves off [s]."""
+    scan_timeout_s: float = 0.35
+    """With no scan for this long the vehicle stops until scans come back [s]."""
     proximity_groups: tuple[str, ...] = ()
     """Which way each transducer of the proximity ring faces (`front`, `left`, `right`,
     `rear`), in the order of its readings; empty without a ring."""

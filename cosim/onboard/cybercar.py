@@ -18,7 +18,7 @@ that the filter learns the gyro bias before the wheels turn.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 from cosim.clock import Rate
 from cosim.messages import (
@@ -111,6 +111,12 @@ class OnboardComputer:
         self.pose: PoseEstimate | None = None
         self.increment: OdometryIncrement | None = None
         self.hold_until_s = 0.0
+        self.last_scan_s: float | None = None
+        """Time of the latest scan perception received (None: none yet)."""
+        self.degraded: str | None = None
+        """Why the vehicle is in degraded mode (stopping on its path), None when it is not."""
+        self._degraded_from = (0.0, 0.0)
+        """(time, speed) when degraded mode began."""
         self.command = ActuatorCommand(0.0, 0.0, -config.controller.hold_brake_mps2)
         self.scheduler = Scheduler(config.base_rate_hz)
         planning = Rate(config.planning_divider)
@@ -168,6 +174,7 @@ class OnboardComputer:
     def _perception(self, tick: int, t_s: float) -> None:
         radius = self.config.localisation.pole_radius_m
         for scan in self.scan_box.drain():
+            self.last_scan_s = scan.t_s
             self.pole_box.post((scan.t_s, pole_detections(scan, radius)))
             if self.tracker is not None:
                 self.obstacle_scan_box.post(scan)
@@ -203,8 +210,34 @@ class OnboardComputer:
                                               mount.mount_y_m)
                 self.obstacles = tracker.update(scan.t_s, clusters(self.points), self.pose)
         speed = self.increment.speed_mps if self.increment else 0.0
-        self.target_box.post(self.planner.plan(t_s, self.pose, speed, self.obstacles,
-                                               self.points, self.proximity_box.latest))
+        target = self.planner.plan(t_s, self.pose, speed, self.obstacles, self.points,
+                                   self.proximity_box.latest)
+        reason = self._watchdog(t_s)
+        if reason is None:
+            self.degraded = None
+        else:  # blind: stop on the path, comfortably (a ramp at the end-braking rate)
+            if self.degraded is None:
+                self.degraded = reason
+                self._degraded_from = (t_s, speed)
+            t0, v0 = self._degraded_from
+            ramp = max(v0 - self.config.controller.end_brake_mps2 * (t_s - t0), 0.0)
+            target = replace(target, speed_mps=min(target.speed_mps, ramp))
+        self.target_box.post(target)
+
+    def _watchdog(self, t_s: float) -> str | None:
+        """Why the vehicle must not drive on, if it must not (None when all is well).
+
+        Anticollision watches the corridor through the scanner: with no scan for longer
+        than the timeout, the vehicle is blind ahead and stops until scans come back.
+        """
+        ac = self.config.planner.anticollision
+        if ac is None or self.tracker is None or t_s < self.hold_until_s:
+            return None
+        silent = t_s - (self.last_scan_s if self.last_scan_s is not None
+                        else self.hold_until_s)
+        if silent > ac.scan_timeout_s:
+            return f"no laser scan for {silent:.1f} s"
+        return None
 
     def _control(self, tick: int, t_s: float) -> None:
         target = self.target_box.latest
