@@ -32,7 +32,7 @@ Metrics:
 from __future__ import annotations
 
 import math
-from collections.abc import Iterable, Mapping, Sequence
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any, Literal
 
@@ -464,22 +464,31 @@ def time_to_collision_many(ego: Footprints, other: Footprints, horizon_s: float 
     n = len(ego)
     if len(other) != n:
         raise ValueError("ego and other must hold the same number of footprints")
-    out = np.full(n, np.inf)
-    if n == 0:
-        return out
-    rr = ~ego.circle & ~other.circle
-    rc = ~ego.circle & other.circle
-    cr = ego.circle & ~other.circle
-    cc = ego.circle & other.circle
-    if rr.any():
-        out[rr] = _ttc_rect_rect(ego.take(rr), other.take(rr))
-    if rc.any():
-        out[rc] = _ttc_rect_circle(ego.take(rc), other.take(rc))
-    if cr.any():
-        out[cr] = _ttc_rect_circle(other.take(cr), ego.take(cr))
-    if cc.any():
-        out[cc] = _ttc_circle_circle(ego.take(cc), other.take(cc))
+    out = _by_shape(ego, other, np.full(n, np.inf), _ttc_rect_rect, _ttc_rect_circle,
+                    _ttc_circle_circle)
     out[out > horizon_s] = np.inf
+    return out
+
+
+PairFunction = Callable[["Footprints", "Footprints"], FloatArray]
+
+
+def _by_shape(a: Footprints, b: Footprints, out: FloatArray, rect_rect: PairFunction,
+              rect_circle: PairFunction, circle_circle: PairFunction) -> FloatArray:
+    """`out` with each pair (a[i], b[i]) computed by the function for its two shapes (a
+    circle and a rectangle in either order go to `rect_circle`, rectangle first)."""
+    rr = ~a.circle & ~b.circle
+    rc = ~a.circle & b.circle
+    cr = a.circle & ~b.circle
+    cc = a.circle & b.circle
+    if rr.any():
+        out[rr] = rect_rect(a.take(rr), b.take(rr))
+    if rc.any():
+        out[rc] = rect_circle(a.take(rc), b.take(rc))
+    if cr.any():
+        out[cr] = rect_circle(b.take(cr), a.take(cr))
+    if cc.any():
+        out[cc] = circle_circle(a.take(cc), b.take(cc))
     return out
 
 
@@ -550,22 +559,12 @@ def footprint_gaps(a: Footprints, b: Footprints) -> FloatArray:
     n = len(a)
     if len(b) != n:
         raise ValueError("a and b must hold the same number of footprints")
-    out = np.zeros(n)
-    rr = ~a.circle & ~b.circle
-    rc = ~a.circle & b.circle
-    cr = a.circle & ~b.circle
-    cc = a.circle & b.circle
-    if rr.any():
-        out[rr] = _rect_rect_gap(a.take(rr), b.take(rr))
-    if rc.any():
-        out[rc] = _rect_circle_gap(a.take(rc), b.take(rc))
-    if cr.any():
-        out[cr] = _rect_circle_gap(b.take(cr), a.take(cr))
-    if cc.any():
-        aa, bb = a.take(cc), b.take(cc)
-        out[cc] = np.maximum(np.hypot(bb.x - aa.x, bb.y - aa.y) - 0.5 * (aa.width + bb.width),
-                             0.0)
-    return out
+    return _by_shape(a, b, np.zeros(n), _rect_rect_gap, _rect_circle_gap, _circle_circle_gap)
+
+
+def _circle_circle_gap(a: Footprints, b: Footprints) -> FloatArray:
+    return np.asarray(np.maximum(np.hypot(b.x - a.x, b.y - a.y) - 0.5 * (a.width + b.width),
+                                 0.0), dtype=np.float64)
 
 
 def _within_track(ego: EgoTrack, users: NeighbourArrays) -> NeighbourArrays:
