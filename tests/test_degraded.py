@@ -41,3 +41,25 @@ def test_without_anticollision_there_is_no_corridor_to_watch() -> None:
     t = np.asarray(run.trajectory["t"].to_pylist())
     v = np.asarray(run.trajectory["speed"].to_pylist())
     assert v[(t > 27.0) & (t < 40.0)].min() > 3.5
+
+
+def test_a_stuck_gyro_is_found_out_and_the_cybercar_stops_on_its_path() -> None:
+    from cosim.world.faults import SensorFaults as Faults
+    from tests.conftest import TINY_NET
+
+    spec = CybercarSpec.model_validate({
+        "id": "cc", "route": {"edges": ["n2p", "p2q", "q2r", "r2n"], "loop": True},
+        "cruise_speed_mps": 3.0, "localisation": {"mode": "ekf"}})
+    run = drive(spec, TINY_NET, TINY_NET.parent / "poles.geojson", 90.0, 1,
+                faults=Faults(gyro_stuck_s=((20.0, 1e9),)))
+    t = np.asarray(run.trajectory["t"].to_pylist())
+    v = np.asarray(run.trajectory["speed"].to_pylist())
+    assert v[(t > 15.0) & (t < 20.0)].max() > 2.5  # driving when the gyro sticks
+    assert v[t > 80.0].max() < 0.05  # found out at a bend, and stopped for good
+    offset = np.abs(np.asarray(run.trajectory["path_offset"].to_pylist()))
+    assert offset.max() < 0.3  # on its path all along
+    error = np.hypot(np.asarray(run.trajectory["est_x"].to_pylist())
+                     - np.asarray(run.trajectory["x"].to_pylist()),
+                     np.asarray(run.trajectory["est_y"].to_pylist())
+                     - np.asarray(run.trajectory["y"].to_pylist()))
+    assert error.max() < 0.5

@@ -227,9 +227,12 @@ class OnboardComputer:
     def _watchdog(self, t_s: float) -> str | None:
         """Why the vehicle must not drive on, if it must not (None when all is well).
 
-        Anticollision watches the corridor through the scanner: with no scan for longer
-        than the timeout, the vehicle is blind ahead and stops until scans come back.
+        A localiser that no longer trusts its pose stops the vehicle. Anticollision watches
+        the corridor through the scanner: with no scan for longer than the timeout, the
+        vehicle is blind ahead and stops until scans come back.
         """
+        if self.localiser.fault is not None and t_s >= self.hold_until_s:
+            return self.localiser.fault
         ac = self.config.planner.anticollision
         if ac is None or self.tracker is None or t_s < self.hold_until_s:
             return None

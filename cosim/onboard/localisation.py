@@ -35,6 +35,11 @@ MIN_COURSE_SPEED_MPS = 2.0
 """Below this speed the GPS course is not used: the chord is too short."""
 MAX_COURSE_YAW_RATE_RADPS = 0.05
 """In bends the chord's heading lags the vehicle's: only courses on straights are used."""
+GYRO_GATE = 15.1
+"""NIS above which a gyro reading disagrees with the odometry (chi-square, 1 degree of
+freedom, 0.9999): a healthy gyro is refused about once in 10,000 readings."""
+GYRO_FAULT_READINGS = 15
+"""Consecutive refused gyro readings (0.5 s at 30 Hz) that make the gyro untrusted."""
 
 
 def chi2_gate(probability: float, dof: int) -> float:
@@ -101,6 +106,10 @@ class Localiser(Protocol):
     def on_gyro(self, reading: GyroReading) -> None:
         """A gyro reading."""
 
+    @property
+    def fault(self) -> str | None:
+        """Why the pose can no longer be trusted (None while it can)."""
+
     def on_gps(self, fix: GpsFix, speed_mps: float) -> None:
         """A GPS fix."""
 
@@ -131,6 +140,11 @@ class GroundTruthLocaliser:
 
     def on_gyro(self, reading: GyroReading) -> None:
         """Unused in this mode."""
+
+    @property
+    def fault(self) -> str | None:
+        """A perfect sensor never fails."""
+        return None
 
     def on_gps(self, fix: GpsFix, speed_mps: float) -> None:
         """Unused in this mode."""
@@ -170,6 +184,8 @@ class FilterLocaliser:
         self._unmatched_scans = 0
         self._observations: list[PoleObservation] = []
         self._candidates = CandidateCache()
+        self._refused_gyro = 0
+        self._fault: str | None = None
         self.relocalisations = 0
 
     def start(self, t_s: float, x_m: float, y_m: float, heading_rad: float) -> None:
@@ -187,9 +203,22 @@ class FilterLocaliser:
             self._t = t_s
 
     def on_gyro(self, reading: GyroReading) -> None:
-        """Gyro update (eq. 5)."""
-        if self._started:
-            self.filter.gyro(reading.rate_radps)
+        """Gyro update (eq. 5), gated: a gyro that keeps disagreeing with the odometry is
+        declared faulty for good (the heading then rests on the odometry and the poles)."""
+        if not self._started or self._fault is not None:
+            return
+        if self.filter.gyro(reading.rate_radps, GYRO_GATE):
+            self._refused_gyro = 0
+            return
+        self._refused_gyro += 1
+        if self._refused_gyro >= GYRO_FAULT_READINGS:
+            self._fault = (f"gyro disagrees with the odometry ({self._refused_gyro} readings "
+                           "refused)")
+
+    @property
+    def fault(self) -> str | None:
+        """Why the pose can no longer be trusted (None while it can)."""
+        return self._fault
 
     def on_gps(self, fix: GpsFix, speed_mps: float) -> None:
         """GPS position (eq. 8) and, on straights at speed, course (eq. 5)."""

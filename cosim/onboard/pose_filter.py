@@ -175,13 +175,21 @@ class PoseFilter:
         _scalar_update(self.P, self.nominal, h, residual, r)
         self.nominal[PSI] = wrap_angle(float(self.nominal[PSI]))
 
-    def gyro(self, rate_radps: float) -> None:
-        """Eq. 5, second row: the gyro observes its scaled yaw rate plus its bias."""
+    def gyro(self, rate_radps: float, gate: float = math.inf) -> bool:
+        """Eq. 5, second row: the gyro observes its scaled yaw rate plus its bias.
+
+        A reading whose NIS exceeds `gate` disagrees with the odometry beyond the noise:
+        it is not used. Returns whether it was.
+        """
         n = self.nominal
         omega, scale = float(n[OMEGA]), float(n[GYRO_SCALE])
         h = hf.gyro_row(N, omega, scale)[0]
         residual = rate_radps - (1.0 + scale) * omega - float(n[BIAS])
-        self._scalar_update(h, residual, self.model.gyro_noise_radps**2)
+        r = self.model.gyro_noise_radps**2
+        if math.isfinite(gate) and residual * residual > gate * (float(h @ self.P @ h) + r):
+            return False
+        self._scalar_update(h, residual, r)
+        return True
 
     def gps_position(self, t_fix_s: float, x_m: float, y_m: float, gate: float
                      ) -> Innovation | None:
