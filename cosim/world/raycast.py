@@ -59,30 +59,10 @@ class Scene:
     segment_by: FloatArray
     segment_owner: IntArray
 
-    def near(self, x_m: float, y_m: float, radius_m: float) -> Scene:
-        """The primitives with a point within `radius_m` of (x, y) (owners unchanged)."""
-        c = np.hypot(self.circle_x - x_m, self.circle_y - y_m) - self.circle_r <= radius_m
-        s = _segment_distance(x_m, y_m, self) <= radius_m
-        return Scene(self.circle_x[c], self.circle_y[c], self.circle_r[c],
-                     self.circle_owner[c], self.segment_ax[s], self.segment_ay[s],
-                     self.segment_bx[s], self.segment_by[s], self.segment_owner[s])
-
     @property
     def empty(self) -> bool:
         """No primitive at all."""
         return len(self.circle_owner) == 0 and len(self.segment_owner) == 0
-
-
-def _segment_distance(x_m: float, y_m: float, scene: Scene) -> FloatArray:
-    """Distance from (x, y) to each segment, shape (S,)."""
-    ex = scene.segment_bx - scene.segment_ax
-    ey = scene.segment_by - scene.segment_ay
-    wx = x_m - scene.segment_ax
-    wy = y_m - scene.segment_ay
-    length2 = ex * ex + ey * ey
-    with np.errstate(divide="ignore", invalid="ignore"):
-        u = np.clip(np.where(length2 > 0.0, (wx * ex + wy * ey) / length2, 0.0), 0.0, 1.0)
-    return np.asarray(np.hypot(wx - u * ex, wy - u * ey))
 
 
 # ---------------------------------------------------------------------- element-wise hits
