@@ -170,10 +170,14 @@ class PoseFilter:
         S = H @ self.P @ H.T + R
         return Innovation(residual, S, nis_of(residual, S))
 
-    def _scalar_update(self, h: FloatArray, residual: float, r: float) -> None:
-        """A scalar measurement with observation row h (shape (N,)) and variance r."""
-        _scalar_update(self.P, self.nominal, h, residual, r)
+    def _scalar_update(self, h: FloatArray, residual: float, r: float,
+                       gate: float = math.inf) -> bool:
+        """A scalar measurement with observation row h (shape (N,)) and variance r; not
+        used (False) if its NIS exceeds `gate`."""
+        if not _scalar_update(self.P, self.nominal, h, residual, r, gate):
+            return False
         self.nominal[PSI] = wrap_angle(float(self.nominal[PSI]))
+        return True
 
     def gyro(self, rate_radps: float, gate: float = math.inf) -> bool:
         """Eq. 5, second row: the gyro observes its scaled yaw rate plus its bias.
@@ -185,11 +189,7 @@ class PoseFilter:
         omega, scale = float(n[OMEGA]), float(n[GYRO_SCALE])
         h = hf.gyro_row(N, omega, scale)[0]
         residual = rate_radps - (1.0 + scale) * omega - float(n[BIAS])
-        r = self.model.gyro_noise_radps**2
-        if math.isfinite(gate) and residual * residual > gate * (float(h @ self.P @ h) + r):
-            return False
-        self._scalar_update(h, residual, r)
-        return True
+        return self._scalar_update(h, residual, self.model.gyro_noise_radps**2, gate)
 
     def gps_position(self, t_fix_s: float, x_m: float, y_m: float, gate: float
                      ) -> Innovation | None:
@@ -354,8 +354,9 @@ def _propagate(P: FloatArray, F: FloatArray, Q: FloatArray) -> FloatArray:
 
 @njit(cache=True, nogil=True)
 def _scalar_update(P: FloatArray, nominal: FloatArray, h: FloatArray, residual: float,
-                   r: float) -> None:
-    """Kalman update with one scalar measurement, in place: P - P h h^T P / S."""
+                   r: float, gate: float) -> bool:
+    """Kalman update with one scalar measurement, in place: P - P h h^T P / S; nothing
+    (False) when its NIS, residual^2 / S, exceeds `gate`."""
     n = P.shape[0]
     ph = np.zeros(n)
     for i in range(n):
@@ -366,6 +367,8 @@ def _scalar_update(P: FloatArray, nominal: FloatArray, h: FloatArray, residual: 
     s = r
     for i in range(n):
         s += h[i] * ph[i]
+    if residual * residual > gate * s:
+        return False
     inv = 1.0 / s
     for i in range(n):
         nominal[i] += ph[i] * (residual * inv)
@@ -373,3 +376,4 @@ def _scalar_update(P: FloatArray, nominal: FloatArray, h: FloatArray, residual: 
         for j in range(n):
             # the product of a vector with itself, in the same order: exactly symmetric
             P[i, j] -= (ph[i] * ph[j]) * inv
+    return True
