@@ -130,7 +130,7 @@ def test_a_stopped_vehicle_stays_for_longer_than_sumos_teleport_time(tmp_path: P
     path.write_text(f"""\
 name: long_stop
 network: {TINY_NET}
-duration_s: 330
+duration_s: 400
 demand: {{vehicles_per_hour: 300}}
 cybercars:
   - id: cc0
@@ -144,6 +144,8 @@ events:
     assert summary["cybercars"]["cc0"]["completed"] is False  # it waits behind the car
     log = (tmp_path / "run" / "sumo.log").read_text()
     assert "Teleporting vehicle 'stopped_vehicle0'" not in log
+    # nor the cybercar that waits behind it for more than 300 s
+    assert "Teleporting vehicle 'cc0'" not in log
 
 
 def test_faults_reach_the_sensors_of_a_run(tmp_path: Path) -> None:

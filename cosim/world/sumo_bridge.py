@@ -23,6 +23,7 @@ import contextlib
 import math
 import os
 import sys
+import tempfile
 from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -185,7 +186,15 @@ class SumoBridge:
         ]
         if route_files:
             args += ["--route-files", ",".join(str(p) for p in route_files)]
-        args += list(extra_args)
+        # The cybercars' type: SUMO must never teleport away a vehicle that the
+        # co-simulation drives, however long it waits (SUMO's default: after 300 s).
+        work = Path(self._exit_stack.enter_context(tempfile.TemporaryDirectory(
+            prefix="cosim-sumo-")))
+        vtype = work / "cybercar.vtype.xml"
+        vtype.write_text(f'<additional>\n  <vType id="{CYBERCAR_TYPE}" '
+                         f'vClass="{CYBERCAR_VCLASS}" color="255,40,200" '
+                         'timeToTeleport="-1"/>\n</additional>\n', encoding="utf-8")
+        args += ["--additional-files", str(vtype), *extra_args]
         self._exit_stack.enter_context(_native_output_to(log_file))
         try:
             libsumo.start(args)
@@ -193,9 +202,6 @@ class SumoBridge:
             self._exit_stack.close()
             raise SumoError(_one_line(exc)) from None
         self._running = True
-        libsumo.vehicletype.copy("DEFAULT_VEHTYPE", CYBERCAR_TYPE)
-        libsumo.vehicletype.setVehicleClass(CYBERCAR_TYPE, CYBERCAR_VCLASS)
-        libsumo.vehicletype.setColor(CYBERCAR_TYPE, (255, 40, 200, 255))
 
     def close(self) -> None:
         """Stop SUMO (idempotent)."""
