@@ -21,13 +21,13 @@ from cosim.clock import Clock
 from cosim.onboard.anticollision import AnticollisionConfig
 from cosim.onboard.cybercar import OnboardComputer, OnboardConfig
 from cosim.onboard.guidance import PlannerConfig
-from cosim.onboard.localisation import LocalisationConfig, PoleObservation
+from cosim.onboard.localisation import IntegrityConfig, LocalisationConfig, PoleObservation
 from cosim.onboard.obstacles import TrackerConfig
 from cosim.onboard.odometry import OdometryCalibration
 from cosim.onboard.pole_matching import SensorGeometry
 from cosim.onboard.pose_filter import FilterModel
 from cosim.onboard.tracking import ControllerConfig
-from cosim.scenario import CybercarSpec
+from cosim.scenario import CybercarSpec, LocalisationSpec
 from cosim.world.central import PathFollower, PlannedPath
 from cosim.world.contacts import ContactMonitor
 from cosim.world.faults import NO_FAULTS, SensorFaults
@@ -131,7 +131,8 @@ def onboard_config(spec: CybercarSpec, clock: Clock, pole_diameter_m: float = 0.
             gate_probability=m.gate_probability,
             relocalise_after_scans=m.relocalise_after_scans,
             initial_position_std_m=loc.initial_position_std_m,
-            initial_heading_std_rad=math.radians(loc.initial_heading_std_deg)),
+            initial_heading_std_rad=math.radians(loc.initial_heading_std_deg),
+            integrity=integrity_config(loc)),
         calibration_s=loc.calibration_s if loc.mode != "ground_truth" else 0.0,
         odometry=OdometryCalibration(vehicle.wheelbase_m, spec.sensors.encoder.wheel_radius_m,
                                      spec.sensors.encoder.counts_per_rev),
@@ -151,6 +152,16 @@ def onboard_config(spec: CybercarSpec, clock: Clock, pole_diameter_m: float = 0.
         base_rate_hz=clock.base_rate_hz,
         planning_divider=clock.base_rate_hz // 10,
     )
+
+
+def integrity_config(spec: LocalisationSpec) -> IntegrityConfig | None:
+    """Integrity monitoring of a cybercar's pose (None when it is off)."""
+    i = spec.integrity
+    enabled = i.enabled if i.enabled is not None else spec.mode == "ekf"
+    if not enabled or spec.mode == "ground_truth":
+        return None
+    return IntegrityConfig(i.caution_position_std_m, i.stop_position_std_m,
+                           i.caution_speed_mps, i.window, i.max_outside_gate)
 
 
 def anticollision_config(spec: CybercarSpec) -> AnticollisionConfig | None:
@@ -222,7 +233,11 @@ class CybercarAgent:
         assert body is not None
         state = body.state
         reach = body.ladar.params.max_range_m + body.ladar.params.mount_x_m + 1.0
-        return build_scene(state.x_m, state.y_m, reach, self.poles, self.users)
+        jackets = None
+        if self.faults.jacket_fraction > 0.0:
+            jackets = np.array([self.faults.wears_jacket(p) for p in self.users.person_ids],
+                               dtype=bool)
+        return build_scene(state.x_m, state.y_m, reach, self.poles, self.users, jackets)
 
     def tick(self, tick: int, t_s: float) -> tuple[Any, ...]:
         """One base tick: sense, think, act. Returns the record row of the tick."""

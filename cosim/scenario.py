@@ -140,6 +140,41 @@ class FilterModelSpec(StrictModel):
     and widens its position uncertainty to re-acquire them."""
 
 
+class IntegritySpec(StrictModel):
+    """When the pose can be trusted, from the filter's covariance and its pole innovations.
+
+    A pose whose position uncertainty grows beyond `caution_position_std_m` slows the
+    cybercar down; beyond `stop_position_std_m` it stops on its path until pole matches
+    bring the uncertainty back. Pole detections near a database pole but outside the gate
+    are counted: when too many of the latest ones disagree with the pose (spread over
+    several poles, so that one misplaced pole is not enough), the filter admits it is lost.
+    """
+
+    enabled: bool | None = None
+    """Watch the pose (default: on in `ekf` mode; off in the other modes, whose drift is
+    what ablation studies look at)."""
+    caution_position_std_m: float = Field(0.2, gt=0.0, le=100.0)
+    """Position uncertainty (1 sigma, largest axis) above which the cybercar slows down [m]."""
+    stop_position_std_m: float = Field(0.3, gt=0.0, le=100.0)
+    """Position uncertainty above which it stops on its path [m] (3 sigma: 0.9 m, about
+    the clearance of a golf cart in a 3 m lane)."""
+    caution_speed_mps: float = Field(1.0, gt=0.0, le=20.0)
+    """Speed limit while the pose is uncertain [m/s]."""
+    window: int = Field(10, ge=2, le=1000)
+    """Latest pole detections near a database pole that the consistency test looks at."""
+    max_outside_gate: int = Field(5, ge=1, le=1000)
+    """How many of them may fall outside the gate before the pose is declared inconsistent
+    with the map (at a 0.99 gate, 5 of 10 by chance: once in 40 million windows)."""
+
+    @model_validator(mode="after")
+    def _ordered(self) -> Self:
+        if self.caution_position_std_m >= self.stop_position_std_m:
+            raise ValueError("caution_position_std_m must be below stop_position_std_m")
+        if self.max_outside_gate > self.window:
+            raise ValueError("max_outside_gate cannot exceed window")
+        return self
+
+
 class LocalisationSpec(StrictModel):
     """How the cybercar estimates its pose."""
 
@@ -156,6 +191,8 @@ class LocalisationSpec(StrictModel):
     """Uncertainty of the starting heading [deg]."""
     model: FilterModelSpec = FilterModelSpec()
     """Noise model of the pose filter."""
+    integrity: IntegritySpec = IntegritySpec()
+    """Integrity monitoring: when the pose is trusted, and what the cybercar does when not."""
 
 
 class VehicleSpec(StrictModel):
@@ -634,12 +671,24 @@ class SpuriousReflectorsFault(StrictModel):
     """Their width [m] (a pole-sized reflector by default)."""
 
 
+class ReflectiveJacketsFault(StrictModel):
+    """Pedestrians in reflective jackets: moving reflectors that the scanner cannot tell
+    from poles by their return."""
+
+    type: Literal["reflective_jackets"]
+    fraction: float = Field(gt=0.0, le=1.0)
+    """Fraction of the pedestrians who wear one (drawn per pedestrian from the seed)."""
+
+
 class PolesMissingFault(StrictModel):
-    """Poles of the layout that do not stand in the world (the database still has them)."""
+    """Poles of the layout that do not stand in the world (the database still has them):
+    knocked down at random, or all those of a street under road works."""
 
     type: Literal["poles_missing"]
-    fraction: float = Field(gt=0.0, le=1.0)
+    fraction: float = Field(1.0, gt=0.0, le=1.0)
     """Fraction of the poles, drawn at random from the scenario seed."""
+    zone: Zone | None = None
+    """Only the poles inside this zone (everywhere when omitted)."""
 
 
 class PolesMovedFault(StrictModel):
@@ -654,7 +703,7 @@ class PolesMovedFault(StrictModel):
 
 Fault = Annotated[
     GpsOutageFault | GpsMultipathFault | LadarDropoutFault | GyroStuckFault | EncoderSlipFault
-    | PolesMissingFault | PolesMovedFault | SpuriousReflectorsFault,
+    | PolesMissingFault | PolesMovedFault | SpuriousReflectorsFault | ReflectiveJacketsFault,
     Field(discriminator="type"),
 ]
 

@@ -172,7 +172,8 @@ class Simulation:
                                          tuple(p.message for p in planned))
         database = PoleDatabase.from_poles(layout) if layout else None
         self.cars = [CybercarAgent(spec, plan, self.clock, scenario.seed, world_poles, database,
-                                   faults=sensor_faults(scenario.faults, spec.id))
+                                   faults=sensor_faults(scenario.faults, spec.id,
+                                                        scenario.seed))
                      for spec, plan in zip(scenario.cybercars, planned, strict=True)]
         self.actors = check_events(scenario, planned, source)
         self._actor_states: dict[str, ActorState] = {}
@@ -313,9 +314,11 @@ class Simulation:
         """An event when a cybercar enters degraded mode (with why) and when it leaves it."""
         now = car.onboard.degraded
         before = self._degraded.get(car.id)
-        if (now is None) != (before is None):
-            events.write({"t": t, "type": "degraded" if now is not None else "recovered",
-                          "cybercar": car.id, "reason": now})
+        if now is not None and now != before:
+            events.write({"t": t, "type": "degraded", "cybercar": car.id, "reason": now,
+                          "speed_limit_mps": car.onboard.degraded_limit_mps})
+        elif now is None and before is not None:
+            events.write({"t": t, "type": "recovered", "cybercar": car.id, "reason": before})
         self._degraded[car.id] = now
 
     def _insert_actors(self) -> None:

@@ -8,6 +8,7 @@ over many seeds need.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -16,10 +17,10 @@ import pyarrow as pa
 from cosim.agent import EMPTY_ROAD, TRAJECTORY_SCHEMA, CybercarAgent, Status
 from cosim.clock import Clock
 from cosim.onboard.localisation import PoleObservation
-from cosim.scenario import CybercarSpec
+from cosim.scenario import CybercarSpec, Fault
 from cosim.simulation import true_poles
 from cosim.world.central import plan_path
-from cosim.world.faults import NO_FAULTS, SensorFaults
+from cosim.world.faults import NO_FAULTS, SensorFaults, poles_in_the_world
 from cosim.world.network import load_network
 from cosim.world.poles import load_layout
 from cosim.world.sumo_bridge import RoadUsers
@@ -40,14 +41,17 @@ class TrackRun:
 
 def drive(spec: CybercarSpec, net_file: Path, poles_file: Path, duration_s: float,
           seed: int, step_length_s: float = 0.1, road_users: RoadUsers = EMPTY_ROAD,
-          faults: SensorFaults = NO_FAULTS) -> TrackRun:
+          faults: SensorFaults = NO_FAULTS, map_faults: Sequence[Fault] = ()) -> TrackRun:
     """Drive one cybercar along its route for `duration_s` (or to the end of its path),
-    among `road_users` that stand still where they are."""
+    among `road_users` that stand still where they are, with `faults` in its sensors and
+    `map_faults` (missing, moved, spurious poles) in the world."""
     clock = Clock.for_step(step_length_s)
     network = load_network(net_file)
     layout = load_layout(poles_file, network)
-    agent = CybercarAgent(spec, plan_path(spec, network), clock, seed, true_poles(layout),
-                          PoleDatabase.from_poles(layout), faults=faults)
+    planned = plan_path(spec, network)
+    world = poles_in_the_world(true_poles(layout), list(map_faults), seed, (planned.message,))
+    agent = CybercarAgent(spec, planned, clock, seed, world, PoleDatabase.from_poles(layout),
+                          faults=faults)
     agent.depart(0.0)
     agent.users = road_users
     columns: list[list[object]] = [[] for _ in TRAJECTORY_SCHEMA.names]

@@ -18,6 +18,7 @@ that the filter learns the gyro bias before the wheels turn.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, replace
 
 from cosim.clock import Rate
@@ -38,6 +39,7 @@ from cosim.onboard.localisation import (
     Localiser,
     PoleObservation,
     PoseEstimate,
+    Trust,
     make_localiser,
 )
 from cosim.onboard.obstacles import (
@@ -114,7 +116,10 @@ class OnboardComputer:
         self.last_scan_s: float | None = None
         """Time of the latest scan perception received (None: none yet)."""
         self.degraded: str | None = None
-        """Why the vehicle is in degraded mode (stopping on its path), None when it is not."""
+        """Why the vehicle is in degraded mode (slowing down or stopping on its path), None
+        when it is not."""
+        self.degraded_limit_mps: float | None = None
+        """The speed degraded mode allows (0: stopping), None when not degraded."""
         self._degraded_from = (0.0, 0.0)
         """(time, speed) when degraded mode began."""
         self.command = ActuatorCommand(0.0, 0.0, -config.controller.hold_brake_mps2)
@@ -212,35 +217,43 @@ class OnboardComputer:
         speed = self.increment.speed_mps if self.increment else 0.0
         target = self.planner.plan(t_s, self.pose, speed, self.obstacles, self.points,
                                    self.proximity_box.latest)
-        reason = self._watchdog(t_s)
+        reason, limit = self._watchdog(t_s)
         if reason is None:
             self.degraded = None
-        else:  # blind: stop on the path, comfortably (a ramp at the end-braking rate)
-            if self.degraded is None:
-                self.degraded = reason
-                self._degraded_from = (t_s, speed)
+            self.degraded_limit_mps = None
+        else:  # slow down, or stop on the path comfortably (a ramp at the end-braking rate)
+            if self.degraded_limit_mps is None or limit < self.degraded_limit_mps:
+                self._degraded_from = (t_s, speed)  # the ramp starts from here
+            self.degraded = reason
+            self.degraded_limit_mps = limit
             t0, v0 = self._degraded_from
-            ramp = max(v0 - self.config.controller.end_brake_mps2 * (t_s - t0), 0.0)
+            ramp = max(v0 - self.config.controller.end_brake_mps2 * (t_s - t0), limit)
             target = replace(target, speed_mps=min(target.speed_mps, ramp))
         self.target_box.post(target)
 
-    def _watchdog(self, t_s: float) -> str | None:
-        """Why the vehicle must not drive on, if it must not (None when all is well).
+    def _watchdog(self, t_s: float) -> tuple[str | None, float]:
+        """Why the vehicle must slow down or stop, and the speed it may keep [m/s]
+        ((None, inf) when all is well).
 
-        A localiser that no longer trusts its pose stops the vehicle. Anticollision watches
-        the corridor through the scanner: with no scan for longer than the timeout, the
-        vehicle is blind ahead and stops until scans come back.
+        A localiser that does not trust its pose slows the vehicle down, or stops it.
+        Anticollision watches the corridor through the scanner: with no scan for longer
+        than the timeout, the vehicle is blind ahead and stops until scans come back.
         """
-        if self.localiser.fault is not None and t_s >= self.hold_until_s:
-            return self.localiser.fault
+        if t_s < self.hold_until_s:
+            return None, math.inf
+        integrity = self.localiser.integrity
+        if integrity.trust is Trust.NONE:
+            return integrity.reason, 0.0
         ac = self.config.planner.anticollision
-        if ac is None or self.tracker is None or t_s < self.hold_until_s:
-            return None
-        silent = t_s - (self.last_scan_s if self.last_scan_s is not None
-                        else self.hold_until_s)
-        if silent > ac.scan_timeout_s:
-            return f"no laser scan for {silent:.1f} s"
-        return None
+        if ac is not None and self.tracker is not None:
+            silent = t_s - (self.last_scan_s if self.last_scan_s is not None
+                            else self.hold_until_s)
+            if silent > ac.scan_timeout_s:
+                return f"no laser scan for more than {ac.scan_timeout_s:g} s", 0.0
+        if integrity.trust is Trust.CAUTION:
+            monitor = self.config.localisation.integrity
+            return integrity.reason, monitor.caution_speed_mps if monitor else 0.0
+        return None, math.inf
 
     def _control(self, tick: int, t_s: float) -> None:
         target = self.target_box.latest

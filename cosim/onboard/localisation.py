@@ -13,7 +13,9 @@ from __future__ import annotations
 
 import math
 import statistics
+from collections import deque
 from dataclasses import dataclass, field
+from enum import Enum
 from typing import Protocol
 
 import numpy as np
@@ -40,6 +42,16 @@ GYRO_GATE = 15.1
 freedom, 0.9999): a healthy gyro is refused about once in 10,000 readings."""
 GYRO_FAULT_READINGS = 15
 """Consecutive refused gyro readings (0.5 s at 30 Hz) that make the gyro untrusted."""
+NEAR_POLE_M = 2.0
+"""A detection this close to where a database pole should appear is evidence about the
+pose, whether it passes the gate or not; one farther from every pole is something else
+(a sign, a jacket, a pole missing from the map) and says nothing about the pose."""
+REACQUIRE_POLES = 2
+"""After a loss, the pose is trusted again once this many poles have been matched in a
+row with none disagreeing (one pole could be one misplaced in the map)."""
+LOST_POSITION_STD_M = 1.0
+LOST_HEADING_STD_RAD = math.radians(2.0)
+"""Uncertainty added when the filter admits it is lost, so that its gates open again."""
 
 
 def chi2_gate(probability: float, dof: int) -> float:
@@ -80,6 +92,38 @@ class PoleObservation:
     """NIS of the update it made (None when it was rejected)."""
 
 
+class Trust(Enum):
+    """How far the onboard software trusts its pose."""
+
+    FULL = "full"
+    CAUTION = "caution"
+    """Uncertain: drive slowly."""
+    NONE = "none"
+    """Not to be driven on: stop."""
+
+
+@dataclass(frozen=True, slots=True)
+class Integrity:
+    """The trust in the pose, and why it is not full."""
+
+    trust: Trust
+    reason: str | None = None
+
+
+TRUSTED = Integrity(Trust.FULL)
+
+
+@dataclass(frozen=True, slots=True)
+class IntegrityConfig:
+    """Integrity monitoring of a filter localiser (see `scenario.IntegritySpec`)."""
+
+    caution_position_std_m: float = 0.2
+    stop_position_std_m: float = 0.3
+    caution_speed_mps: float = 1.0
+    window: int = 10
+    max_outside_gate: int = 5
+
+
 @dataclass(frozen=True, slots=True)
 class LocalisationConfig:
     """Everything a localiser is configured with."""
@@ -92,6 +136,8 @@ class LocalisationConfig:
     relocalise_after_scans: int
     initial_position_std_m: float
     initial_heading_std_rad: float
+    integrity: IntegrityConfig | None = None
+    """Integrity monitoring (None: only an untrusted gyro stops the vehicle)."""
 
 
 class Localiser(Protocol):
@@ -107,8 +153,8 @@ class Localiser(Protocol):
         """A gyro reading."""
 
     @property
-    def fault(self) -> str | None:
-        """Why the pose can no longer be trusted (None while it can)."""
+    def integrity(self) -> Integrity:
+        """How far the pose can be trusted now."""
 
     def on_gps(self, fix: GpsFix, speed_mps: float) -> None:
         """A GPS fix."""
@@ -142,9 +188,9 @@ class GroundTruthLocaliser:
         """Unused in this mode."""
 
     @property
-    def fault(self) -> str | None:
+    def integrity(self) -> Integrity:
         """A perfect sensor never fails."""
-        return None
+        return TRUSTED
 
     def on_gps(self, fix: GpsFix, speed_mps: float) -> None:
         """Unused in this mode."""
@@ -182,11 +228,20 @@ class FilterLocaliser:
         self._t = 0.0
         self._started = False
         self._unmatched_scans = 0
+        self._missed_poles: set[int] = set()
         self._observations: list[PoleObservation] = []
         self._candidates = CandidateCache()
         self._refused_gyro = 0
-        self._fault: str | None = None
+        self._gyro_fault: str | None = None
         self.relocalisations = 0
+        self._integrity = TRUSTED
+        window = config.integrity.window if config.integrity else 1
+        self._near: deque[tuple[int, bool]] = deque(maxlen=window)
+        """The latest detections near a database pole: (pole, inside the gate)."""
+        self._lost_because: str | None = None
+        """Why the filter last admitted it was lost (until it is trusted again)."""
+        self._agreeing: set[int] | None = None
+        """After a loss, the poles matched since, while none disagreed (None: not lost)."""
 
     def start(self, t_s: float, x_m: float, y_m: float, heading_rad: float) -> None:
         """Initial belief, with the configured uncertainty."""
@@ -205,20 +260,60 @@ class FilterLocaliser:
     def on_gyro(self, reading: GyroReading) -> None:
         """Gyro update (eq. 5), gated: a gyro that keeps disagreeing with the odometry is
         declared faulty for good (the heading then rests on the odometry and the poles)."""
-        if not self._started or self._fault is not None:
+        if not self._started or self._gyro_fault is not None:
             return
         if self.filter.gyro(reading.rate_radps, GYRO_GATE):
             self._refused_gyro = 0
             return
         self._refused_gyro += 1
         if self._refused_gyro >= GYRO_FAULT_READINGS:
-            self._fault = (f"gyro disagrees with the odometry ({self._refused_gyro} readings "
-                           "refused)")
+            self._gyro_fault = (f"gyro disagrees with the odometry ({self._refused_gyro} "
+                                "readings refused)")
 
     @property
-    def fault(self) -> str | None:
-        """Why the pose can no longer be trusted (None while it can)."""
-        return self._fault
+    def integrity(self) -> Integrity:
+        """How far the pose can be trusted: an untrusted gyro stops the vehicle for good;
+        otherwise the covariance decides (with the consistency of the pole matches)."""
+        if self._gyro_fault is not None:
+            return Integrity(Trust.NONE, self._gyro_fault)
+        return self._integrity
+
+    def position_std_m(self) -> float:
+        """Position uncertainty along the covariance's largest axis (1 sigma) [m]."""
+        P = self.filter.P
+        a, b, c = float(P[0, 0]), float(P[1, 1]), float(P[0, 1])
+        return math.sqrt(0.5 * (a + b) + math.sqrt(0.25 * (a - b) ** 2 + c * c))
+
+    def _assess(self) -> None:
+        """Trust from the covariance, with hysteresis (a level is left only once the
+        uncertainty is back below 80 % of its threshold), and none after a loss until
+        `REACQUIRE_POLES` poles have agreed with the pose."""
+        cfg = self.config.integrity
+        if cfg is None:
+            return
+        std = self.position_std_m()
+        trust = self._integrity.trust
+        stop = cfg.stop_position_std_m * (0.8 if trust is Trust.NONE else 1.0)
+        caution = cfg.caution_position_std_m * (0.8 if trust is not Trust.FULL else 1.0)
+        because = f" ({self._lost_because})" if self._lost_because else ""
+        if self._agreeing is not None and len(self._agreeing) >= REACQUIRE_POLES:
+            self._agreeing = None
+        if std > stop or self._agreeing is not None:
+            reacquiring = std <= stop
+            reason = self._integrity.reason or ""
+            if trust is not Trust.NONE or reacquiring != reason.startswith("re-acquiring"):
+                why = (f"re-acquiring: fewer than {REACQUIRE_POLES} poles agree"
+                       if reacquiring else
+                       f"position uncertainty {std:.3f} m > {cfg.stop_position_std_m:g} m")
+                self._integrity = Integrity(Trust.NONE, why + because)
+        elif std > caution:
+            if trust is not Trust.CAUTION:
+                self._integrity = Integrity(
+                    Trust.CAUTION, f"position uncertainty {std:.3f} m > "
+                    f"{cfg.caution_position_std_m:g} m{because}")
+        else:
+            self._integrity = TRUSTED
+            self._lost_because = None
 
     def on_gps(self, fix: GpsFix, speed_mps: float) -> None:
         """GPS position (eq. 8) and, on straights at speed, course (eq. 5)."""
@@ -228,14 +323,19 @@ class FilterLocaliser:
         if (fix.course_rad is not None and speed_mps >= MIN_COURSE_SPEED_MPS
                 and abs(self.filter.nominal[3]) <= MAX_COURSE_YAW_RATE_RADPS):
             self.filter.gps_course(fix.course_rad, speed_mps, self._gate1)
+        self._assess()
 
     def on_poles(self, t_s: float, detections: list[PoleDetection]) -> None:
         """Match the detections of one scan and update with each matched pole (eq. 9)."""
-        if not (self._started and self.use_poles and detections):
+        if not (self._started and self.use_poles):
+            return
+        if not detections:
+            self._assess()
             return
         assert self.database is not None
         matches = match_poles(detections, self.filter, self.database, self.config.sensor,
                               self._gate2, self._candidates)
+        near = [self._near_pole(m) for m in matches]  # judged before the updates move it
         matched = False
         for m in matches:
             nis = None
@@ -245,19 +345,68 @@ class FilterLocaliser:
                 matched = True
             pole_id = self.database.ids[m.pole] if m.pole is not None else None
             self._observations.append(PoleObservation(t_s, m, pole_id, nis))
-        self._watch_for_loss(matched, matches)
+        self._check_consistency(matches, near)
+        self._watch_for_loss(matched, {m.pole for m, n in zip(matches, near, strict=True)
+                                       if n and m.pole is not None
+                                       and m.verdict is not Verdict.MATCHED})
+        self._assess()
 
-    def _watch_for_loss(self, matched: bool, matches: list[Match]) -> None:
-        """Re-acquire after many scans that saw poles near the belief but matched none."""
-        expected = any(m.verdict in (Verdict.OUTSIDE_GATE, Verdict.AMBIGUOUS) for m in matches)
-        if matched or not expected:
+    def _near_pole(self, m: Match) -> bool:
+        """Whether the detection is within `NEAR_POLE_M` of where its best candidate
+        should appear (so that it tells about the pose, matched or not)."""
+        if m.pole is None:
+            return False
+        assert self.database is not None
+        xy = self.database.xy[m.pole]
+        h, _ = self.filter.pole_model(float(xy[0]), float(xy[1]))
+        gap = math.hypot(float(m.measured[0] - h[0]), float(m.measured[1] - h[1]))
+        return gap <= NEAR_POLE_M
+
+    def _check_consistency(self, matches: list[Match], near: list[bool]) -> None:
+        """Count the near detections outside the gate among the latest: when too many
+        disagree with the pose, over two poles or more, the pose is wrong, not the map."""
+        cfg = self.config.integrity
+        if cfg is None:
+            return
+        for m, n in zip(matches, near, strict=True):
+            if n and m.pole is not None and m.verdict in (Verdict.MATCHED,
+                                                          Verdict.OUTSIDE_GATE):
+                self._near.append((m.pole, m.verdict is Verdict.MATCHED))
+                if self._agreeing is not None:
+                    if m.verdict is Verdict.MATCHED:
+                        self._agreeing.add(m.pole)
+                    else:
+                        self._agreeing.clear()
+        refused = [pole for pole, inside in self._near if not inside]
+        if len(refused) >= cfg.max_outside_gate and len(set(refused)) >= 2:
+            self._lost(f"{len(refused)} of the last {len(self._near)} pole detections "
+                       "disagreed with the pose")
+
+    def _lost(self, why: str) -> None:
+        """Admit being lost: widen the uncertainty so that the gates open again."""
+        self.filter.widen(LOST_POSITION_STD_M, LOST_HEADING_STD_RAD)
+        self.relocalisations += 1
+        self._unmatched_scans = 0
+        self._missed_poles.clear()
+        self._near.clear()
+        self._lost_because = why
+        self._agreeing = set()
+
+    def _watch_for_loss(self, matched: bool, missed: set[int]) -> None:
+        """Re-acquire after many scans that saw poles near where the map puts them but
+        matched none. Detections far from every pole do not count, and one pole missed
+        again and again is more likely misplaced in the map than the pose wrong: the
+        misses must concern two poles or more."""
+        if matched or not missed:
             self._unmatched_scans = 0
+            self._missed_poles.clear()
             return
         self._unmatched_scans += 1
-        if self._unmatched_scans >= self.config.relocalise_after_scans:
-            self.filter.widen(1.0, math.radians(2.0))
-            self.relocalisations += 1
-            self._unmatched_scans = 0
+        self._missed_poles |= missed
+        if (self._unmatched_scans >= self.config.relocalise_after_scans
+                and len(self._missed_poles) >= 2):
+            self._lost(f"{self._unmatched_scans} scans saw {len(self._missed_poles)} poles "
+                       "but matched none")
 
     def on_pose_fix(self, fix: PoseFix) -> None:
         """No perfect sensor in this mode."""

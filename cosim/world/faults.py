@@ -8,6 +8,7 @@ The onboard software is never told: it has to find out from its measurements.
 from __future__ import annotations
 
 import math
+import zlib
 from dataclasses import dataclass
 
 import numpy as np
@@ -22,6 +23,7 @@ from cosim.scenario import (
     LadarDropoutFault,
     PolesMissingFault,
     PolesMovedFault,
+    ReflectiveJacketsFault,
     SpuriousReflectorsFault,
 )
 from cosim.world.sensors import sensor_rng
@@ -44,6 +46,18 @@ class SensorFaults:
     gyro_stuck_s: tuple[Window, ...] = ()
     encoder_slips: tuple[tuple[OutageZone, float], ...] = ()
     """Wet patches: (zone, slip fraction)."""
+    jacket_fraction: float = 0.0
+    """Fraction of the pedestrians in reflective jackets."""
+    jacket_seed: int = 0
+    """Scenario seed, which decides who wears one."""
+
+    def wears_jacket(self, person_id: str) -> bool:
+        """Whether a pedestrian's jacket is reflective (the same answer for every cybercar
+        and every run of the seed)."""
+        if self.jacket_fraction <= 0.0:
+            return False
+        draw = zlib.crc32(f"{self.jacket_seed}:{person_id}".encode()) / 2**32
+        return draw < self.jacket_fraction
 
     def ladar_out(self, t_s: float) -> bool:
         """The scanner delivers nothing at `t_s`."""
@@ -63,8 +77,9 @@ def _within(windows: tuple[Window, ...], t_s: float) -> bool:
     return any(start <= t_s < end for start, end in windows)
 
 
-def sensor_faults(faults: list[Fault], cybercar_id: str) -> SensorFaults:
-    """The sensor faults of one cybercar (those naming it, and those naming none)."""
+def sensor_faults(faults: list[Fault], cybercar_id: str, seed: int = 0) -> SensorFaults:
+    """The sensor faults of one cybercar (those naming it, and those naming none), and the
+    reflective jackets its scanner sees (drawn from `seed`)."""
     mine = [f for f in faults if getattr(f, "cybercar", cybercar_id) in (None, cybercar_id)]
     outages: list[Window] = []
     zones: list[OutageZone] = []
@@ -72,6 +87,7 @@ def sensor_faults(faults: list[Fault], cybercar_id: str) -> SensorFaults:
     dropouts: list[Window] = []
     stuck: list[Window] = []
     slips: list[tuple[OutageZone, float]] = []
+    jackets = 0.0
     for f in mine:
         if isinstance(f, GpsOutageFault):
             if f.window is not None:
@@ -88,8 +104,10 @@ def sensor_faults(faults: list[Fault], cybercar_id: str) -> SensorFaults:
             stuck.append((f.window.start_s, f.window.end_s))
         elif isinstance(f, EncoderSlipFault):
             slips.append((OutageZone(f.zone.x_m, f.zone.y_m, f.zone.radius_m), f.slip))
+        elif isinstance(f, ReflectiveJacketsFault):
+            jackets = max(jackets, f.fraction)
     return SensorFaults(tuple(outages), tuple(zones), tuple(jumps), tuple(dropouts),
-                        tuple(stuck), tuple(slips))
+                        tuple(stuck), tuple(slips), jackets, seed)
 
 
 def poles_in_the_world(poles: TruePoles, faults: list[Fault], seed: int,
@@ -109,7 +127,10 @@ def poles_in_the_world(poles: TruePoles, faults: list[Fault], seed: int,
             x[chosen] += f.distance_m * np.cos(direction)
             y[chosen] += f.distance_m * np.sin(direction)
         elif isinstance(f, PolesMissingFault):
-            standing = np.flatnonzero(keep)
+            inside = keep.copy()
+            if f.zone is not None:
+                inside &= np.hypot(x - f.zone.x_m, y - f.zone.y_m) <= f.zone.radius_m
+            standing = np.flatnonzero(inside)
             keep[rng.permutation(standing)[:round(f.fraction * len(standing))]] = False
     x, y, r = x[keep], y[keep], r[keep]
     for f in faults:

@@ -1,5 +1,6 @@
 """Injected faults: each changes what it says it changes, and nothing else."""
 
+import dataclasses
 import math
 
 import numpy as np
@@ -152,3 +153,49 @@ def test_spurious_reflectors_stand_beside_the_paths_and_not_in_the_layout() -> N
     assert extra == 5
     assert np.abs(world.y_m[3:]) == pytest.approx(2.0)
     assert np.all((world.x_m[3:] >= 0.0) & (world.x_m[3:] <= 1000.0))
+
+
+def test_poles_missing_in_a_zone_are_all_those_inside_it() -> None:
+    layout = poles(20)  # x = 0, 50, ..., 950
+    world = poles_in_the_world(layout, faults({
+        "type": "poles_missing", "zone": {"x_m": 500.0, "y_m": 0.0, "radius_m": 120.0}}),
+        seed=1)
+    assert sorted(set(layout.x_m.tolist()) - set(world.x_m.tolist())) == [
+        400.0, 450.0, 500.0, 550.0, 600.0]
+    half = poles_in_the_world(layout, faults({
+        "type": "poles_missing", "fraction": 0.4,
+        "zone": {"x_m": 500.0, "y_m": 0.0, "radius_m": 120.0}}), seed=1)
+    gone = set(layout.x_m.tolist()) - set(half.x_m.tolist())
+    assert len(gone) == 2 and gone <= {400.0, 450.0, 500.0, 550.0, 600.0}
+
+
+def test_reflective_jackets_are_worn_by_a_seeded_fraction_of_the_pedestrians() -> None:
+    given = faults({"type": "reflective_jackets", "fraction": 0.2})
+    ids = [f"ped{k}" for k in range(20_000)]
+    wearing = [sensor_faults(given, "cc", seed=7).wears_jacket(p) for p in ids]
+    assert abs(np.mean(wearing) - 0.2) < 0.01
+    # the same pedestrians for every cybercar and every run of the seed, others for others
+    assert wearing == [sensor_faults(given, "other", seed=7).wears_jacket(p) for p in ids]
+    other_seed = [sensor_faults(given, "cc", seed=8).wears_jacket(p) for p in ids]
+    assert np.mean(np.array(wearing) != np.array(other_seed)) > 0.2
+    assert not any(NO_FAULTS.wears_jacket(p) for p in ids[:100])
+
+
+def test_the_scanner_sees_a_reflective_jacket_as_it_sees_a_pole() -> None:
+    from cosim.agent import EMPTY_ROAD
+    from cosim.world.sensors.ladar import Ladar, LadarParams, build_scene
+
+    people = dataclasses.replace(
+        EMPTY_ROAD, person_ids=("a", "b"), person_x_m=np.array([8.0, 8.0]),
+        person_y_m=np.array([2.0, -2.0]), person_heading_rad=np.zeros(2),
+        person_radius_m=np.array([0.25, 0.25]), person_speed_mps=np.zeros(2))
+    pole = TruePoles(np.array([8.0]), np.array([6.0]), np.array([0.025]))
+    scene = build_scene(0.0, 0.0, 30.0, pole, people, np.array([True, False]))
+    assert scene.reflective.tolist() == [True, True, False]
+    ladar = Ladar(LadarParams(mount_x_m=0.0), np.random.default_rng(1))
+    scan = ladar.scan(0.0, 0.0, 0.0, 0.0, scene)
+    bearings = scan.angle_min_rad + scan.angle_step_rad * np.flatnonzero(scan.reflective)
+    # returns from the pole (36.9 deg) and from the jacket of a (14.0 deg), not from b
+    assert np.degrees(bearings).min() > 10.0
+    assert np.any(np.abs(np.degrees(bearings) - 14.0) < 2.0)
+    assert np.any(np.abs(np.degrees(bearings) - 36.9) < 1.0)

@@ -73,10 +73,11 @@ def _empty() -> FloatArray:
 
 
 def build_scene(x_m: float, y_m: float, radius_m: float, poles: TruePoles,
-                users: RoadUsers) -> ScanScene:
+                users: RoadUsers, reflective_persons: BoolArray | None = None) -> ScanScene:
     """The objects within `radius_m` of (x, y): poles, persons (circles), vehicles (sides).
 
-    Object indices run over the poles kept, then the persons, then the vehicles.
+    Object indices run over the poles kept, then the persons, then the vehicles. Poles are
+    reflective, and the persons flagged in `reflective_persons` (reflective jackets).
     """
     near = (poles.x_m - x_m) ** 2 + (poles.y_m - y_m) ** 2 <= radius_m * radius_m
     px, py, pr = poles.x_m[near], poles.y_m[near], poles.radius_m[near]
@@ -100,6 +101,8 @@ def build_scene(x_m: float, y_m: float, radius_m: float, poles: TruePoles,
                   seg_owner.astype(np.int64))
     reflective = np.zeros(n_poles + n_persons + n_vehicles, dtype=bool)
     reflective[:n_poles] = True
+    if reflective_persons is not None:
+        reflective[n_poles:n_poles + n_persons] = reflective_persons
     return ScanScene(scene, reflective)
 
 
