@@ -53,6 +53,11 @@ def _build_parser() -> _Parser:
     poles_cli.add_parser(sub)
     sweep.add_parser(sub)
 
+    report = sub.add_parser("report", help="write report.html for a run or a sweep directory")
+    report.add_argument("directory", type=Path, help="a run directory or a sweep directory")
+    report.add_argument("--out", type=Path, help="the page (default: DIRECTORY/report.html)")
+    report.set_defaults(handler=_cmd_report)
+
     schema = sub.add_parser("schema", help="print the JSON Schema of scenario files")
     schema.add_argument("--markdown", action="store_true",
                         help="print the field reference as Markdown tables instead")
@@ -161,6 +166,14 @@ def _cmd_validate(args: argparse.Namespace, console: Console) -> int:
     console.print(f"{args.scenario}: valid; {len(planned)} cybercar(s)"
                   + (f": {lengths}" if lengths else "")
                   + (f"; {len(poles)} poles" if poles else ""))
+    return EXIT_OK
+
+
+def _cmd_report(args: argparse.Namespace, console: Console) -> int:
+    from cosim.results.report import write_report
+
+    page = write_report(args.directory, args.out)
+    console.print(f"report in {page}")
     return EXIT_OK
 
 

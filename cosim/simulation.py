@@ -178,8 +178,10 @@ class Simulation:
         self.actors = check_events(scenario, planned, source)
         self._actor_states: dict[str, ActorState] = {}
         self._held: set[str] = set()
-        self._degraded: dict[str, str | None] = {}
         """Scripted vehicles that stand at a SUMO stop (no longer moved every step)."""
+        self._degraded: dict[str, str | None] = {}
+        self.layout = layout
+        self.world_poles = world_poles
         self.bridge = SumoBridge()
         self.max_persons = 0
         self.max_vehicles = 0
@@ -207,6 +209,7 @@ class Simulation:
         routes = generate_demand(scenario.demand, scenario.network, scenario.duration_s,
                                  scenario.seed, self.run_dir / "demand", self.source)
         self._write_paths()
+        self._write_poles()
         trajectories = ColumnWriter(self.run_dir / "trajectories.parquet", TRAJECTORY_SCHEMA)
         neighbours = ColumnWriter(self.run_dir / "neighbours.parquet", NEIGHBOUR_SCHEMA)
         events = JsonlWriter(self.run_dir / "events.jsonl")
@@ -421,6 +424,21 @@ class Simulation:
                 for row in zip(m.s_m, m.x_m, m.y_m, m.heading_rad, m.curvature_1pm,
                                m.speed_mps, strict=True):
                     writer.append((car.id, *map(float, row)))
+        finally:
+            writer.close()
+
+    def _write_poles(self) -> None:
+        """poles.parquet: the layout as the database has it, and the reflectors as they
+        stand in the world (after the map faults)."""
+        writer = ColumnWriter(self.run_dir / "poles.parquet", pa.schema([
+            ("source", pa.dictionary(pa.int32(), pa.string())), ("id", pa.string()),
+            ("x", pa.float64()), ("y", pa.float64()), ("diameter", pa.float64())]))
+        try:
+            for pole in self.layout:
+                writer.append(("database", pole.id, pole.x, pole.y, pole.diameter_m))
+            world = self.world_poles
+            for x, y, r in zip(world.x_m, world.y_m, world.radius_m, strict=True):
+                writer.append(("world", None, float(x), float(y), 2.0 * float(r)))
         finally:
             writer.close()
 

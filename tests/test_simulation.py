@@ -40,7 +40,7 @@ cybercars:
 def test_run_directory_holds_the_outputs_and_no_temporary_files(tiny_run: Path) -> None:
     names = {p.name for p in tiny_run.iterdir()}
     assert {"summary.json", "trajectories.parquet", "events.jsonl", "paths.parquet",
-            "sumo.log", "demand", "map.png", "localisation.png"} <= names
+            "poles.parquet", "sumo.log", "demand", "map.png", "localisation.png"} <= names
     assert not [p for p in tiny_run.rglob("*.tmp")]
 
 
@@ -98,11 +98,25 @@ def test_trajectory_columns_and_rates(tiny_run: Path) -> None:
     assert cc1.t.iloc[0] == pytest.approx(4.0)
 
 
+def test_poles_parquet_holds_the_database_and_the_world(tiny_run: Path) -> None:
+    import pyarrow.parquet as pq
+
+    from tests.conftest import TINY_NET
+
+    poles = pq.read_table(tiny_run / "poles.parquet").to_pydict()
+    layout = json.loads((TINY_NET.parent / "poles.geojson").read_text())["features"]
+    database = [k for k, source in enumerate(poles["source"]) if source == "database"]
+    world = [k for k, source in enumerate(poles["source"]) if source == "world"]
+    assert len(database) == len(world) == len(layout)  # no map fault in this scenario
+    assert [poles["id"][k] for k in database] == [f["properties"]["id"] for f in layout]
+    assert [poles["x"][k] for k in world] == [poles["x"][k] for k in database]
+
+
 def test_same_scenario_and_seed_give_identical_outputs(tiny_run: Path, tmp_path: Path) -> None:
     scenario_file = tiny_run.parent / "tiny.yaml"
     again = tmp_path / "again"
     run_scenario(load_scenario(scenario_file), again, source=scenario_file)
-    for name in ("trajectories.parquet", "events.jsonl", "paths.parquet"):
+    for name in ("trajectories.parquet", "events.jsonl", "paths.parquet", "poles.parquet"):
         assert (again / name).read_bytes() == (tiny_run / name).read_bytes(), name
     for demand in (tiny_run / "demand").iterdir():
         assert (again / "demand" / demand.name).read_bytes() == demand.read_bytes()

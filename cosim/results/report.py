@@ -1,0 +1,425 @@
+"""`cosim report`: one self-contained HTML page for a run directory or a sweep directory.
+
+A run's page: the run (scenario, seed, versions, input hashes), one table row per cybercar,
+the map (planned, true and estimated paths, the poles of the database and the reflectors of
+the world, the events where they happened), per cybercar the position and heading errors
+with their 3-sigma bounds, then speed, nearest road user, obstacle seen onboard and time to
+collision over time, and the table of events. A sweep's page: per variant the statistics of
+the headline metrics over its seeds (mean, 95 % interval, min, max), and the comparison
+plots. Plots are PNG embedded as base64: the page is one file that can be mailed or
+archived without its directory. It is written under a temporary name and renamed.
+"""
+
+from __future__ import annotations
+
+import base64
+import csv
+import html
+import io
+import json
+import os
+from collections.abc import Iterable, Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pyarrow as pa
+import pyarrow.parquet as pq
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.figure import Figure
+
+from cosim.errors import InputError
+from cosim.metrics.localisation import pose_errors
+from cosim.metrics.safety import EgoTrack, ttc_samples
+from cosim.metrics.tracking import cybercar_rows
+from cosim.results.plots import nearest_gaps
+
+EVENT_ROWS_MAX = 300
+"""Events listed in a run's table (pole detections are never listed: they are thousands)."""
+TTC_SHOWN_S = 10.0
+"""Times to collision above this are not plotted."""
+_MARKERS = {"collision": ("X", "red"), "conflict": ("o", "purple"),
+            "degraded": ("v", "darkorange"), "recovered": ("^", "green"),
+            "arrival": ("s", "black"), "actor_start": ("*", "teal")}
+
+_STYLE = """
+body { font-family: system-ui, sans-serif; margin: 2em auto; max-width: 75em;
+       color: #222; line-height: 1.4; }
+h1 { font-size: 1.6em; } h2 { font-size: 1.25em; margin-top: 2em;
+       border-bottom: 1px solid #ccc; }
+table { border-collapse: collapse; margin: 0.5em 0 1em; font-size: 0.9em; }
+th, td { border: 1px solid #ccc; padding: 0.25em 0.6em; text-align: right; }
+th { background: #f3f3f3; } td.text, th.text { text-align: left; }
+img { max-width: 100%; } .bad { color: #b00; font-weight: bold; }
+.note { color: #555; font-size: 0.9em; }
+"""
+
+
+def write_report(directory: Path, out: Path | None = None) -> Path:
+    """The report of a run directory (summary.json) or of a sweep directory (results.csv).
+
+    Returns:
+        The page written (`directory/report.html` unless `out` is given).
+
+    Raises:
+        InputError: the directory is neither a finished run nor a sweep.
+    """
+    if not directory.is_dir():
+        raise InputError("no such directory", source=directory)
+    target = out if out is not None else directory / "report.html"
+    if (directory / "summary.json").is_file():
+        page = run_page(directory)
+    elif (directory / "results.csv").is_file():
+        page = sweep_page(directory)
+    else:
+        raise InputError("neither a run directory (summary.json) nor a sweep directory "
+                         "(results.csv)", source=directory)
+    tmp = target.with_name(target.name + ".tmp")
+    tmp.write_text(page, encoding="utf-8")
+    os.replace(tmp, target)
+    return target
+
+
+# ---------------------------------------------------------------------- HTML pieces
+
+def _esc(value: Any) -> str:
+    return html.escape(str(value))
+
+
+def _fmt(value: Any, digits: int = 3) -> str:
+    if value is None:
+        return "&ndash;"
+    if isinstance(value, bool):
+        return "yes" if value else "no"
+    if isinstance(value, float):
+        return f"{value:.{digits}f}"
+    return _esc(value)
+
+
+def _table(header: Sequence[str], rows: Iterable[Sequence[str]], text_columns: int = 1
+           ) -> str:
+    """An HTML table of already-formatted cells (the first `text_columns` left-aligned)."""
+    def cell(tag: str, k: int, content: str) -> str:
+        cls = ' class="text"' if k < text_columns else ""
+        return f"<{tag}{cls}>{content}</{tag}>"
+
+    head = "".join(cell("th", k, _esc(h)) for k, h in enumerate(header))
+    body = "".join("<tr>" + "".join(cell("td", k, c) for k, c in enumerate(row)) + "</tr>"
+                   for row in rows)
+    return f"<table><tr>{head}</tr>{body}</table>"
+
+
+def _image(figure: Figure, alt: str) -> str:
+    buffer = io.BytesIO()
+    figure.savefig(buffer, format="png", dpi=100, bbox_inches="tight")
+    data = base64.b64encode(buffer.getvalue()).decode("ascii")
+    return f'<p><img alt="{_esc(alt)}" src="data:image/png;base64,{data}"></p>'
+
+
+def _png_file(path: Path, alt: str) -> str:
+    data = base64.b64encode(path.read_bytes()).decode("ascii")
+    return f'<p><img alt="{_esc(alt)}" src="data:image/png;base64,{data}"></p>'
+
+
+def _page(title: str, body: str) -> str:
+    return (f'<!DOCTYPE html>\n<html lang="en"><head><meta charset="utf-8">'
+            f"<title>{_esc(title)}</title><style>{_STYLE}</style></head>"
+            f"<body><h1>{_esc(title)}</h1>{body}</body></html>\n")
+
+
+def _figure(width: float, height: float) -> Figure:
+    figure = Figure(figsize=(width, height))
+    FigureCanvasAgg(figure)
+    return figure
+
+
+# ---------------------------------------------------------------------- a run
+
+def _read_events(run_dir: Path) -> list[dict[str, Any]]:
+    path = run_dir / "events.jsonl"
+    if not path.is_file():
+        return []
+    with path.open(encoding="utf-8") as stream:
+        return [e for e in map(json.loads, stream) if e.get("type") != "pole"]
+
+
+def _optional(path: Path) -> pa.Table | None:
+    return pq.read_table(path) if path.is_file() else None
+
+
+def run_page(run_dir: Path) -> str:
+    """The HTML page of a run directory."""
+    summary = json.loads((run_dir / "summary.json").read_text(encoding="utf-8"))
+    table = pq.read_table(run_dir / "trajectories.parquet")
+    paths = _optional(run_dir / "paths.parquet")
+    poles = _optional(run_dir / "poles.parquet")
+    neighbours = _optional(run_dir / "neighbours.parquet")
+    events = _read_events(run_dir)
+    cars = list(summary.get("cybercars", {}))
+    parts = [_run_table(summary), "<h2>Cybercars</h2>", _cybercar_table(summary)]
+    parts += ["<h2>Map</h2>", _image(_map_figure(table, paths, poles, events, cars), "map")]
+    for car in cars:
+        rows = cybercar_rows(table, car)
+        if not rows.num_rows:
+            continue
+        parts += [f"<h2>{_esc(car)}</h2>",
+                  _image(_error_figure(rows, car), f"{car} localisation errors"),
+                  _image(_safety_figure(rows, neighbours, car), f"{car} safety")]
+    parts += ["<h2>Events</h2>", _events_table(events)]
+    return _page(f"cosim run: {summary.get('scenario')} seed {summary.get('seed')}",
+                 "".join(parts))
+
+
+def _run_table(summary: dict[str, Any]) -> str:
+    complete = summary.get("complete")
+    status = ("complete" if complete else
+              f'<span class="bad">incomplete: {_esc(summary.get("reason"))}</span>')
+    sumo = summary.get("sumo", {})
+    rows = [("status", status),
+            ("simulated", f"{_fmt(summary.get('sim_time_s'), 1)} s in "
+                          f"{_fmt(summary.get('wall_time_s'), 1)} s "
+                          f"(x{_fmt(summary.get('real_time_factor'), 1)} real time)"),
+            ("SUMO at most", f"{_fmt(sumo.get('max_persons'))} persons, "
+                             f"{_fmt(sumo.get('max_vehicles'))} vehicles"),
+            ("versions", f"cosim {_esc(summary.get('cosim_version'))}, SUMO "
+                         f"{_esc(summary.get('sumo_version'))}")]
+    inputs = summary.get("inputs", {})
+    rows.append(("scenario SHA-256", f"<code>{_esc(inputs.get('scenario_sha256'))}</code>"))
+    for name, digest in sorted(inputs.get("files", {}).items()):
+        rows.append((_esc(name), f"<code>{_esc(digest)}</code>"))
+    return _table(("run", ""), rows, text_columns=2)
+
+
+_CAR_COLUMNS = (
+    ("done", ("completed",), 0), ("distance m", ("distance_m",), 1),
+    ("mean speed m/s", ("mean_speed_mps",), 2),
+    ("travel time s", ("safety", "travel_time_s"), 1),
+    ("path RMS m", ("path_lateral_error_rms_m",), 3),
+    ("path max m", ("path_lateral_error_max_m",), 3),
+    ("localisation", ("localisation", "mode"), 0),
+    ("pose RMSE m", ("localisation", "position_rmse_m"), 3),
+    ("pose max m", ("localisation", "position_max_m"), 3),
+    ("heading RMSE deg", ("localisation", "heading_rmse_deg"), 3),
+    ("poles matched / refused", None, 0),
+    ("collisions / at fault", None, 0),
+    ("min TTC s", ("safety", "min_ttc_s"), 2),
+    ("emergency stops", ("safety", "emergency_stops"), 0),
+    ("time stopped s", ("safety", "time_stopped_s"), 1),
+)
+
+
+def _dig(block: dict[str, Any], keys: Sequence[str]) -> Any:
+    value: Any = block
+    for key in keys:
+        value = value.get(key) if isinstance(value, dict) else None
+    return value
+
+
+def _cybercar_table(summary: dict[str, Any]) -> str:
+    rows = []
+    for car, block in summary.get("cybercars", {}).items():
+        row = [_esc(car)]
+        for title, keys, digits in _CAR_COLUMNS:
+            if title.startswith("poles"):
+                loc = block.get("localisation", {})
+                row.append(f"{_fmt(loc.get('poles_matched'))} / "
+                           f"{_fmt(loc.get('poles_rejected'))}")
+            elif title.startswith("collisions"):
+                safety = block.get("safety", {})
+                at_fault = safety.get("collisions_at_fault")
+                cell = f"{_fmt(safety.get('collisions'))} / {_fmt(at_fault)}"
+                row.append(f'<span class="bad">{cell}</span>' if at_fault else cell)
+            else:
+                assert keys is not None
+                row.append(_fmt(_dig(block, keys), digits))
+        rows.append(row)
+    return _table(["cybercar", *(c[0] for c in _CAR_COLUMNS)], rows)
+
+
+def _position_at(rows: pa.Table, t: float) -> tuple[float, float] | None:
+    times = rows["t"].to_numpy()
+    if not len(times):
+        return None
+    k = int(np.clip(np.searchsorted(times, t), 0, len(times) - 1))
+    return float(rows["x"][k].as_py()), float(rows["y"][k].as_py())
+
+
+def _map_figure(table: pa.Table, paths: pa.Table | None, poles: pa.Table | None,
+                events: list[dict[str, Any]], cars: Sequence[str]) -> Figure:
+    figure = _figure(10, 10)
+    ax = figure.add_subplot()
+    if poles is not None and poles.num_rows:
+        source = np.asarray(poles["source"].to_pylist())
+        x, y = poles["x"].to_numpy(), poles["y"].to_numpy()
+        db, world = source == "database", source == "world"
+        ax.scatter(x[db], y[db], s=6, c="black", label="poles (database)", zorder=2)
+        known = {(round(a, 3), round(b, 3)) for a, b in zip(x[db], y[db], strict=True)}
+        odd = np.array([(round(a, 3), round(b, 3)) not in known
+                        for a, b in zip(x[world], y[world], strict=True)], dtype=bool)
+        if odd.any():
+            ax.scatter(x[world][odd], y[world][odd], s=18, facecolors="none",
+                       edgecolors="red", label="reflectors not in the database", zorder=2)
+    if paths is not None:
+        for car in cars:
+            planned = cybercar_rows(paths, car)
+            ax.plot(planned["x"].to_numpy(), planned["y"].to_numpy(), color="#cccccc", lw=4,
+                    zorder=0)
+    by_car = {car: cybercar_rows(table, car) for car in cars}
+    for car, rows in by_car.items():
+        if rows.num_rows:
+            ax.plot(rows["x"].to_numpy(), rows["y"].to_numpy(), lw=1.2, label=f"{car} true")
+            ax.plot(rows["est_x"].to_numpy(), rows["est_y"].to_numpy(), lw=0.8, ls="--",
+                    label=f"{car} estimated")
+    shown: set[str] = set()
+    for event in events:
+        kind = event.get("type", "")
+        if kind not in _MARKERS:
+            continue
+        where = ((event["x"], event["y"]) if "x" in event and "y" in event else
+                 _position_at(by_car[event["cybercar"]], event["t"])
+                 if event.get("cybercar") in by_car else None)
+        if where is None:
+            continue
+        marker, color = _MARKERS[kind]
+        ax.scatter([where[0]], [where[1]], marker=marker, s=70, c=color, zorder=3,
+                   label=kind if kind not in shown else None)
+        shown.add(kind)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    ax.set_title("planned paths (grey), true and estimated trajectories, poles, events")
+    ax.legend(loc="best", fontsize="small")
+    return figure
+
+
+def _error_figure(rows: pa.Table, car: str) -> Figure:
+    figure = _figure(11, 5)
+    ax_pos, ax_head = figure.add_subplot(2, 1, 1), figure.add_subplot(2, 1, 2)
+    t = rows["t"].to_numpy()
+    ex, ey, eh = pose_errors(rows)
+    bound = 3.0 * np.sqrt(rows["var_x"].to_numpy() + rows["var_y"].to_numpy())
+    ax_pos.plot(t, np.hypot(ex, ey), lw=0.8, label="position error")
+    ax_pos.plot(t, bound, lw=0.8, color="tab:red", label="3 sigma")
+    ax_pos.set_ylabel("m")
+    ax_pos.set_title(f"{car}: localisation error (true minus estimated)")
+    hb = 3.0 * np.degrees(np.sqrt(rows["var_heading"].to_numpy()))
+    ax_head.plot(t, np.degrees(eh), lw=0.8, label="heading error")
+    ax_head.plot(t, hb, lw=0.8, color="tab:red", label="+-3 sigma")
+    ax_head.plot(t, -hb, lw=0.8, color="tab:red")
+    ax_head.set_ylabel("deg")
+    ax_head.set_xlabel("t (s)")
+    for ax in (ax_pos, ax_head):
+        ax.legend(loc="upper right", fontsize="small")
+    figure.tight_layout()
+    return figure
+
+
+def _safety_figure(rows: pa.Table, neighbours: pa.Table | None, car: str) -> Figure:
+    figure = _figure(11, 6.5)
+    ax_speed, ax_gap, ax_ttc = (figure.add_subplot(3, 1, k) for k in (1, 2, 3))
+    t = rows["t"].to_numpy()
+    ax_speed.plot(t, rows["speed"].to_numpy(), lw=1.0, label="speed")
+    ax_speed.plot(t, rows["speed_cmd"].to_numpy(), lw=0.6, label="speed command")
+    ax_speed.set_ylabel("m/s")
+    ax_speed.set_title(f"{car}: speed, nearest road user, time to collision")
+    ax_gap.plot(t, rows["obstacle_gap"].to_numpy(), lw=0.8, ls="--", color="tab:orange",
+                label="obstacle on the path (onboard)")
+    if neighbours is not None and neighbours.num_rows:
+        gap_t, gap = nearest_gaps(rows, neighbours, car)
+        ax_gap.plot(gap_t, gap, lw=0.8, color="tab:red", label="nearest road user (true)")
+        ttc_t, ttc = _ttc_series(rows, neighbours, car)
+        shown = ttc <= TTC_SHOWN_S
+        ax_ttc.scatter(ttc_t[shown], ttc[shown], s=4, color="tab:purple",
+                       label="smallest TTC (true)")
+    ax_ttc.axhline(1.5, color="grey", lw=0.6, ls=":", label="conflict threshold 1.5 s")
+    ax_gap.set_ylim(0.0, 25.0)
+    ax_gap.set_ylabel("m")
+    ax_ttc.set_ylim(0.0, TTC_SHOWN_S)
+    ax_ttc.set_ylabel("s")
+    ax_ttc.set_xlabel("t (s)")
+    for ax in (ax_speed, ax_gap, ax_ttc):
+        ax.legend(loc="upper right", fontsize="small")
+    figure.tight_layout()
+    return figure
+
+
+def _ttc_series(rows: pa.Table, neighbours: pa.Table, car: str
+                ) -> tuple[np.ndarray, np.ndarray]:
+    """Times and the smallest TTC with any road user at each neighbour sample [s, s]."""
+    mine = neighbours.filter(pa.compute.equal(neighbours["cybercar"], car))
+    if not mine.num_rows:
+        return np.zeros(0), np.zeros(0)
+    ego = EgoTrack(rows["t"].to_numpy(), rows["x"].to_numpy(), rows["y"].to_numpy(),
+                   rows["heading"].to_numpy(), rows["speed"].to_numpy())
+    samples = ttc_samples(ego, mine)
+    times = np.unique(samples.users.t)
+    smallest = np.full(len(times), np.inf)
+    np.minimum.at(smallest, np.searchsorted(times, samples.users.t), samples.ttc)
+    return times, smallest
+
+
+def _events_table(events: list[dict[str, Any]]) -> str:
+    if not events:
+        return "<p>No events.</p>"
+    listed = sorted(events, key=lambda e: (e.get("t", 0.0), e.get("cybercar", "")))
+    rows = []
+    for e in listed[:EVENT_ROWS_MAX]:
+        detail = {k: v for k, v in e.items() if k not in ("t", "type", "cybercar", "route")}
+        text = ", ".join(f"{k} {_fmt(v, 2)}" for k, v in detail.items())
+        kind = e.get("type", "")
+        rows.append([_fmt(e.get("t"), 1),
+                     f'<span class="bad">{_esc(kind)}</span>' if kind == "collision"
+                     else _esc(kind), _esc(e.get("cybercar", "")), text])
+    more = len(listed) - EVENT_ROWS_MAX
+    note = (f'<p class="note">{more} more events in events.jsonl.</p>' if more > 0 else "")
+    return _table(["t (s)", "event", "cybercar", "details"], rows, text_columns=4) + note
+
+
+# ---------------------------------------------------------------------- a sweep
+
+def sweep_page(sweep_dir: Path) -> str:
+    """The HTML page of a sweep directory."""
+    from cosim.sweep import FIXED_COLUMNS, HEADLINE_METRICS, describe
+
+    with (sweep_dir / "results.csv").open(encoding="utf-8", newline="") as stream:
+        reader = csv.DictReader(stream)
+        columns = list(reader.fieldnames or [])
+        rows = list(reader)
+    if "variant" not in columns:
+        raise InputError("results.csv has no 'variant' column", source=sweep_dir)
+    start = columns.index("seed") if "seed" in columns else 1
+    params = columns[1:start]
+    metrics = [c for c in columns[start:] if c not in FIXED_COLUMNS]
+    shown = [m for m in HEADLINE_METRICS if m in metrics] or metrics[:8]
+    variants: dict[str, list[dict[str, str]]] = {}
+    for row in rows:
+        variants.setdefault(row["variant"], []).append(row)
+    status = {s: sum(r.get("status") == s for r in rows)
+              for s in sorted({r.get("status", "") for r in rows})}
+    parts = [f"<p>{len(rows)} runs in {len(variants)} variants: "
+             + ", ".join(f"{n} {_esc(s)}" for s, n in status.items()) + ".</p>"]
+    failed = [r for r in rows if r.get("status") == "failed"]
+    if failed:
+        parts.append("<h2>Failed runs</h2>" + _table(
+            ["variant", "seed", "error"],
+            [[_esc(r["variant"]), _esc(r.get("seed")), _esc(r.get("error"))]
+             for r in failed], text_columns=3))
+    for name, group in variants.items():
+        parts.append(f"<h2>{_esc(name)}</h2>")
+        if params:
+            parts.append("<p>" + ", ".join(f"<code>{_esc(p)}</code> = {_esc(group[0][p])}"
+                                           for p in params) + "</p>")
+        table_rows = []
+        for metric in shown:
+            values = [float(r[metric]) for r in group if r.get(metric) not in (None, "")]
+            stats = describe(values)
+            ci = ("&ndash;" if stats.mean is None or stats.half_width is None else
+                  f"[{stats.mean - stats.half_width:.3f}, {stats.mean + stats.half_width:.3f}]")
+            table_rows.append([_esc(metric), str(stats.n), _fmt(stats.mean), ci,
+                               _fmt(stats.min), _fmt(stats.max)])
+        parts.append(_table(["metric", "n", "mean", "95 % CI", "min", "max"], table_rows))
+    plots = sorted((sweep_dir / "plots").glob("*.png")) if (sweep_dir / "plots").is_dir() else []
+    if plots:
+        parts.append("<h2>Comparison</h2>")
+        parts += [_png_file(p, p.stem) for p in plots]
+    return _page(f"cosim sweep: {sweep_dir.name}", "".join(parts))

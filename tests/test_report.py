@@ -1,0 +1,136 @@
+"""`cosim report`: one self-contained page per run or sweep, that a browser renders."""
+
+from __future__ import annotations
+
+import json
+import re
+import shutil
+import subprocess
+from pathlib import Path
+
+import pytest
+
+from cosim import cli, sweep
+from cosim.results.report import write_report
+from cosim.scenario import load_scenario
+from cosim.simulation import run_scenario
+from tests.conftest import TINY_NET
+
+CHROMIUM = shutil.which("chromium")
+
+
+def scenario(directory: Path) -> Path:
+    path = directory / "tiny.yaml"
+    path.write_text(f"""\
+name: tiny
+network: {TINY_NET}
+poles: {TINY_NET.parent / "poles.geojson"}
+duration_s: 30
+seed: 2
+demand: {{pedestrians_per_hour: 600, vehicles_per_hour: 200}}
+cybercars:
+  - id: cc0
+    route: {{edges: [w2c, c2e, e2x]}}
+    depart_s: 2
+  - id: cc1
+    route: {{edges: [n2p, p2q, q2r, r2n], loop: true}}
+    depart_s: 3
+faults:
+  - {{type: ladar_dropout, cybercar: cc1, window: {{start_s: 15, end_s: 20}}}}
+""")
+    return path
+
+
+@pytest.fixture(scope="module")
+def run_dir(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    directory = tmp_path_factory.mktemp("report")
+    path = scenario(directory)
+    run_scenario(load_scenario(path), directory / "run", source=path)
+    return directory / "run"
+
+
+@pytest.fixture(scope="module")
+def page(run_dir: Path) -> str:
+    return write_report(run_dir).read_text(encoding="utf-8")
+
+
+def test_the_run_page_is_one_self_contained_file(run_dir: Path, page: str) -> None:
+    assert (run_dir / "report.html").is_file()
+    assert not list(run_dir.glob("*.tmp"))
+    assert page.startswith("<!DOCTYPE html>")
+    # nothing fetched from elsewhere: every image is embedded
+    assert not re.search(r'(src|href)="(?!data:)', page)
+    images = re.findall(r'<img alt="([^"]+)" src="data:image/png;base64,', page)
+    assert images == ["map", "cc0 localisation errors", "cc0 safety",
+                      "cc1 localisation errors", "cc1 safety"]
+
+
+def test_the_run_page_tells_the_summary(run_dir: Path, page: str) -> None:
+    summary = json.loads((run_dir / "summary.json").read_text())
+    for car, block in summary["cybercars"].items():
+        assert f'<td class="text">{car}</td>' in page
+        assert f"{block['distance_m']:.1f}" in page
+        assert f"{block['localisation']['position_rmse_m']:.3f}" in page
+    assert summary["inputs"]["scenario_sha256"] in page
+    assert f"SUMO {summary['sumo_version']}" in page
+    # the events, but not the thousands of pole detections
+    assert page.count('<td class="text">departure</td>') == 2
+    assert '<td class="text">degraded</td>' in page and "no laser scan" in page
+    assert '<td class="text">pole</td>' not in page
+
+
+def test_an_incomplete_run_says_so(run_dir: Path, tmp_path: Path) -> None:
+    copy = tmp_path / "run"
+    shutil.copytree(run_dir, copy)
+    (copy / "report.html").unlink(missing_ok=True)
+    summary = json.loads((copy / "summary.json").read_text())
+    summary.update(complete=False, reason="interrupted by SIGINT at t = 12.0 s")
+    (copy / "summary.json").write_text(json.dumps(summary))
+    page = write_report(copy, tmp_path / "elsewhere.html").read_text()
+    assert '<span class="bad">incomplete: interrupted by SIGINT at t = 12.0 s</span>' in page
+    assert not (copy / "report.html").exists()
+
+
+def test_the_sweep_page_has_a_table_per_variant_and_the_plots(tmp_path: Path) -> None:
+    path = scenario(tmp_path)
+    path.write_text(path.read_text().replace("duration_s: 30", "duration_s: 10"))
+    out = tmp_path / "sweep"
+    sweep.run_sweep(path, [1, 2], [("cybercars.0.cruise_speed_mps", [3, 4])], out,
+                    workers=1)
+    page = write_report(out).read_text(encoding="utf-8")
+    assert "4 runs in 2 variants: 4 ok." in page
+    assert page.count("<h2>cybercars.0.cruise_speed_mps=") == 2
+    with (out / "results.csv").open() as stream:
+        header = stream.readline()
+    assert "mean_speed_mps" in header
+    assert page.count('<td class="text">mean_speed_mps</td><td>2</td>') == 2
+    plots = sorted(p.stem for p in (out / "plots").glob("*.png"))
+    assert plots and re.findall(r'<img alt="([^"]+)"', page) == plots
+
+
+def test_a_directory_that_is_neither_is_refused_in_one_line(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    assert cli.main(["report", str(tmp_path)]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "neither a run directory" in err[0] and str(tmp_path) in err[0]
+    assert cli.main(["report", str(tmp_path / "nowhere")]) == 2
+
+
+@pytest.mark.skipif(CHROMIUM is None, reason="needs Debian's chromium (apt install chromium)")
+def test_headless_chromium_renders_the_page(run_dir: Path, page: str, tmp_path: Path) -> None:
+    shot = tmp_path / "report.png"
+    assert CHROMIUM is not None
+    subprocess.run(
+        [CHROMIUM, "--headless", "--no-sandbox", "--disable-gpu", "--disable-quic",
+         "--no-first-run", "--disable-background-networking", "--disable-component-update",
+         "--disable-sync", f"--user-data-dir={tmp_path / 'profile'}",
+         "--window-size=1280,2400", f"--screenshot={shot}",
+         (run_dir / "report.html").as_uri()],
+        check=True, capture_output=True, timeout=120)
+    from matplotlib.image import imread
+
+    pixels = imread(shot)
+    assert pixels.shape[:2] == (2400, 1280)
+    # not a blank page: text, tables and plots put dark pixels on most of the page's rows
+    dark = (pixels[..., :3].mean(axis=2) < 0.5).mean(axis=1)
+    assert (dark > 0.0).mean() > 0.5
