@@ -17,7 +17,7 @@ from rich.console import Console
 from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
 from rich.table import Table
 
-from cosim import __version__, argtypes, poles_cli, sweep
+from cosim import __version__, argtypes, osm_import, poles_cli, sweep
 from cosim.errors import InputError, RunError
 
 EXIT_OK, EXIT_FAILURE, EXIT_BAD_INPUT = 0, 1, 2
@@ -52,6 +52,7 @@ def _build_parser() -> _Parser:
 
     poles_cli.add_parser(sub)
     sweep.add_parser(sub)
+    osm_import.add_parser(sub)
 
     report = sub.add_parser("report", help="write report.html for a run or a sweep directory")
     report.add_argument("directory", type=Path, help="a run directory or a sweep directory")

@@ -1,0 +1,334 @@
+"""`cosim network import-osm`: a pedestrian-ready SUMO network from an OpenStreetMap file,
+with its pole layout and a starter scenario.
+
+What is written into the output directory ``OUT`` (its name is the network's name ``NAME``):
+
+- ``NAME.osm``: a copy of the source, so that the directory rebuilds on its own;
+- ``osmNetconvert.typ.xml``, ``osmNetconvertPedestrians.typ.xml``: SUMO's own type maps
+  (speeds, lanes, permissions and sidewalk widths of OSM's highway classes), copied from
+  the installed SUMO, and ``cybercars.typ.xml``: what cosim changes in them (cybercars, class
+  ``custom1``, may also drive in pedestrian streets, both ways, at 15 km/h, as in the old
+  town of ``networks/old_town``; elsewhere the class is already allowed wherever cars are);
+- ``NAME.netccfg``: the netconvert configuration (so that ``networks/build.py`` rebuilds it
+  when OUT is under ``networks/``), and ``NAME.net.xml``, the network. netconvert keeps the
+  geo-reference (UTM projection, in ``<location>``), which the pole layout's WGS84
+  coordinates need;
+- ``poles.geojson``: poles every 50 m along every street the cybercars may use;
+- ``NAME.yaml``: a starter scenario, one cybercar across the network among some traffic,
+  validated before the command returns.
+
+The netconvert options are those of a network for pedestrian simulation: sidewalks from the
+OSM tags and guessed from the street classes, crossings and walking areas, junctions joined
+where OSM splits one crossroads into several nodes, traffic lights from OSM's signals
+(joined, the simple ones discarded), and only the largest connected part of the network
+(islands of OSM data make routes that do not exist).
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import re
+import shutil
+import subprocess
+import sys
+import tempfile
+import xml.etree.ElementTree as ET
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from rich.console import Console
+
+from cosim.errors import InputError
+from cosim.world.network import CYBERCAR_VCLASS, RoadNetwork, load_network
+
+NETCONVERT_OPTIONS = {
+    "sidewalks.guess": "true",
+    "osm.sidewalks": "true",
+    "crossings.guess": "true",
+    "walkingareas": "true",
+    "junctions.join": "true",
+    "tls.guess-signals": "true",
+    "tls.discard-simple": "true",
+    "tls.join": "true",
+    "roundabouts.guess": "true",
+    "geometry.remove": "true",
+    "remove-edges.isolated": "true",
+    "keep-edges.components": "1",
+    "output.street-names": "true",
+    "output.original-names": "true",
+}
+"""Options of the netconvert configuration beyond input and output (see the module doc)."""
+
+SUMO_TYPE_MAPS = ("osmNetconvert.typ.xml", "osmNetconvertPedestrians.typ.xml")
+
+CYBERCAR_TYPES = """\
+<?xml version="1.0" encoding="UTF-8"?>
+<!-- What cosim changes in SUMO's OSM type maps (read after them): cybercars (class custom1)
+     also drive in pedestrian streets, both ways, at 15 km/h. -->
+<types>
+    <type id="highway.pedestrian" allow="pedestrian custom1" oneway="false" speed="4.17"
+          width="3.50"/>
+    <type id="highway.living_street" speed="4.17"/>
+</types>
+"""
+
+STARTER_DEMAND = {"pedestrians_per_hour": 600, "vehicles_per_hour": 200,
+                  "bicycles_per_hour": 30}
+
+
+@dataclass(frozen=True)
+class ImportResult:
+    """What an import wrote, and what the network holds."""
+
+    network: Path
+    poles: Path
+    scenario: Path
+    edges: int
+    lanes_km: float
+    crossings: int
+    traffic_lights: int
+    pole_count: int
+    route: tuple[str, str]
+    """The starter scenario's (from_edge, to_edge)."""
+
+
+def find_tool(name: str) -> str:
+    """A SUMO tool (netconvert) next to this interpreter, else on PATH."""
+    candidate = Path(sys.executable).parent / name
+    if candidate.is_file():
+        return str(candidate)
+    found = shutil.which(name)
+    if found is None:
+        raise InputError(f"{name} not found next to {sys.executable} nor on PATH "
+                         "(pip install eclipse-sumo)")
+    return found
+
+
+def _sumo_type_maps() -> Path:
+    """SUMO's data/typemap directory."""
+    import sumo
+
+    typemap = Path(sumo.__file__).parent / "data" / "typemap"
+    if not (typemap / SUMO_TYPE_MAPS[0]).is_file():
+        raise InputError(f"SUMO's type maps are not in {typemap}")
+    return typemap
+
+
+def check_osm(path: Path) -> None:
+    """A readable OpenStreetMap XML file, or a one-line InputError."""
+    if not path.is_file():
+        raise InputError("file not found: expected an OpenStreetMap file (.osm)", source=path)
+    try:
+        events = ET.iterparse(path, events=("start",))
+        _event, root = next(events)
+        if root.tag != "osm":
+            raise InputError(f"not an OpenStreetMap file: its root is <{root.tag}>, "
+                             "expected <osm>", source=path)
+        for _event, element in events:  # the whole file, so that netconvert gets valid XML
+            element.clear()
+    except StopIteration:
+        raise InputError("empty file: expected an OpenStreetMap file", source=path) from None
+    except ET.ParseError as exc:
+        raise InputError(f"not valid XML: {exc}", source=path) from None
+    except OSError as exc:
+        raise InputError(f"cannot read: {exc.strerror}", source=path) from None
+
+
+def netccfg(name: str) -> str:
+    """The netconvert configuration of network `name` (paths relative to it)."""
+    options = "\n".join(f'        <{key} value="{value}"/>'
+                        for key, value in NETCONVERT_OPTIONS.items())
+    types = ",".join([*SUMO_TYPE_MAPS, "cybercars.typ.xml"])
+    return f"""\
+<?xml version="1.0" encoding="UTF-8"?>
+<!-- netconvert configuration of {name}, written by `cosim network import-osm`.
+     Rebuild with: netconvert -c {name}.netccfg (paths are relative to this file). -->
+<netconvertConfiguration>
+    <input>
+        <osm-files value="{name}.osm"/>
+        <type-files value="{types}"/>
+    </input>
+    <output>
+        <output-file value="{name}.net.xml"/>
+    </output>
+    <options>
+{options}
+    </options>
+</netconvertConfiguration>
+"""
+
+
+def import_osm(osm: Path, out_dir: Path, *, spacing_m: float = 50.0,
+               seed: int = 1) -> ImportResult:
+    """Convert `osm` into a network directory `out_dir` (see the module doc).
+
+    Raises:
+        InputError: a bad OSM file, netconvert's error (one line), or a network without a
+            street the cybercars may use.
+    """
+    check_osm(osm)
+    name = out_dir.name
+    try:
+        out_dir.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise InputError(f"cannot create the directory: {exc.strerror}", source=out_dir) from None
+    source = out_dir / f"{name}.osm"
+    if osm.resolve() != source.resolve():
+        shutil.copyfile(osm, source)
+    typemap = _sumo_type_maps()
+    for file in SUMO_TYPE_MAPS:
+        shutil.copyfile(typemap / file, out_dir / file)
+    (out_dir / "cybercars.typ.xml").write_text(CYBERCAR_TYPES, encoding="utf-8")
+    config = out_dir / f"{name}.netccfg"
+    config.write_text(netccfg(name), encoding="utf-8")
+    net_file = out_dir / f"{name}.net.xml"
+    _netconvert(config, net_file, osm)
+    return _finish(net_file, out_dir, name, spacing_m, seed)
+
+
+def _netconvert(config: Path, net_file: Path, osm: Path) -> None:
+    """Run the configuration in a scratch copy of its directory and move the network in
+    when it is complete.
+
+    netconvert echoes its options, paths included, into the network's header. Under a
+    ``networks/`` directory it is run as ``networks/build.py`` runs it (from the directory
+    above, on ``networks/NAME/NAME.netccfg``), so that ``build.py --check`` agrees.
+    """
+    inputs = [config.parent / f for f in (f"{net_file.stem.removesuffix('.net')}.osm",
+                                          *SUMO_TYPE_MAPS, "cybercars.typ.xml")]
+    layout = (Path("networks", config.parent.name) if config.parent.parent.name == "networks"
+              else Path())
+    with tempfile.TemporaryDirectory(prefix=".netconvert-", dir=config.parent) as scratch:
+        work = Path(scratch)
+        (work / layout).mkdir(parents=True, exist_ok=True)
+        for file in [config, *inputs]:
+            shutil.copyfile(file, work / layout / file.name)
+        completed = subprocess.run(
+            [find_tool("netconvert"), "-c", (layout / config.name).as_posix()], cwd=work,
+            capture_output=True, text=True, check=False)
+        built = work / layout / net_file.name
+        if completed.returncode != 0 or not built.is_file():
+            lines = [ln.strip() for ln in (completed.stderr + completed.stdout).splitlines()]
+            errors = ([ln for ln in lines if ln.startswith("Error")]
+                      or [ln for ln in lines if ln])
+            raise InputError(f"netconvert failed: {errors[0] if errors else 'no output'}",
+                             source=osm)
+        # netconvert dates its output; without the date, the same map gives the same bytes
+        data = re.sub(rb"<!-- generated on \S+ by ", b"<!-- generated by ",
+                      built.read_bytes(), count=1)
+        built.write_bytes(data)
+        built.replace(net_file)
+
+
+def _finish(net_file: Path, out_dir: Path, name: str, spacing_m: float,
+            seed: int) -> ImportResult:
+    from poles_gis.formats import write_geojson
+    from poles_gis.layout import generate_layout
+    from poles_gis.network import read_network
+
+    network = load_network(net_file)
+    edges = [e for e in network.net.getEdges(withInternal=False)
+             if e.getFunction() == "" and e.allows(CYBERCAR_VCLASS)]
+    if not edges:
+        raise InputError("no street of this map allows cybercars (nor cars)", source=net_file)
+    route = _starter_route(network, edges)
+    net = read_network(net_file)
+    poles = generate_layout(net, spacing_m=spacing_m, seed=seed)
+    poles_file = out_dir / "poles.geojson"
+    write_geojson(poles_file, poles, net)
+    scenario = out_dir / f"{name}.yaml"
+    _write_scenario(scenario, name, route, seed)
+    from cosim.scenario import load_scenario
+    from cosim.simulation import check_events, open_network, plan_cybercars
+
+    starter = load_scenario(scenario)  # what a user runs first must work
+    check_events(starter, plan_cybercars(starter, open_network(starter, scenario), scenario),
+                 scenario)
+    all_edges = network.net.getEdges(withInternal=True)
+    lanes_km = sum(lane.getLength() for e in all_edges if e.getFunction() == ""
+                   for lane in e.getLanes()) / 1000.0
+    return ImportResult(
+        network=net_file, poles=poles_file, scenario=scenario,
+        edges=sum(e.getFunction() == "" for e in all_edges), lanes_km=lanes_km,
+        crossings=sum(e.getFunction() == "crossing" for e in all_edges),
+        traffic_lights=len(network.net.getTrafficLights()), pole_count=len(poles),
+        route=route)
+
+
+def _starter_route(network: RoadNetwork, edges: list[Any]) -> tuple[str, str]:
+    """Two cybercar edges far apart with a route between them: the farthest pair among the
+    edges nearest the corners of the map."""
+    net = network.net
+    xmin, ymin, xmax, ymax = net.getBoundary()
+    corners = [(xmin, ymin), (xmax, ymax), (xmin, ymax), (xmax, ymin)]
+
+    def centre(edge: Any) -> tuple[float, float]:
+        x, y = edge.getShape()[len(edge.getShape()) // 2]
+        return float(x), float(y)
+
+    nearest = []
+    for cx, cy in corners:
+        edge = min(edges, key=lambda e: math.dist(centre(e), (cx, cy)))
+        nearest.append(edge)
+    pairs = sorted(((a, b) for a in nearest for b in nearest if a is not b),
+                   key=lambda p: -math.dist(centre(p[0]), centre(p[1])))
+    for a, b in [*pairs, *((a, b) for a in edges for b in edges if a is not b)]:
+        path, _ = net.getShortestPath(a, b, vClass=CYBERCAR_VCLASS)
+        if path is not None and len(path) > 1:
+            return str(a.getID()), str(b.getID())
+    raise InputError("no two streets of this map are connected for cybercars",
+                     source=network.path)
+
+
+def _write_scenario(path: Path, name: str, route: tuple[str, str], seed: int) -> None:
+    demand = "\n".join(f"  {k}: {v}" for k, v in STARTER_DEMAND.items())
+    path.write_text(f"""\
+# A starter scenario for {name}, written by `cosim network import-osm`: one cybercar
+# across the network among some traffic. Run it with: cosim run {path.name}
+name: {name}
+network: {name}.net.xml
+poles: poles.geojson
+duration_s: 600
+seed: {seed}
+demand:
+{demand}
+cybercars:
+  - id: cc0
+    route: {{from_edge: "{route[0]}", to_edge: "{route[1]}"}}
+    depart_s: 10
+    cruise_speed_mps: 4.0
+    localisation: {{mode: ekf}}
+    anticollision: {{enabled: true}}
+""", encoding="utf-8")
+
+
+def add_parser(sub: Any) -> None:
+    """Register `cosim network import-osm`."""
+    from cosim import argtypes
+
+    network = sub.add_parser("network", help="road networks: import one from OpenStreetMap")
+    commands = network.add_subparsers(dest="network_command", required=True,
+                                      parser_class=type(network))
+    osm = commands.add_parser(
+        "import-osm", help="a pedestrian-ready network, its poles and a starter scenario")
+    osm.add_argument("osm", type=Path, help="OpenStreetMap file (.osm)")
+    osm.add_argument("--out", type=Path, required=True, metavar="DIR",
+                     help="directory to write (its name names the network), e.g. networks/NAME")
+    osm.add_argument("--spacing", type=argtypes.positive, default=50.0, metavar="M",
+                     help="distance between poles along a kerb [m] (default 50)")
+    osm.add_argument("--seed", type=argtypes.seed, default=1,
+                     help="seed of the starter scenario (default 1)")
+    osm.set_defaults(handler=_cmd_import_osm)
+
+
+def _cmd_import_osm(args: argparse.Namespace, console: Console) -> int:
+    result = import_osm(args.osm, args.out, spacing_m=args.spacing, seed=args.seed)
+    console.print(
+        f"{result.network}: {result.edges} edges, {result.lanes_km:.1f} km of lanes, "
+        f"{result.crossings} crossings, {result.traffic_lights} traffic lights\n"
+        f"{result.poles}: {result.pole_count} poles\n"
+        f"{result.scenario}: a starter scenario, one cybercar from {result.route[0]} to "
+        f"{result.route[1]} (cosim run {result.scenario})")
+    return 0
