@@ -14,7 +14,13 @@ from pathlib import Path
 from typing import Any, NoReturn
 
 from rich.console import Console
-from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
+from rich.progress import (
+    BarColumn,
+    MofNCompleteColumn,
+    Progress,
+    TextColumn,
+    TimeRemainingColumn,
+)
 from rich.table import Table
 
 from cosim import __version__, argtypes, osm_import, poles_cli, sweep
@@ -58,6 +64,23 @@ def _build_parser() -> _Parser:
     report.add_argument("directory", type=Path, help="a run directory or a sweep directory")
     report.add_argument("--out", type=Path, help="the page (default: DIRECTORY/report.html)")
     report.set_defaults(handler=_cmd_report)
+
+    replay = sub.add_parser("replay", help="animate a run from its records (GIF or MP4)")
+    replay.add_argument("run_dir", type=Path, help="a run directory")
+    replay.add_argument("--out", type=Path, required=True, help="run.gif or run.mp4")
+    replay.add_argument("--cybercar", help="the cybercar followed (default: the first)")
+    replay.add_argument("--start", type=argtypes.non_negative, metavar="S",
+                        help="from this time [s] (default: its departure)")
+    replay.add_argument("--end", type=argtypes.positive, metavar="S",
+                        help="to this time [s] (default: the end of the records)")
+    replay.add_argument("--speed", type=argtypes.positive, default=10.0,
+                        help="simulated seconds per second of video (default 10)")
+    replay.add_argument("--fps", type=argtypes.positive_int, default=10,
+                        help="frames per second (default 10)")
+    replay.add_argument("--view", type=argtypes.non_negative, default=60.0, metavar="M",
+                        help="width of the view around the cybercar [m]; 0: the whole map "
+                             "(default 60)")
+    replay.set_defaults(handler=_cmd_replay)
 
     schema = sub.add_parser("schema", help="print the JSON Schema of scenario files")
     schema.add_argument("--markdown", action="store_true",
@@ -175,6 +198,23 @@ def _cmd_report(args: argparse.Namespace, console: Console) -> int:
 
     page = write_report(args.directory, args.out)
     console.print(f"report in {page}")
+    return EXIT_OK
+
+
+def _cmd_replay(args: argparse.Namespace, console: Console) -> int:
+    from cosim.results.replay import ReplayOptions, replay
+
+    options = ReplayOptions(cybercar=args.cybercar, start_s=args.start, end_s=args.end,
+                            speed=args.speed, fps=int(args.fps), view_m=args.view)
+    if console.is_terminal:
+        with Progress(TextColumn("[bold]replay"), BarColumn(), MofNCompleteColumn(),
+                      TimeRemainingColumn(), console=console, transient=True) as bar:
+            task = bar.add_task("frames", total=None)
+            out = replay(args.run_dir, args.out, options,
+                         lambda done, total: bar.update(task, completed=done, total=total))
+    else:
+        out = replay(args.run_dir, args.out, options)
+    console.print(f"animation in {out}")
     return EXIT_OK
 
 

@@ -210,6 +210,7 @@ class Simulation:
                                  scenario.seed, self.run_dir / "demand", self.source)
         self._write_paths()
         self._write_poles()
+        write_json(self.run_dir / "scenario.json", self.scenario.model_dump(mode="json"))
         trajectories = ColumnWriter(self.run_dir / "trajectories.parquet", TRAJECTORY_SCHEMA)
         neighbours = ColumnWriter(self.run_dir / "neighbours.parquet", NEIGHBOUR_SCHEMA)
         events = JsonlWriter(self.run_dir / "events.jsonl")

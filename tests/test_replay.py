@@ -1,0 +1,101 @@
+"""`cosim replay`: a run animated from its records, GIF or MP4, without SUMO."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from cosim import cli
+from cosim.results.replay import ReplayOptions, _read, _Scene, replay
+from cosim.scenario import load_scenario
+from cosim.simulation import run_scenario
+from tests.conftest import TINY_NET
+
+
+@pytest.fixture(scope="module")
+def run_dir(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    directory = tmp_path_factory.mktemp("replay")
+    path = directory / "tiny.yaml"
+    path.write_text(f"""\
+name: tiny
+network: {TINY_NET}
+poles: {TINY_NET.parent / "poles.geojson"}
+duration_s: 30
+seed: 4
+demand: {{pedestrians_per_hour: 1200, vehicles_per_hour: 300}}
+cybercars:
+  - id: cc0
+    route: {{edges: [n2p, p2q, q2r, r2n], loop: true}}
+    depart_s: 2
+  - id: cc1
+    route: {{edges: [w2c, c2e, e2x]}}
+    depart_s: 3
+""")
+    run_scenario(load_scenario(path), directory / "run", source=path)
+    return directory / "run"
+
+
+def test_a_gif_has_a_frame_per_step_of_the_window(run_dir: Path) -> None:
+    from PIL import Image
+
+    out = replay(run_dir, run_dir / "run.gif", ReplayOptions(start_s=10.0, end_s=20.0,
+                                                             speed=5.0, fps=10))
+    assert not list(run_dir.glob("*.tmp.*"))
+    with Image.open(out) as gif:
+        assert gif.n_frames == 21  # 10 s at 5 simulated seconds per second, 10 fps
+        assert gif.size == (720, 720)
+        frames = []
+        for k in (0, 20):
+            gif.seek(k)
+            frames.append(np.asarray(gif.convert("RGB"), dtype=np.int16))
+    assert np.abs(frames[0] - frames[1]).mean() > 1.0  # the view follows the cybercar
+
+
+def test_an_mp4_is_encoded_with_the_bundled_ffmpeg(run_dir: Path) -> None:
+    import imageio_ffmpeg
+
+    out = replay(run_dir, run_dir / "run.mp4", ReplayOptions(start_s=5.0, end_s=15.0,
+                                                             speed=10.0, fps=10))
+    assert out.read_bytes()[4:8] == b"ftyp"
+    frames, seconds = imageio_ffmpeg.count_frames_and_secs(str(out))
+    assert frames == 11 and seconds == pytest.approx(1.1, abs=0.05)
+
+
+def test_frames_show_the_bodies_the_beliefs_and_the_scanner(run_dir: Path) -> None:
+    summary, cars, neighbours, paths, poles = _read(run_dir)
+    scene = _Scene(summary, cars, cars[0], neighbours, paths, poles, ReplayOptions())
+    reflective = people = 0
+    for t in np.arange(5.0, 30.0, 0.5):
+        scene.draw(float(t))
+        car = cars[0]
+        k = car.at(float(t))
+        body = scene.bodies["cc0"].get_xy()[:4]
+        # the footprint is drawn round the true pose: its centre lies ahead of M
+        centre = body.mean(axis=0)
+        assert np.hypot(*(centre - (car.x[k], car.y[k]))) == pytest.approx(
+            0.5 * car.spec.vehicle.length_m - car.spec.vehicle.rear_overhang_m, abs=1e-6)
+        reflective += len(scene.reflective.get_segments())
+        assert scene.people is not None
+        people += len(scene.people.get_paths())
+    assert reflective > 20  # the poles of the loop, seen at 10 Hz
+    assert people > 0
+
+
+def test_bad_requests_are_refused_in_one_line(
+        run_dir: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    cases = [
+        (["replay", str(run_dir), "--out", str(tmp_path / "run.avi")], "expected .gif or .mp4"),
+        (["replay", str(run_dir), "--out", str(tmp_path / "a.gif"), "--cybercar", "cc9"],
+         "no cybercar 'cc9' in this run (it has cc0, cc1)"),
+        (["replay", str(run_dir), "--out", str(tmp_path / "a.gif"), "--start", "50",
+          "--end", "40"], "nothing to animate"),
+        (["replay", str(tmp_path), "--out", str(tmp_path / "a.gif")],
+         "not a run directory"),
+    ]
+    for argv, expected in cases:
+        assert cli.main(argv) == 2
+        err = capsys.readouterr().err.strip().splitlines()
+        assert len(err) == 1 and expected in err[0], err
+    assert not list(tmp_path.glob("*.gif"))
