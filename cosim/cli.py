@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 from collections.abc import Callable, Sequence
 from pathlib import Path
@@ -50,6 +51,14 @@ def _build_parser() -> _Parser:
     run.add_argument("--duration", type=argtypes.positive, metavar="S",
                      help="override the scenario's duration [s]")
     run.add_argument("--quiet", action="store_true", help="print nothing but errors")
+    run.add_argument("--gui", action="store_true",
+                     help="run in sumo-gui (through traci) and draw what the cybercars believe")
+    run.add_argument("--follow", metavar="ID",
+                     help="with --gui: the cybercar the view follows (default: the first)")
+    run.add_argument("--delay", type=argtypes.non_negative, default=0.0, metavar="MS",
+                     help="with --gui: sumo-gui's delay between steps [ms] (default 0)")
+    run.add_argument("--screenshot", type=Path, metavar="FILE.png",
+                     help="with --gui: a picture of the view at the last step")
     run.set_defaults(handler=_cmd_run)
 
     validate = sub.add_parser("validate", help="check a scenario file against its network")
@@ -104,7 +113,8 @@ def _cmd_run(args: argparse.Namespace, console: Console) -> int:
 
     scenario = load_scenario(args.scenario, _overrides(args))
     run_dir = args.out or Path("runs") / f"{scenario.name}-s{scenario.seed}"
-    simulation = Simulation(scenario, run_dir, source=args.scenario)
+    simulation = Simulation(scenario, run_dir, source=args.scenario,
+                            gui=_gui_options(args, scenario))
     show_progress = not args.quiet and console.is_terminal
     if show_progress:
         with Progress(TextColumn("[bold]{task.description}"), BarColumn(),
@@ -124,6 +134,26 @@ def _cmd_run(args: argparse.Namespace, console: Console) -> int:
                          "(summary.json: complete false)\n")
         return EXIT_INTERRUPTED
     return EXIT_OK
+
+
+def _gui_options(args: argparse.Namespace, scenario: Any) -> Any:
+    """The live view asked for, checked before anything starts (None without --gui)."""
+    from cosim.world.live_view import GuiOptions
+
+    if not args.gui:
+        for option in ("follow", "screenshot"):
+            if getattr(args, option) is not None:
+                raise InputError(f"--{option} needs --gui", field=f"--{option}")
+        return None
+    if not (os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")):
+        raise InputError("no display to open sumo-gui on (DISPLAY is not set): run without "
+                         "--gui, or under a virtual screen (xvfb-run cosim run ...)",
+                         field="--gui")
+    ids = [c.id for c in scenario.cybercars]
+    if args.follow is not None and args.follow not in ids:
+        raise InputError(f"no cybercar {args.follow!r} to follow (the scenario has "
+                         f"{', '.join(ids)})", field="--follow")
+    return GuiOptions(follow=args.follow, delay_ms=args.delay, screenshot=args.screenshot)
 
 
 def _progress_to(bar: Progress, task: Any) -> Callable[[float, float], None]:

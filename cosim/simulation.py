@@ -54,10 +54,11 @@ from cosim.world.actors import Actor, ActorState, actors_of, with_truth
 from cosim.world.central import PlannedPath, plan_path
 from cosim.world.demand import generate_demand
 from cosim.world.faults import poles_in_the_world, sensor_faults
+from cosim.world.live_view import GuiOptions, LiveView
 from cosim.world.network import RoadNetwork, load_network
 from cosim.world.poles import load_layout
 from cosim.world.sensors.ladar import TruePoles
-from cosim.world.sumo_bridge import SumoBridge, SumoError, sumo_version
+from cosim.world.sumo_bridge import GuiLaunch, SumoBridge, SumoError, sumo_version
 from poles_gis.database import PoleDatabase
 from poles_gis.layout import Pole
 
@@ -156,7 +157,7 @@ class Simulation:
 
     def __init__(self, scenario: Scenario, run_dir: Path, *, source: Path | None = None,
                  progress: ProgressCallback | None = None,
-                 phase: PhaseCallback | None = None) -> None:
+                 phase: PhaseCallback | None = None, gui: GuiOptions | None = None) -> None:
         self.scenario = scenario
         self.run_dir = run_dir
         self.source = source
@@ -182,7 +183,11 @@ class Simulation:
         self._degraded: dict[str, str | None] = {}
         self.layout = layout
         self.world_poles = world_poles
-        self.bridge = SumoBridge()
+        self.gui = gui
+        self.bridge = SumoBridge(GuiLaunch(gui.delay_ms) if gui is not None else None)
+        self.view: LiveView | None = None
+        self._to_follow: list[str] = []
+        """Cybercars added to SUMO this step, for the live view to follow after it."""
         self.max_persons = 0
         self.max_vehicles = 0
 
@@ -226,12 +231,24 @@ class Simulation:
                                   extra_args=("--pedestrian.striping.jamtime",
                                               repr(scenario.demand.pedestrian_jam_time_s)))
                 self._insert_actors()
+                if self.gui is not None:
+                    self.view = LiveView(self.bridge.api, self.gui.follow)
+                    self.view.draw_poles(self.layout, self.world_poles)
                 self._announce("running")
                 with _stop_requests() as stop:
                     for step in range(steps):
                         if stop:
                             break
-                        self._step(step, trajectories, neighbours, events)
+                        if (self.view is not None and self.gui is not None
+                                and self.gui.screenshot is not None and step == steps - 1):
+                            self.view.screenshot(self.gui.screenshot)
+                        try:
+                            self._step(step, trajectories, neighbours, events)
+                        except Exception as exc:
+                            if not self.bridge.connection_lost(exc):
+                                raise
+                            stop.append("closing the sumo-gui window")
+                            break
                         done = step + 1
                         if self.progress is not None:
                             self.progress(done * scenario.step_length_s, scenario.duration_s)
@@ -309,7 +326,13 @@ class Simulation:
                 self._watch_degraded(car, t_next, events)
                 self._sync(car, t_next, events)
         self._move_actors(t_next, events)
+        if self.view is not None:
+            self.view.update([c for c in self.cars if c.status is Status.DRIVING])
         self.bridge.step()
+        if self.view is not None:
+            for car_id in self._to_follow:
+                self.view.departed(car_id)
+        self._to_follow.clear()
         persons, vehicles = self.bridge.counts()
         self.max_persons = max(self.max_persons, persons)
         self.max_vehicles = max(self.max_vehicles, vehicles)
@@ -378,6 +401,7 @@ class Simulation:
         start = body.state
         self.bridge.insert(car.id, car.follower.remaining_route(), start.x_m, start.y_m,
                            start.heading_rad, 0.0, body.params, SENSING_RADIUS_M)
+        self._to_follow.append(car.id)
         events.write({"t": t, "type": "departure", "cybercar": car.id,
                       "x": start.x_m, "y": start.y_m,
                       "route": list(car.planned.route_edges)})

@@ -1,4 +1,5 @@
-"""The SUMO bridge: the only module that talks to SUMO (through libsumo, in process).
+"""The SUMO bridge: the module that talks to SUMO (through libsumo, in process; through
+traci when the run is shown in sumo-gui, where `live_view.py` draws with the same API).
 
 Frames. cosim works at the middle of the rear axle M, heading psi in radians
 counter-clockwise from east. SUMO places a vehicle by the centre of its *front bumper* and
@@ -22,6 +23,7 @@ from __future__ import annotations
 import contextlib
 import math
 import os
+import shutil
 import sys
 import tempfile
 from collections.abc import Iterator, Sequence
@@ -84,6 +86,33 @@ def rear_axle(x_front_m: float, y_front_m: float, heading: float, params: Vehicl
     """M of a vehicle whose front bumper centre is at (x, y): the inverse of `front_bumper`."""
     a = params.rear_axle_to_front_m
     return x_front_m - a * math.cos(heading), y_front_m - a * math.sin(heading)
+
+
+@dataclass(frozen=True, slots=True)
+class GuiLaunch:
+    """Run in sumo-gui, through traci, instead of in process through libsumo."""
+
+    delay_ms: float = 0.0
+    """sumo-gui's delay between steps [ms] (0: as fast as it can draw)."""
+    window: tuple[int, int] = (1280, 900)
+    """Window size [px]."""
+
+
+def sumo_binary(name: str) -> str:
+    """A SUMO program (sumo, sumo-gui) of the installed eclipse-sumo, else on PATH.
+
+    Raises:
+        SumoError: it is nowhere to be found.
+    """
+    import sumo
+
+    candidate = Path(sumo.__file__).parent / "bin" / name
+    if candidate.is_file():
+        return str(candidate)
+    found = shutil.which(name)
+    if found is None:
+        raise SumoError(f"{name} not found (pip install eclipse-sumo)")
+    return found
 
 
 @dataclass(frozen=True, slots=True, eq=False)
@@ -154,7 +183,15 @@ def _native_output_to(log_path: Path) -> Iterator[None]:
 class SumoBridge:
     """A running SUMO simulation, seen through the cybercars' needs."""
 
-    def __init__(self) -> None:
+    def __init__(self, gui: GuiLaunch | None = None) -> None:
+        self.gui = gui
+        self.api: Any = libsumo
+        """The TraCI API in use: libsumo (in process), or traci (sumo-gui, a process of its
+        own, for the live view); both have the same functions."""
+        if gui is not None:
+            import traci
+
+            self.api = traci
         self._running = False
         self._exit_stack = contextlib.ExitStack()
         self._routes: dict[str, tuple[str, ...]] = {}
@@ -195,20 +232,35 @@ class SumoBridge:
                          f'vClass="{CYBERCAR_VCLASS}" color="255,40,200" '
                          'timeToTeleport="-1"/>\n</additional>\n', encoding="utf-8")
         args += ["--additional-files", str(vtype), *extra_args]
-        self._exit_stack.enter_context(_native_output_to(log_file))
+        if self.gui is None:
+            self._exit_stack.enter_context(_native_output_to(log_file))
+        else:  # sumo-gui is a process of its own; it starts, and closes at the end
+            width, height = self.gui.window
+            args[0] = sumo_binary("sumo-gui")
+            args += ["--start", "true", "--quit-on-end", "true", "--delay",
+                     repr(self.gui.delay_ms), "--window-size", f"{width},{height}"]
         try:
-            libsumo.start(args)
-        except libsumo.TraCIException as exc:
+            self.api.start(args)
+        except (self.api.TraCIException, getattr(self.api, "FatalTraCIError", OSError),
+                OSError) as exc:
             self._exit_stack.close()
             raise SumoError(_one_line(exc)) from None
         self._running = True
+
+    def connection_lost(self, exc: BaseException) -> bool:
+        """Whether `exc` says that sumo-gui went away (its window closed by the user)."""
+        if self.gui is None:
+            return False
+        lost = (getattr(self.api, "FatalTraCIError", ConnectionError), ConnectionError)
+        return isinstance(exc, lost)
 
     def close(self) -> None:
         """Stop SUMO (idempotent)."""
         if self._running:
             self._running = False
-            with contextlib.suppress(libsumo.TraCIException):
-                libsumo.close()
+            with contextlib.suppress(self.api.TraCIException, ConnectionError,
+                                     getattr(self.api, "FatalTraCIError", ConnectionError)):
+                self.api.close()
         self._exit_stack.close()
 
     def __enter__(self) -> SumoBridge:
@@ -220,7 +272,7 @@ class SumoBridge:
     @property
     def time_s(self) -> float:
         """SUMO's current time [s]."""
-        return float(libsumo.simulation.getTime())
+        return float(self.api.simulation.getTime())
 
     def step(self) -> None:
         """Advance SUMO by one step.
@@ -229,18 +281,18 @@ class SumoBridge:
             SumoError: SUMO failed during the step.
         """
         try:
-            libsumo.simulationStep()
-        except libsumo.TraCIException as exc:
+            self.api.simulationStep()
+        except self.api.TraCIException as exc:
             raise SumoError(_one_line(exc)) from None
         self._fresh.clear()
 
     def departed_ids(self) -> tuple[str, ...]:
         """Vehicles SUMO inserted in the last step."""
-        return tuple(libsumo.simulation.getDepartedIDList())
+        return tuple(self.api.simulation.getDepartedIDList())
 
     def counts(self) -> tuple[int, int]:
         """Persons and vehicles currently in the simulation (cybercars included)."""
-        return int(libsumo.person.getIDCount()), int(libsumo.vehicle.getIDCount())
+        return int(self.api.person.getIDCount()), int(self.api.vehicle.getIDCount())
 
     # ------------------------------------------------------------------ cybercars
 
@@ -254,23 +306,23 @@ class SumoBridge:
         """
         route_id = f"{car_id}@route"
         try:
-            libsumo.route.add(route_id, list(route))
-            libsumo.vehicle.add(car_id, route_id, CYBERCAR_TYPE, depart="now",
+            self.api.route.add(route_id, list(route))
+            self.api.vehicle.add(car_id, route_id, CYBERCAR_TYPE, depart="now",
                                 departSpeed="0")
-            libsumo.vehicle.setLength(car_id, params.length_m)
-            libsumo.vehicle.setWidth(car_id, params.width_m)
-            libsumo.vehicle.setMaxSpeed(car_id, max(params.max_speed_mps, 0.1))
-            libsumo.vehicle.setSpeedMode(car_id, _SPEED_MODE_NO_CHECKS)
-            libsumo.vehicle.setLaneChangeMode(car_id, _LANE_CHANGE_MODE_OFF)
-        except libsumo.TraCIException as exc:
+            self.api.vehicle.setLength(car_id, params.length_m)
+            self.api.vehicle.setWidth(car_id, params.width_m)
+            self.api.vehicle.setMaxSpeed(car_id, max(params.max_speed_mps, 0.1))
+            self.api.vehicle.setSpeedMode(car_id, _SPEED_MODE_NO_CHECKS)
+            self.api.vehicle.setLaneChangeMode(car_id, _LANE_CHANGE_MODE_OFF)
+        except self.api.TraCIException as exc:
             raise SumoError(_one_line(exc)) from None
         self._routes[car_id] = tuple(route)
         self._fresh.add(car_id)
         self._params[car_id] = params
         self.place(car_id, x_m, y_m, heading, speed_mps)
-        libsumo.vehicle.subscribeContext(car_id, tc.CMD_GET_PERSON_VARIABLE, sensing_radius_m,
+        self.api.vehicle.subscribeContext(car_id, tc.CMD_GET_PERSON_VARIABLE, sensing_radius_m,
                                          list(_PERSON_VARS))
-        libsumo.vehicle.subscribeContext(car_id, tc.CMD_GET_VEHICLE_VARIABLE,
+        self.api.vehicle.subscribeContext(car_id, tc.CMD_GET_VEHICLE_VARIABLE,
                                          sensing_radius_m, list(_VEHICLE_VARS))
 
     def place(self, car_id: str, x_m: float, y_m: float, heading: float, speed_mps: float,
@@ -287,9 +339,9 @@ class SumoBridge:
             edge, _, idx = lane_hint.rpartition("_")
             index = int(idx)
         try:
-            _move_vehicle(car_id, edge, index, xf, yf, compass_deg(heading))
-            libsumo.vehicle.setSpeed(car_id, speed_mps)
-        except libsumo.TraCIException as exc:
+            _move_vehicle(self.api, car_id, edge, index, xf, yf, compass_deg(heading))
+            self.api.vehicle.setSpeed(car_id, speed_mps)
+        except self.api.TraCIException as exc:
             raise SumoError(_one_line(exc)) from None
 
     def keep_route(self, car_id: str, remaining: Sequence[str]) -> None:
@@ -302,34 +354,34 @@ class SumoBridge:
         wanted = tuple(remaining)
         if not wanted or self._routes.get(car_id) == wanted or car_id in self._fresh:
             return
-        if libsumo.vehicle.getRoadID(car_id) != wanted[0]:
+        if self.api.vehicle.getRoadID(car_id) != wanted[0]:
             return
         try:
-            libsumo.vehicle.setRoute(car_id, list(wanted))
-        except libsumo.TraCIException:
+            self.api.vehicle.setRoute(car_id, list(wanted))
+        except self.api.TraCIException:
             return
         self._routes[car_id] = wanted
 
     def reported_pose(self, car_id: str) -> tuple[float, float, float, str]:
         """Where SUMO has the cybercar: (x of M, y of M, heading, lane id)."""
-        xf, yf = libsumo.vehicle.getPosition(car_id)
-        heading = heading_rad(libsumo.vehicle.getAngle(car_id))
+        xf, yf = self.api.vehicle.getPosition(car_id)
+        heading = heading_rad(self.api.vehicle.getAngle(car_id))
         x, y = rear_axle(xf, yf, heading, self._params[car_id])
-        return x, y, heading, str(libsumo.vehicle.getLaneID(car_id))
+        return x, y, heading, str(self.api.vehicle.getLaneID(car_id))
 
     def route_of(self, car_id: str) -> tuple[str, ...]:
         """The cybercar's current SUMO route."""
-        return tuple(libsumo.vehicle.getRoute(car_id))
+        return tuple(self.api.vehicle.getRoute(car_id))
 
     def remove(self, car_id: str) -> None:
         """Take a cybercar out of SUMO (end of its path)."""
         if self._routes.pop(car_id, None) is None:
             return
         self._params.pop(car_id, None)
-        with contextlib.suppress(libsumo.TraCIException):
-            libsumo.vehicle.unsubscribeContext(car_id, tc.CMD_GET_PERSON_VARIABLE, 0.0)
-            libsumo.vehicle.unsubscribeContext(car_id, tc.CMD_GET_VEHICLE_VARIABLE, 0.0)
-            libsumo.vehicle.remove(car_id, tc.REMOVE_ARRIVED)
+        with contextlib.suppress(self.api.TraCIException):
+            self.api.vehicle.unsubscribeContext(car_id, tc.CMD_GET_PERSON_VARIABLE, 0.0)
+            self.api.vehicle.unsubscribeContext(car_id, tc.CMD_GET_VEHICLE_VARIABLE, 0.0)
+            self.api.vehicle.remove(car_id, tc.REMOVE_ARRIVED)
 
     # ------------------------------------------------------------------ SUMO's own vehicles
 
@@ -344,14 +396,14 @@ class SumoBridge:
         try:
             if type_id is None:
                 type_id = f"cosim_{vclass}"
-                if type_id not in libsumo.vehicletype.getIDList():
-                    libsumo.vehicletype.copy("DEFAULT_VEHTYPE", type_id)
-                    libsumo.vehicletype.setVehicleClass(type_id, vclass)
+                if type_id not in self.api.vehicletype.getIDList():
+                    self.api.vehicletype.copy("DEFAULT_VEHTYPE", type_id)
+                    self.api.vehicletype.setVehicleClass(type_id, vclass)
             route_id = f"{vehicle_id}@route"
-            libsumo.route.add(route_id, list(route))
-            libsumo.vehicle.add(vehicle_id, route_id, type_id, depart="now",
+            self.api.route.add(route_id, list(route))
+            self.api.vehicle.add(vehicle_id, route_id, type_id, depart="now",
                                 departPos=repr(depart_pos_m), departSpeed=repr(depart_speed_mps))
-        except libsumo.TraCIException as exc:
+        except self.api.TraCIException as exc:
             raise SumoError(_one_line(exc)) from None
 
     def add_person(self, person_id: str, edge: str, x_m: float, y_m: float,
@@ -363,13 +415,13 @@ class SumoBridge:
         """
         type_id = f"cosim_person_{diameter_m:.2f}"
         try:
-            if type_id not in libsumo.vehicletype.getIDList():
-                libsumo.vehicletype.copy("DEFAULT_PEDTYPE", type_id)
-                libsumo.vehicletype.setWidth(type_id, diameter_m)
-                libsumo.vehicletype.setLength(type_id, diameter_m)
-            libsumo.person.add(person_id, edge, 0.0, typeID=type_id)
-            libsumo.person.appendWaitingStage(person_id, 1e7)
-        except libsumo.TraCIException as exc:
+            if type_id not in self.api.vehicletype.getIDList():
+                self.api.vehicletype.copy("DEFAULT_PEDTYPE", type_id)
+                self.api.vehicletype.setWidth(type_id, diameter_m)
+                self.api.vehicletype.setLength(type_id, diameter_m)
+            self.api.person.add(person_id, edge, 0.0, typeID=type_id)
+            self.api.person.appendWaitingStage(person_id, 1e7)
+        except self.api.TraCIException as exc:
             raise SumoError(_one_line(exc)) from None
         self._person_radius[type_id] = 0.5 * diameter_m
         self.move_person(person_id, x_m, y_m, heading)
@@ -377,9 +429,9 @@ class SumoBridge:
     def move_person(self, person_id: str, x_m: float, y_m: float, heading: float) -> None:
         """Put a scripted person at (x, y), facing `heading`, for the coming step."""
         try:
-            libsumo.person.moveToXY(person_id, "", x_m, y_m, compass_deg(heading),
+            self.api.person.moveToXY(person_id, "", x_m, y_m, compass_deg(heading),
                                     keepRoute=_KEEP_ROUTE_EXACT)
-        except libsumo.TraCIException as exc:
+        except self.api.TraCIException as exc:
             raise SumoError(_one_line(exc)) from None
 
     def add_scripted_vehicle(self, vehicle_id: str, edge: str, x_m: float, y_m: float,
@@ -391,16 +443,16 @@ class SumoBridge:
         """
         try:
             type_id = f"cosim_car_{length_m:.2f}x{width_m:.2f}"
-            if type_id not in libsumo.vehicletype.getIDList():
-                libsumo.vehicletype.copy("DEFAULT_VEHTYPE", type_id)
-                libsumo.vehicletype.setLength(type_id, length_m)
-                libsumo.vehicletype.setWidth(type_id, width_m)
+            if type_id not in self.api.vehicletype.getIDList():
+                self.api.vehicletype.copy("DEFAULT_VEHTYPE", type_id)
+                self.api.vehicletype.setLength(type_id, length_m)
+                self.api.vehicletype.setWidth(type_id, width_m)
             route_id = f"{vehicle_id}@route"
-            libsumo.route.add(route_id, [edge])
-            libsumo.vehicle.add(vehicle_id, route_id, type_id, depart="now", departSpeed="0")
-            libsumo.vehicle.setSpeedMode(vehicle_id, _SPEED_MODE_NO_CHECKS)
-            libsumo.vehicle.setLaneChangeMode(vehicle_id, _LANE_CHANGE_MODE_OFF)
-        except libsumo.TraCIException as exc:
+            self.api.route.add(route_id, [edge])
+            self.api.vehicle.add(vehicle_id, route_id, type_id, depart="now", departSpeed="0")
+            self.api.vehicle.setSpeedMode(vehicle_id, _SPEED_MODE_NO_CHECKS)
+            self.api.vehicle.setLaneChangeMode(vehicle_id, _LANE_CHANGE_MODE_OFF)
+        except self.api.TraCIException as exc:
             raise SumoError(_one_line(exc)) from None
         self._fresh.add(vehicle_id)
         self.move_vehicle(vehicle_id, x_m, y_m, heading, 0.0, length_m)
@@ -416,13 +468,13 @@ class SumoBridge:
         if vehicle_id in self._fresh:
             return False
         try:
-            lane = str(libsumo.vehicle.getLaneID(vehicle_id))
+            lane = str(self.api.vehicle.getLaneID(vehicle_id))
             edge, _, index = lane.rpartition("_")
             if not edge or edge.startswith(":"):
                 return False
-            libsumo.vehicle.setStop(vehicle_id, edge, libsumo.vehicle.getLanePosition(
+            self.api.vehicle.setStop(vehicle_id, edge, self.api.vehicle.getLanePosition(
                 vehicle_id), int(index), duration=1e7)
-        except (libsumo.TraCIException, ValueError):
+        except (self.api.TraCIException, ValueError):
             return False
         return True
 
@@ -432,28 +484,28 @@ class SumoBridge:
         xf = cx_m + 0.5 * length_m * math.cos(heading)
         yf = cy_m + 0.5 * length_m * math.sin(heading)
         try:
-            _move_vehicle(vehicle_id, "", -1, xf, yf, compass_deg(heading))
-            libsumo.vehicle.setSpeed(vehicle_id, speed_mps)
-        except libsumo.TraCIException as exc:
+            _move_vehicle(self.api, vehicle_id, "", -1, xf, yf, compass_deg(heading))
+            self.api.vehicle.setSpeed(vehicle_id, speed_mps)
+        except self.api.TraCIException as exc:
             raise SumoError(_one_line(exc)) from None
 
     def vehicle_footprint(self, vehicle_id: str) -> tuple[float, float, float, float, float]:
         """A SUMO vehicle's (centre x, centre y, heading, speed, length) now."""
-        xf, yf = libsumo.vehicle.getPosition(vehicle_id)
-        h = heading_rad(libsumo.vehicle.getAngle(vehicle_id))
-        length = float(libsumo.vehicle.getLength(vehicle_id))
+        xf, yf = self.api.vehicle.getPosition(vehicle_id)
+        h = heading_rad(self.api.vehicle.getAngle(vehicle_id))
+        length = float(self.api.vehicle.getLength(vehicle_id))
         return (xf - 0.5 * length * math.cos(h), yf - 0.5 * length * math.sin(h), h,
-                float(libsumo.vehicle.getSpeed(vehicle_id)), length)
+                float(self.api.vehicle.getSpeed(vehicle_id)), length)
 
     def vehicle_ids(self) -> tuple[str, ...]:
         """Ids of every vehicle in SUMO now (cybercars included)."""
-        return tuple(libsumo.vehicle.getIDList())
+        return tuple(self.api.vehicle.getIDList())
 
     # ------------------------------------------------------------------ surroundings
 
     def neighbours(self, car_id: str) -> RoadUsers:
         """Persons and vehicles within the sensing radius of a cybercar (itself excluded)."""
-        results: dict[str, dict[int, Any]] = libsumo.vehicle.getContextSubscriptionResults(
+        results: dict[str, dict[int, Any]] = self.api.vehicle.getContextSubscriptionResults(
             car_id)
         vids: list[str] = []
         vrows: list[tuple[float, float, float, float, float, float]] = []
@@ -487,21 +539,21 @@ class SumoBridge:
     def _radius_of_person_type(self, type_id: str) -> float:
         radius = self._person_radius.get(type_id)
         if radius is None:
-            radius = 0.5 * max(libsumo.vehicletype.getWidth(type_id),
-                               libsumo.vehicletype.getLength(type_id))
+            radius = 0.5 * max(self.api.vehicletype.getWidth(type_id),
+                               self.api.vehicletype.getLength(type_id))
             self._person_radius[type_id] = radius
         return radius
 
 
-def _move_vehicle(vehicle_id: str, edge: str, lane_index: int, x_m: float, y_m: float,
-                  angle_deg: float) -> None:
+def _move_vehicle(api: Any, vehicle_id: str, edge: str, lane_index: int, x_m: float,
+                  y_m: float, angle_deg: float) -> None:
     """moveToXY with an exact position, searching the lanes near it first, then farther."""
     try:
-        libsumo.vehicle.moveToXY(vehicle_id, edge, lane_index, x_m, y_m, angle_deg,
-                                 keepRoute=_KEEP_ROUTE_EXACT, matchThreshold=_MATCH_NEAR_M)
-    except libsumo.TraCIException:
-        libsumo.vehicle.moveToXY(vehicle_id, edge, lane_index, x_m, y_m, angle_deg,
-                                 keepRoute=_KEEP_ROUTE_EXACT)
+        api.vehicle.moveToXY(vehicle_id, edge, lane_index, x_m, y_m, angle_deg,
+                             keepRoute=_KEEP_ROUTE_EXACT, matchThreshold=_MATCH_NEAR_M)
+    except api.TraCIException:
+        api.vehicle.moveToXY(vehicle_id, edge, lane_index, x_m, y_m, angle_deg,
+                             keepRoute=_KEEP_ROUTE_EXACT)
 
 
 def _one_line(exc: BaseException) -> str:

@@ -1,0 +1,109 @@
+"""`cosim run --gui`: the same co-simulation in sumo-gui, with what the cybercars believe
+drawn on it; on a virtual screen (Debian's xvfb), with a screenshot."""
+
+from __future__ import annotations
+
+import shutil
+import subprocess
+from collections.abc import Iterator
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from cosim import cli
+from cosim.world.live_view import BELIEF_COLOUR, covariance_ellipse
+from tests.conftest import TINY_NET
+
+XVFB = shutil.which("Xvfb")
+
+
+def scenario(directory: Path) -> Path:
+    path = directory / "tiny.yaml"
+    path.write_text(f"""\
+name: tiny
+network: {TINY_NET}
+poles: {TINY_NET.parent / "poles.geojson"}
+duration_s: 20
+seed: 5
+demand: {{pedestrians_per_hour: 600}}
+cybercars:
+  - id: cc0
+    route: {{edges: [w2c, c2e, e2x]}}
+    depart_s: 1
+  - id: cc1
+    route: {{edges: [n2p, p2q, q2r, r2n], loop: true}}
+    depart_s: 2
+""")
+    return path
+
+
+@pytest.fixture
+def display() -> Iterator[str]:
+    if XVFB is None:
+        pytest.skip("needs Debian's xvfb (apt install xvfb)")
+    server = subprocess.Popen([XVFB, "-displayfd", "1", "-screen", "0", "1600x1200x24",
+                               "-nolisten", "tcp"], stdout=subprocess.PIPE,
+                              stderr=subprocess.DEVNULL)
+    assert server.stdout is not None
+    number = server.stdout.readline().decode().strip()
+    try:
+        yield f":{number}"
+    finally:
+        server.terminate()
+        server.wait(timeout=10)
+
+
+def test_the_live_view_draws_the_beliefs_and_follows_the_cybercar(
+        display: str, tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setenv("DISPLAY", display)
+    shot = tmp_path / "view.png"
+    path = scenario(tmp_path)
+    assert cli.main(["run", str(path), "--out", str(tmp_path / "run"), "--quiet", "--gui",
+                     "--follow", "cc1", "--screenshot", str(shot)]) == 0
+    summary = (tmp_path / "run" / "summary.json").read_text()
+    assert '"complete": true' in summary
+    from matplotlib.image import imread
+
+    pixels = (imread(shot)[..., :3] * 255).round().astype(int)
+    assert pixels.shape[0] > 400 and pixels.shape[1] > 600
+    # the estimated footprint (cyan) is drawn at the middle of the view: the view follows
+    cyan = np.all(np.abs(pixels - np.array(BELIEF_COLOUR[:3])) < 30, axis=2)
+    rows, cols = np.nonzero(cyan)
+    assert len(rows) > 20
+    h, w = cyan.shape
+    assert abs(rows.mean() - h / 2) < 0.2 * h and abs(cols.mean() - w / 2) < 0.2 * w
+    # and the same run without the view gives the same trajectories
+    assert cli.main(["run", str(path), "--out", str(tmp_path / "plain"), "--quiet"]) == 0
+    import pyarrow.parquet as pq
+
+    with_gui = pq.read_table(tmp_path / "run" / "trajectories.parquet")
+    plain = pq.read_table(tmp_path / "plain" / "trajectories.parquet")
+    assert with_gui.num_rows == plain.num_rows
+    assert np.allclose(with_gui["x"].to_numpy(), plain["x"].to_numpy(), atol=1e-6)
+
+
+def test_without_a_display_it_says_so_in_one_line(
+        tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
+        capsys: pytest.CaptureFixture[str]) -> None:
+    monkeypatch.delenv("DISPLAY", raising=False)
+    monkeypatch.delenv("WAYLAND_DISPLAY", raising=False)
+    path = scenario(tmp_path)
+    assert cli.main(["run", str(path), "--out", str(tmp_path / "run"), "--gui"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "no display to open sumo-gui on" in err[0]
+    assert not (tmp_path / "run").exists()
+    assert cli.main(["run", str(path), "--screenshot", str(tmp_path / "x.png")]) == 2
+    assert "--screenshot needs --gui" in capsys.readouterr().err
+
+
+def test_the_covariance_ellipse_has_the_3_sigma_axes() -> None:
+    cov = np.array([[0.04, 0.0], [0.0, 0.01]])  # 0.2 m along x, 0.1 m along y
+    points = np.array(covariance_ellipse(10.0, 5.0, cov))
+    assert np.abs(points[:, 0] - 10.0).max() == pytest.approx(0.6)
+    assert np.abs(points[:, 1] - 5.0).max() == pytest.approx(0.3, abs=0.01)
+    rotated = np.array([[0.025, 0.015], [0.015, 0.025]])  # axes along the diagonals
+    p = np.array(covariance_ellipse(0.0, 0.0, rotated))
+    r = np.hypot(p[:, 0], p[:, 1])
+    assert r.max() == pytest.approx(3.0 * np.sqrt(0.04), abs=1e-3)
+    assert r.min() == pytest.approx(3.0 * np.sqrt(0.01), abs=0.01)
