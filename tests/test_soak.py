@@ -57,4 +57,7 @@ cybercars:
     assert summary["complete"] is True
     assert summary["sim_time_s"] == pytest.approx(DURATION_S)
     assert all(m["distance_m"] > 0.0 for m in summary["cybercars"].values())
+    print(f"\nsoak: {DURATION_S:g} s simulated; resident memory {memory['early'] / 2**20:.1f} MiB "
+          f"at {EARLY_S:g} s, {memory['end'] / 2**20:.1f} MiB at the end "
+          f"({100.0 * (memory['end'] / memory['early'] - 1.0):+.1f} %)")
     assert memory["end"] <= 1.10 * memory["early"], memory
