@@ -34,6 +34,8 @@ STRAY_COLOUR = (230, 30, 30, 255)
 BELIEF_COLOUR = (0, 220, 255, 255)
 ELLIPSE_COLOUR = (255, 0, 255, 255)
 OBSTACLE_COLOUR = (255, 140, 0, 200)
+VIEW_WIDTH_M = 50.0
+"""About how much of the street the view following a cybercar shows [m]."""
 LAYER = 20
 """Above the roads and the vehicles."""
 
@@ -93,7 +95,10 @@ class LiveView:
             self.follow = car_id
         if car_id == self.follow:
             self.api.gui.trackVehicle(VIEW, car_id)
-            self.api.gui.setZoom(VIEW, 400.0)
+            # sumo-gui's zoom is relative to the whole network in the window (100 %)
+            (xmin, ymin), (xmax, ymax) = self.api.simulation.getNetBoundary()
+            extent = max(xmax - xmin, ymax - ymin, 1.0)
+            self.api.gui.setZoom(VIEW, 100.0 * extent / VIEW_WIDTH_M)
 
     def update(self, cars: Sequence[Any]) -> None:
         """Beliefs, covariance ellipses and tracked obstacles of the driving cybercars."""
