@@ -26,6 +26,7 @@ from rich.table import Table
 
 from cosim import __version__, argtypes, osm_import, poles_cli, sweep
 from cosim.errors import InputError, RunError
+from cosim.results.formatting import format_value
 
 EXIT_OK, EXIT_FAILURE, EXIT_BAD_INPUT = 0, 1, 2
 EXIT_INTERRUPTED = 130
@@ -167,14 +168,7 @@ def _progress_to(bar: Progress, task: Any) -> Callable[[float, float], None]:
     return update
 
 
-def _fmt(value: Any, digits: int = 2) -> str:
-    if value is None:
-        return "-"
-    if isinstance(value, bool):
-        return "yes" if value else "no"
-    if isinstance(value, float):
-        return f"{value:.{digits}f}"
-    return str(value)
+_fmt = format_value
 
 
 def _print_summary(console: Console, summary: dict[str, Any], run_dir: Path) -> None:

@@ -8,3 +8,24 @@ SCENARIOS = ROOT / "scenarios"
 TINY_NET = NETWORKS / "tiny" / "tiny.net.xml"
 OLD_TOWN_NET = NETWORKS / "old_town" / "old_town.net.xml"
 STRAIGHT_NET = NETWORKS / "straight" / "straight.net.xml"
+
+CROSSING = "{edges: [w2c, c2e, e2x]}"
+"""A route of the tiny network: across the crossroads."""
+LOOP = "{edges: [n2p, p2q, q2r, r2n], loop: true}"
+"""A route of the tiny network: round its block, for ever."""
+
+
+def write_tiny_scenario(directory: Path, *, duration_s: float = 30.0, seed: int = 1,
+                        demand: str = "pedestrians_per_hour: 300",
+                        cybercars: tuple[tuple[str, str, float], ...] = (
+                            ("cc0", CROSSING, 2.0), ("cc1", LOOP, 3.0)),
+                        extra: str = "") -> Path:
+    """A scenario on the tiny network, written to `directory/tiny.yaml`: cybercars as
+    (id, route, departure), demand as YAML flow-mapping items, `extra` appended as is."""
+    cars = "".join(f"  - id: {car}\n    route: {route}\n    depart_s: {depart:g}\n"
+                   for car, route, depart in cybercars)
+    path = directory / "tiny.yaml"
+    path.write_text(f"name: tiny\nnetwork: {TINY_NET}\npoles: {TINY_NET.parent / 'poles.geojson'}\n"
+                    f"duration_s: {duration_s:g}\nseed: {seed}\ndemand: {{{demand}}}\n"
+                    f"cybercars:\n{cars}{extra}")
+    return path

@@ -7,28 +7,12 @@ import pandas as pd
 import pytest
 
 import cosim
-from tests.conftest import TINY_NET
+from tests.conftest import write_tiny_scenario
 
 
 @pytest.fixture(scope="module")
 def scenario_file(tmp_path_factory: pytest.TempPathFactory) -> Path:
-    path = tmp_path_factory.mktemp("api") / "tiny.yaml"
-    path.write_text(f"""\
-name: tiny
-network: {TINY_NET}
-poles: {TINY_NET.parent / "poles.geojson"}
-duration_s: 40
-seed: 3
-demand: {{pedestrians_per_hour: 300}}
-cybercars:
-  - id: cc0
-    route: {{edges: [w2c, c2e, e2x]}}
-    depart_s: 2
-  - id: cc1
-    route: {{edges: [n2p, p2q, q2r, r2n], loop: true}}
-    depart_s: 4
-""")
-    return path
+    return write_tiny_scenario(tmp_path_factory.mktemp("api"), duration_s=40, seed=3)
 
 
 @pytest.fixture(scope="module")

@@ -13,29 +13,15 @@ import pytest
 
 from cosim import cli
 from cosim.world.live_view import BELIEF_COLOUR, covariance_ellipse
-from tests.conftest import TINY_NET
+from tests.conftest import CROSSING, LOOP, write_tiny_scenario
 
 XVFB = shutil.which("Xvfb")
 
 
 def scenario(directory: Path) -> Path:
-    path = directory / "tiny.yaml"
-    path.write_text(f"""\
-name: tiny
-network: {TINY_NET}
-poles: {TINY_NET.parent / "poles.geojson"}
-duration_s: 20
-seed: 5
-demand: {{pedestrians_per_hour: 600}}
-cybercars:
-  - id: cc0
-    route: {{edges: [w2c, c2e, e2x]}}
-    depart_s: 1
-  - id: cc1
-    route: {{edges: [n2p, p2q, q2r, r2n], loop: true}}
-    depart_s: 2
-""")
-    return path
+    return write_tiny_scenario(directory, duration_s=20, seed=5,
+                               demand="pedestrians_per_hour: 600",
+                               cybercars=(("cc0", CROSSING, 1), ("cc1", LOOP, 2)))
 
 
 @pytest.fixture

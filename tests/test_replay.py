@@ -11,28 +11,15 @@ from cosim import cli
 from cosim.results.replay import ReplayOptions, _read, _Scene, replay
 from cosim.scenario import load_scenario
 from cosim.simulation import run_scenario
-from tests.conftest import TINY_NET
+from tests.conftest import CROSSING, LOOP, write_tiny_scenario
 
 
 @pytest.fixture(scope="module")
 def run_dir(tmp_path_factory: pytest.TempPathFactory) -> Path:
     directory = tmp_path_factory.mktemp("replay")
-    path = directory / "tiny.yaml"
-    path.write_text(f"""\
-name: tiny
-network: {TINY_NET}
-poles: {TINY_NET.parent / "poles.geojson"}
-duration_s: 30
-seed: 4
-demand: {{pedestrians_per_hour: 1200, vehicles_per_hour: 300}}
-cybercars:
-  - id: cc0
-    route: {{edges: [n2p, p2q, q2r, r2n], loop: true}}
-    depart_s: 2
-  - id: cc1
-    route: {{edges: [w2c, c2e, e2x]}}
-    depart_s: 3
-""")
+    path = write_tiny_scenario(
+        directory, seed=4, demand="pedestrians_per_hour: 1200, vehicles_per_hour: 300",
+        cybercars=(("cc0", LOOP, 2), ("cc1", CROSSING, 3)))
     run_scenario(load_scenario(path), directory / "run", source=path)
     return directory / "run"
 

@@ -14,31 +14,17 @@ from cosim import cli, sweep
 from cosim.results.report import write_report
 from cosim.scenario import load_scenario
 from cosim.simulation import run_scenario
-from tests.conftest import TINY_NET
+from tests.conftest import write_tiny_scenario
 
 CHROMIUM = shutil.which("chromium")
 
 
 def scenario(directory: Path) -> Path:
-    path = directory / "tiny.yaml"
-    path.write_text(f"""\
-name: tiny
-network: {TINY_NET}
-poles: {TINY_NET.parent / "poles.geojson"}
-duration_s: 30
-seed: 2
-demand: {{pedestrians_per_hour: 600, vehicles_per_hour: 200}}
-cybercars:
-  - id: cc0
-    route: {{edges: [w2c, c2e, e2x]}}
-    depart_s: 2
-  - id: cc1
-    route: {{edges: [n2p, p2q, q2r, r2n], loop: true}}
-    depart_s: 3
-faults:
-  - {{type: ladar_dropout, cybercar: cc1, window: {{start_s: 15, end_s: 20}}}}
-""")
-    return path
+    return write_tiny_scenario(
+        directory, duration_s=30, seed=2,
+        demand="pedestrians_per_hour: 600, vehicles_per_hour: 200",
+        extra="faults:\n  - {type: ladar_dropout, cybercar: cc1, "
+              "window: {start_s: 15, end_s: 20}}\n")
 
 
 @pytest.fixture(scope="module")

@@ -32,6 +32,7 @@ from cosim.errors import InputError
 from cosim.metrics.localisation import pose_errors
 from cosim.metrics.safety import EgoTrack, ttc_samples
 from cosim.metrics.tracking import cybercar_rows
+from cosim.results.formatting import format_value
 from cosim.results.plots import nearest_gaps
 
 EVENT_ROWS_MAX = 300
@@ -87,13 +88,7 @@ def _esc(value: Any) -> str:
 
 
 def _fmt(value: Any, digits: int = 3) -> str:
-    if value is None:
-        return "&ndash;"
-    if isinstance(value, bool):
-        return "yes" if value else "no"
-    if isinstance(value, float):
-        return f"{value:.{digits}f}"
-    return _esc(value)
+    return "&ndash;" if value is None else _esc(format_value(value, digits))
 
 
 def _table(header: Sequence[str], rows: Iterable[Sequence[str]], text_columns: int = 1
