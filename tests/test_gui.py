@@ -3,6 +3,7 @@ drawn on it; on a virtual screen (Debian's xvfb), with a screenshot."""
 
 from __future__ import annotations
 
+import os
 import shutil
 import subprocess
 from collections.abc import Iterator
@@ -93,3 +94,46 @@ def test_the_covariance_ellipse_has_the_3_sigma_axes() -> None:
     r = np.hypot(p[:, 0], p[:, 1])
     assert r.max() == pytest.approx(3.0 * np.sqrt(0.04), abs=1e-3)
     assert r.min() == pytest.approx(3.0 * np.sqrt(0.01), abs=0.01)
+
+
+def test_closing_sumo_gui_stops_the_run_like_ctrl_c(
+        display: str, tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    import json
+    import signal
+    import threading
+    import time
+
+    monkeypatch.setenv("DISPLAY", display)
+    path = scenario(tmp_path)
+    path.write_text(path.read_text().replace("duration_s: 20", "duration_s: 600"))
+
+    def sumo_gui() -> list[int]:
+        pids = []
+        for entry in Path("/proc").iterdir():
+            try:
+                command = (entry / "cmdline").read_bytes().split(b"\0")
+            except OSError:
+                continue
+            if command and command[0].endswith(b"sumo-gui") and str(tmp_path).encode() in (
+                    b" ".join(command)):
+                pids.append(int(entry.name))
+        return pids
+
+    def close_the_window() -> None:  # as the window manager would: the process ends
+        for _ in range(300):
+            time.sleep(0.1)
+            if sumo_gui():
+                time.sleep(2.0)
+                for pid in sumo_gui():
+                    os.kill(pid, signal.SIGTERM)
+                return
+
+    closer = threading.Thread(target=close_the_window)
+    closer.start()
+    code = cli.main(["run", str(path), "--out", str(tmp_path / "run"), "--quiet", "--gui"])
+    closer.join()
+    assert code == 130
+    summary = json.loads((tmp_path / "run" / "summary.json").read_text())
+    assert summary["complete"] is False
+    assert summary["reason"].startswith("interrupted by closing the sumo-gui window at t = ")
+    assert 0.0 < summary["sim_time_s"] < 600.0
