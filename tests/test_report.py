@@ -120,3 +120,17 @@ def test_headless_chromium_renders_the_page(run_dir: Path, page: str, tmp_path: 
     # not a blank page: text, tables and plots put dark pixels on most of the page's rows
     dark = (pixels[..., :3].mean(axis=2) < 0.5).mean(axis=1)
     assert (dark > 0.0).mean() > 0.5
+
+
+def test_degraded_stretches_are_read_from_the_events() -> None:
+    from cosim.results.report import _degraded_spans
+
+    events = [{"t": 10.0, "type": "degraded", "cybercar": "a", "speed_limit_mps": 1.0},
+              {"t": 12.0, "type": "degraded", "cybercar": "a", "speed_limit_mps": 0.0},
+              {"t": 12.5, "type": "degraded", "cybercar": "b", "speed_limit_mps": 0.0},
+              {"t": 15.0, "type": "recovered", "cybercar": "a"},
+              {"t": 30.0, "type": "degraded", "cybercar": "a", "speed_limit_mps": 0.0}]
+    assert _degraded_spans(events, "a") == [(10.0, 12.0, 1.0), (12.0, 15.0, 0.0),
+                                            (30.0, float("inf"), 0.0)]
+    assert _degraded_spans(events, "b") == [(12.5, float("inf"), 0.0)]
+    assert _degraded_spans(events, "c") == []

@@ -159,7 +159,8 @@ def run_page(run_dir: Path) -> str:
             continue
         parts += [f"<h2>{_esc(car)}</h2>",
                   _image(_error_figure(rows, car), f"{car} localisation errors"),
-                  _image(_safety_figure(rows, neighbours, car), f"{car} safety")]
+                  _image(_safety_figure(rows, neighbours, car, _degraded_spans(events, car)),
+                         f"{car} safety")]
     parts += ["<h2>Events</h2>", _events_table(events)]
     return _page(f"cosim run: {summary.get('scenario')} seed {summary.get('seed')}",
                  "".join(parts))
@@ -289,7 +290,8 @@ def _map_figure(table: pa.Table, paths: pa.Table | None, poles: pa.Table | None,
 
 def _error_figure(rows: pa.Table, car: str) -> Figure:
     figure = _figure(11, 5)
-    ax_pos, ax_head = figure.add_subplot(2, 1, 1), figure.add_subplot(2, 1, 2)
+    ax_pos = figure.add_subplot(2, 1, 1)
+    ax_head = figure.add_subplot(2, 1, 2, sharex=ax_pos)
     t = rows["t"].to_numpy()
     ex, ey, eh = pose_errors(rows)
     bound = 3.0 * np.sqrt(rows["var_x"].to_numpy() + rows["var_y"].to_numpy())
@@ -309,10 +311,37 @@ def _error_figure(rows: pa.Table, car: str) -> Figure:
     return figure
 
 
-def _safety_figure(rows: pa.Table, neighbours: pa.Table | None, car: str) -> Figure:
+def _degraded_spans(events: list[dict[str, Any]], car: str
+                    ) -> list[tuple[float, float, float]]:
+    """(start, end, speed allowed) of each stretch of degraded mode of a cybercar [s, s,
+    m/s]; a stretch still open at the end of the records ends at infinity."""
+    spans: list[tuple[float, float, float]] = []
+    open_at: tuple[float, float] | None = None
+    for e in sorted((e for e in events if e.get("cybercar") == car
+                     and e.get("type") in ("degraded", "recovered")), key=lambda e: e["t"]):
+        if open_at is not None:
+            spans.append((open_at[0], float(e["t"]), open_at[1]))
+            open_at = None
+        if e["type"] == "degraded":
+            open_at = (float(e["t"]), float(e.get("speed_limit_mps") or 0.0))
+    if open_at is not None:
+        spans.append((open_at[0], float("inf"), open_at[1]))
+    return spans
+
+
+def _safety_figure(rows: pa.Table, neighbours: pa.Table | None, car: str,
+                   degraded: Sequence[tuple[float, float, float]] = ()) -> Figure:
     figure = _figure(11, 6.5)
-    ax_speed, ax_gap, ax_ttc = (figure.add_subplot(3, 1, k) for k in (1, 2, 3))
+    ax_speed = figure.add_subplot(3, 1, 1)
+    ax_gap = figure.add_subplot(3, 1, 2, sharex=ax_speed)
+    ax_ttc = figure.add_subplot(3, 1, 3, sharex=ax_speed)
     t = rows["t"].to_numpy()
+    shown: set[str] = set()
+    for start, end, limit in degraded:
+        label = "degraded: slow" if limit > 0.0 else "degraded: stop"
+        ax_speed.axvspan(start, min(end, float(t[-1])), color="orange" if limit > 0.0
+                         else "red", alpha=0.15, lw=0, label=None if label in shown else label)
+        shown.add(label)
     ax_speed.plot(t, rows["speed"].to_numpy(), lw=1.0, label="speed")
     ax_speed.plot(t, rows["speed_cmd"].to_numpy(), lw=0.6, label="speed command")
     ax_speed.set_ylabel("m/s")
@@ -323,8 +352,8 @@ def _safety_figure(rows: pa.Table, neighbours: pa.Table | None, car: str) -> Fig
         gap_t, gap = nearest_gaps(rows, neighbours, car)
         ax_gap.plot(gap_t, gap, lw=0.8, color="tab:red", label="nearest road user (true)")
         ttc_t, ttc = _ttc_series(rows, neighbours, car)
-        shown = ttc <= TTC_SHOWN_S
-        ax_ttc.scatter(ttc_t[shown], ttc[shown], s=4, color="tab:purple",
+        near = ttc <= TTC_SHOWN_S
+        ax_ttc.scatter(ttc_t[near], ttc[near], s=4, color="tab:purple",
                        label="smallest TTC (true)")
     ax_ttc.axhline(1.5, color="grey", lw=0.6, ls=":", label="conflict threshold 1.5 s")
     ax_gap.set_ylim(0.0, 25.0)
