@@ -1,12 +1,13 @@
 """Mutated scenarios: whatever a file says, `cosim run` ends with 0 or 2, never a traceback.
 
-A valid scenario is mutated at random (a value replaced by one of another type or out of
-range, a key removed, a key added) and run. The run either completes (exit 0, a complete
-summary.json) or is refused (exit 2, one line on stderr, and no run directory that claims
-to be complete).
+A valid scenario (with faults and integrity settings) is mutated at random (a value
+replaced by one of another type or out of range, a key removed, a key added) and run. The
+run either completes (exit 0, a complete summary.json) or is refused (exit 2, one line on
+stderr, and no run directory that claims to be complete).
 """
 
 import json
+import os
 from pathlib import Path
 from typing import Any
 
@@ -27,9 +28,15 @@ VALID: dict[str, Any] = {
     "demand": {"pedestrians_per_hour": 0},
     "cybercars": [{"id": "cc0", "route": {"edges": ["w2c", "c2e"]}, "depart_s": 0.5,
                    "cruise_speed_mps": 3.0,
-                   "localisation": {"mode": "ekf", "calibration_s": 1.0}}],
+                   "localisation": {"mode": "ekf", "calibration_s": 1.0,
+                                    "integrity": {"caution_position_std_m": 0.2}}}],
     "events": [{"type": "stopped_vehicle", "cybercar": "cc0", "at_path_distance_m": 60}],
+    "faults": [{"type": "reflective_jackets", "fraction": 0.2},
+               {"type": "poles_missing", "zone": {"x_m": 0.0, "y_m": 0.0, "radius_m": 30.0}},
+               {"type": "gps_outage", "cybercar": "cc0", "window": {"start_s": 1, "end_s": 3}}],
 }
+EXAMPLES = int(os.environ.get("COSIM_MUTATIONS", "40"))
+"""How many mutants (COSIM_MUTATIONS: more, for a longer search)."""
 
 ODD_VALUES = st.one_of(
     st.none(), st.booleans(), st.integers(-10**12, 10**12),
@@ -63,7 +70,7 @@ def _mutate(data: dict[str, Any], path: tuple[Any, ...], action: str, value: Any
         parent[f"{key}_x"] = value
 
 
-@settings(max_examples=40, deadline=None,
+@settings(max_examples=EXAMPLES, deadline=None,
           suppress_health_check=[HealthCheck.function_scoped_fixture, HealthCheck.too_slow])
 @given(data=st.data())
 def test_a_mutated_scenario_runs_or_is_refused_in_one_line(
