@@ -116,7 +116,8 @@ def test_same_scenario_and_seed_give_identical_outputs(tiny_run: Path, tmp_path:
     scenario_file = tiny_run.parent / "tiny.yaml"
     again = tmp_path / "again"
     run_scenario(load_scenario(scenario_file), again, source=scenario_file)
-    for name in ("trajectories.parquet", "events.jsonl", "paths.parquet", "poles.parquet"):
+    for name in ("trajectories.parquet", "events.jsonl", "paths.parquet", "poles.parquet",
+                 "scenario.json"):
         assert (again / name).read_bytes() == (tiny_run / name).read_bytes(), name
     for demand in (tiny_run / "demand").iterdir():
         assert (again / "demand" / demand.name).read_bytes() == demand.read_bytes()
