@@ -31,7 +31,6 @@ import math
 import re
 import shutil
 import subprocess
-import sys
 import tempfile
 import xml.etree.ElementTree as ET
 from dataclasses import dataclass
@@ -95,15 +94,13 @@ class ImportResult:
 
 
 def find_tool(name: str) -> str:
-    """A SUMO tool (netconvert) next to this interpreter, else on PATH."""
-    candidate = Path(sys.executable).parent / name
-    if candidate.is_file():
-        return str(candidate)
-    found = shutil.which(name)
-    if found is None:
-        raise InputError(f"{name} not found next to {sys.executable} nor on PATH "
-                         "(pip install eclipse-sumo)")
-    return found
+    """A SUMO program (netconvert) of the installed eclipse-sumo, else on PATH."""
+    from cosim.world.sumo_bridge import SumoError, sumo_binary
+
+    try:
+        return sumo_binary(name)
+    except SumoError as exc:
+        raise InputError(str(exc)) from None
 
 
 def _sumo_type_maps() -> Path:
