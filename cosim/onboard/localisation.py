@@ -46,6 +46,10 @@ NEAR_POLE_M = 2.0
 """A detection this close to where a database pole should appear is evidence about the
 pose, whether it passes the gate or not; one farther from every pole is something else
 (a sign, a jacket, a pole missing from the map) and says nothing about the pose."""
+REACQUIRE_JUMP_M = 0.5
+"""After a loss, the vehicle may creep on towards the next pole once one pole agrees, if
+re-acquiring has moved the estimate by no more than this [m]; a larger jump may come from
+a pole misplaced in the map, and the vehicle waits for a second one."""
 REACQUIRE_POLES = 2
 """After a loss, the pose is trusted again once this many poles have been matched in a
 row with none disagreeing (one pole could be one misplaced in the map)."""
@@ -242,6 +246,10 @@ class FilterLocaliser:
         """Why the filter last admitted it was lost (until it is trusted again)."""
         self._agreeing: set[int] | None = None
         """After a loss, the poles matched since, while none disagreed (None: not lost)."""
+        self._kind = ""
+        """What the current distrust is about ("uncertain", "re-acquiring"; "" if none)."""
+        self._correction = [0.0, 0.0]
+        """How far the pole updates have moved the estimate since the loss [m]."""
 
     def start(self, t_s: float, x_m: float, y_m: float, heading_rad: float) -> None:
         """Initial belief, with the configured uncertainty."""
@@ -286,8 +294,9 @@ class FilterLocaliser:
 
     def _assess(self) -> None:
         """Trust from the covariance, with hysteresis (a level is left only once the
-        uncertainty is back below 80 % of its threshold), and none after a loss until
-        `REACQUIRE_POLES` poles have agreed with the pose."""
+        uncertainty is back below 80 % of its threshold); after a loss, none until a pole
+        agrees with the pose, and caution until `REACQUIRE_POLES` poles in a row have (one
+        could be a pole misplaced in the map)."""
         cfg = self.config.integrity
         if cfg is None:
             return
@@ -298,22 +307,27 @@ class FilterLocaliser:
         because = f" ({self._lost_because})" if self._lost_because else ""
         if self._agreeing is not None and len(self._agreeing) >= REACQUIRE_POLES:
             self._agreeing = None
-        if std > stop or self._agreeing is not None:
-            reacquiring = std <= stop
-            reason = self._integrity.reason or ""
-            if trust is not Trust.NONE or reacquiring != reason.startswith("re-acquiring"):
-                why = (f"re-acquiring: fewer than {REACQUIRE_POLES} poles agree"
-                       if reacquiring else
-                       f"position uncertainty {std:.3f} m > {cfg.stop_position_std_m:g} m")
-                self._integrity = Integrity(Trust.NONE, why + because)
+        if std > stop:
+            kind, level = "uncertain", Trust.NONE
+            why = f"position uncertainty {std:.3f} m > {cfg.stop_position_std_m:g} m"
+        elif self._agreeing is not None:
+            kind = "re-acquiring"
+            jump = math.hypot(*self._correction)
+            level = (Trust.CAUTION if self._agreeing and jump <= REACQUIRE_JUMP_M
+                     else Trust.NONE)
+            why = (f"re-acquiring: {len(self._agreeing)} of {REACQUIRE_POLES} poles agree "
+                   "with the pose")
         elif std > caution:
-            if trust is not Trust.CAUTION:
-                self._integrity = Integrity(
-                    Trust.CAUTION, f"position uncertainty {std:.3f} m > "
-                    f"{cfg.caution_position_std_m:g} m{because}")
+            kind, level = "uncertain", Trust.CAUTION
+            why = f"position uncertainty {std:.3f} m > {cfg.caution_position_std_m:g} m"
         else:
             self._integrity = TRUSTED
             self._lost_because = None
+            self._kind = ""
+            return
+        if level is not trust or kind != self._kind:  # a new state: a new reason
+            self._integrity = Integrity(level, why + because)
+            self._kind = kind
 
     def on_gps(self, fix: GpsFix, speed_mps: float) -> None:
         """GPS position (eq. 8) and, on straights at speed, course (eq. 5)."""
@@ -341,8 +355,13 @@ class FilterLocaliser:
             nis = None
             if m.verdict is Verdict.MATCHED and m.pole is not None:
                 xy = self.database.xy[m.pole]
+                x0, y0, _ = self.filter.pose
                 nis = self.filter.pole(m.measured, float(xy[0]), float(xy[1]), m.R).nis
                 matched = True
+                if self._agreeing is not None:
+                    x1, y1, _ = self.filter.pose
+                    self._correction[0] += x1 - x0
+                    self._correction[1] += y1 - y0
             pole_id = self.database.ids[m.pole] if m.pole is not None else None
             self._observations.append(PoleObservation(t_s, m, pole_id, nis))
         self._check_consistency(matches, near)
@@ -391,6 +410,7 @@ class FilterLocaliser:
         self._near.clear()
         self._lost_because = why
         self._agreeing = set()
+        self._correction = [0.0, 0.0]
 
     def _watch_for_loss(self, matched: bool, missed: set[int]) -> None:
         """Re-acquire after many scans that saw poles near where the map puts them but

@@ -8,6 +8,7 @@ import numpy as np
 from cosim.agent import onboard_config
 from cosim.clock import Clock
 from cosim.onboard.localisation import (
+    REACQUIRE_JUMP_M,
     REACQUIRE_POLES,
     FilterLocaliser,
     Trust,
@@ -75,23 +76,52 @@ def test_two_poles_missed_for_ten_scans_make_the_filter_admit_it_is_lost() -> No
     assert loc.integrity.trust is Trust.FULL  # unmonitored
 
 
-def test_after_a_loss_trust_comes_back_only_once_two_poles_agree() -> None:
-    loc = localiser()
-    for k in range(3):  # 1 m off: 6 near detections outside the gate, over 2 poles
-        scan(loc, 0.1 * k, (12.0, 4.0), (14.0, -2.0))
+def test_after_a_loss_one_agreeing_pole_lets_it_creep_and_two_restore_trust() -> None:
+    # standing, one pole leaves 0.33 m of uncertainty (heading and position trade off): a
+    # stop threshold above it, so that only re-acquisition decides
+    loc = localiser(stop_position_std_m=0.5)
+    for k in range(3):  # 0.3 m off: 6 near detections outside the gate, over 2 poles
+        scan(loc, 0.1 * k, (12.0, 3.3), (14.0, -2.7))
     assert loc.relocalisations == 1
     assert loc.integrity.trust is Trust.NONE
     assert "6 of the last 6 pole detections disagreed" in (loc.integrity.reason or "")
-    for k in range(10):  # pole A alone, matched through the open gate
-        scan(loc, 1.0 + 0.1 * k, (12.0, 4.0))
-    assert loc.position_std_m() < 0.16  # confident enough: only re-acquisition holds it
-    assert loc.integrity.trust is Trust.NONE
-    assert "re-acquiring" in (loc.integrity.reason or "")
-    scan(loc, 2.0, (12.0, 4.0), (14.0, -2.0))  # pole B agrees with the new pose
+    for k in range(10):  # pole A alone, matched through the open gate: a 0.3 m correction
+        scan(loc, 1.0 + 0.1 * k, (12.0, 3.3))
+    assert loc.integrity.trust is Trust.CAUTION  # on to the next pole, slowly
+    assert "re-acquiring: 1 of 2 poles agree" in (loc.integrity.reason or "")
+    scan(loc, 2.0, (12.0, 3.3), (14.0, -2.7))  # pole B agrees with the new pose
     assert REACQUIRE_POLES == 2
     assert loc.integrity.trust is Trust.FULL
     x, y, _ = loc.filter.pose
-    assert abs(x) < 0.1 and abs(y + 1.0) < 0.1  # where the vehicle really is
+    assert abs(x) < 0.1 and abs(y + 0.3) < 0.05  # where the vehicle really is
+
+
+def test_a_large_correction_at_re_acquisition_waits_for_a_second_pole() -> None:
+    loc = localiser()
+    for k in range(3):  # 1 m off
+        scan(loc, 0.1 * k, (12.0, 4.0), (14.0, -2.0))
+    for k in range(10):  # pole A alone moves the estimate by about 1 m: it could be a
+        scan(loc, 1.0 + 0.1 * k, (12.0, 4.0))  # pole misplaced in the map
+    assert loc.position_std_m() < 0.16
+    assert REACQUIRE_JUMP_M == 0.5
+    assert loc.integrity.trust is Trust.NONE
+    assert "re-acquiring: 1 of 2 poles agree" in (loc.integrity.reason or "")
+    scan(loc, 2.0, (12.0, 4.0), (14.0, -2.0))  # pole B agrees: it was the pose
+    assert loc.integrity.trust is Trust.FULL
+    x, y, _ = loc.filter.pose
+    assert abs(x) < 0.1 and abs(y + 1.0) < 0.1
+
+
+def test_a_pole_that_disagrees_while_re_acquiring_stops_the_vehicle_again() -> None:
+    loc = localiser(stop_position_std_m=0.5)
+    for k in range(3):
+        scan(loc, 0.1 * k, (12.0, 3.3), (14.0, -2.7))
+    for k in range(5):  # re-acquired on pole A
+        scan(loc, 1.0 + 0.1 * k, (12.0, 3.3))
+    assert loc.integrity.trust is Trust.CAUTION
+    scan(loc, 2.0, (14.0, -1.7))  # pole B, 1 m from where the new pose puts it
+    assert loc.integrity.trust is Trust.NONE
+    assert "re-acquiring: 0 of 2 poles agree" in (loc.integrity.reason or "")
 
 
 def test_pole_detections_that_keep_disagreeing_with_a_confident_pose_are_a_loss() -> None:
