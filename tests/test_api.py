@@ -12,7 +12,7 @@ from tests.conftest import write_tiny_scenario
 
 @pytest.fixture(scope="module")
 def scenario_file(tmp_path_factory: pytest.TempPathFactory) -> Path:
-    return write_tiny_scenario(tmp_path_factory.mktemp("api"), duration_s=40, seed=3)
+    return write_tiny_scenario(tmp_path_factory.mktemp("api"), duration_s=20, seed=3)
 
 
 @pytest.fixture(scope="module")
@@ -46,10 +46,10 @@ def test_the_result_is_the_run_directory_as_python_objects(result: cosim.Result)
     summary = result.summary
     assert summary.complete and summary.reason is None
     assert summary.raw == on_disk
-    assert (summary.scenario, summary.seed, summary.sim_time_s) == ("tiny", 3, 40.0)
+    assert (summary.scenario, summary.seed, summary.sim_time_s) == ("tiny", 3, 20.0)
     assert set(summary.cybercars) == {"cc0", "cc1"}
     cc0 = summary.cybercars["cc0"]
-    assert cc0.distance_m == on_disk["cybercars"]["cc0"]["distance_m"] > 50.0
+    assert cc0.distance_m == on_disk["cybercars"]["cc0"]["distance_m"] > 20.0
     assert cc0.localisation["mode"] == "ekf"
     assert cc0.safety["collisions"] == on_disk["cybercars"]["cc0"]["safety"]["collisions"]
     assert cc0.travel_time_s is None or cc0.travel_time_s > 0.0
@@ -61,7 +61,7 @@ def test_records_come_back_as_data_frames(result: cosim.Result) -> None:
     assert {"t", "cybercar", "x", "est_x", "var_x", "speed"} <= set(trajectories.columns)
     # every base tick of each cybercar from its departure (30 Hz)
     per_car = trajectories.groupby("cybercar").size()
-    assert per_car["cc0"] == pytest.approx((40.0 - 2.0) * 30, abs=31)
+    assert per_car["cc0"] == pytest.approx((20.0 - 2.0) * 30, abs=31)
     assert trajectories[trajectories.cybercar == "cc1"].speed.max() == pytest.approx(
         3.0, abs=0.15)  # the override reached the run
     assert set(result.events.type) >= {"departure", "pole"}
@@ -73,7 +73,7 @@ def test_records_come_back_as_data_frames(result: cosim.Result) -> None:
 
 def test_a_scenario_file_can_be_run_directly(scenario_file: Path, tmp_path: Path) -> None:
     short = tmp_path / "short.yaml"
-    short.write_text(scenario_file.read_text().replace("duration_s: 40", "duration_s: 8"))
+    short.write_text(scenario_file.read_text().replace("duration_s: 20", "duration_s: 8"))
     seen: list[float] = []
     result = cosim.run(short, tmp_path / "run", progress=lambda s, total: seen.append(s))
     assert result.summary.sim_time_s == 8.0

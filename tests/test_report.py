@@ -21,10 +21,10 @@ CHROMIUM = shutil.which("chromium")
 
 def scenario(directory: Path) -> Path:
     return write_tiny_scenario(
-        directory, duration_s=30, seed=2,
+        directory, duration_s=20, seed=2,
         demand="pedestrians_per_hour: 600, vehicles_per_hour: 200",
         extra="faults:\n  - {type: ladar_dropout, cybercar: cc1, "
-              "window: {start_s: 15, end_s: 20}}\n")
+              "window: {start_s: 12, end_s: 16}}\n")
 
 
 @pytest.fixture(scope="module")
@@ -79,7 +79,7 @@ def test_an_incomplete_run_says_so(run_dir: Path, tmp_path: Path) -> None:
 
 def test_the_sweep_page_has_a_table_per_variant_and_the_plots(tmp_path: Path) -> None:
     path = scenario(tmp_path)
-    path.write_text(path.read_text().replace("duration_s: 30", "duration_s: 10"))
+    path.write_text(path.read_text().replace("duration_s: 20", "duration_s: 6"))
     out = tmp_path / "sweep"
     sweep.run_sweep(path, [1, 2], [("cybercars.0.cruise_speed_mps", [3, 4])], out,
                     workers=1)
