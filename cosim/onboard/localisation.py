@@ -7,6 +7,13 @@ name; an unknown name is an error, never a fallback.
 - `gps_odometry`: the same filter without poles;
 - `odometry`: dead reckoning: encoder, steering and gyro only;
 - `ground_truth`: a perfect pose sensor (for ablation studies).
+
+Integrity (the filter modes): the gyro is gated against the odometry, and with
+`IntegrityConfig` the localiser also says how far its pose can be trusted (`Integrity`):
+from the covariance (caution, stop), from the pole detections near their database place
+that fall outside the gate (too many, over two poles, and the filter admits it is lost),
+and, after a loss, from the poles that agree with the re-acquired pose. The vehicle's
+watchdog turns that into slowing down or stopping on its path.
 """
 
 from __future__ import annotations
