@@ -28,6 +28,7 @@ import pyarrow.parquet as pq
 from pydantic import ValidationError
 
 from cosim.errors import InputError, RunError
+from cosim.results.writer import read_jsonl
 from cosim.scenario import Scenario, set_field
 from cosim.scenario import load_scenario as _load_file
 
@@ -153,8 +154,7 @@ class Result:
     @cached_property
     def events(self) -> pd.DataFrame:
         """events.jsonl: departures, arrivals, pole matches, conflicts, collisions, ..."""
-        with (self.run_dir / "events.jsonl").open(encoding="utf-8") as stream:
-            return pd.DataFrame([json.loads(line) for line in stream])
+        return pd.DataFrame(read_jsonl(self.run_dir / "events.jsonl"))
 
 
 def _frame(path: Path) -> pd.DataFrame:

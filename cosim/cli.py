@@ -12,7 +12,7 @@ import os
 import sys
 from collections.abc import Callable, Sequence
 from pathlib import Path
-from typing import Any, NoReturn
+from typing import TYPE_CHECKING, Any, NoReturn
 
 from rich.console import Console
 from rich.progress import (
@@ -27,6 +27,10 @@ from rich.table import Table
 from cosim import __version__, argtypes, osm_import, poles_cli, sweep
 from cosim.errors import InputError, RunError
 from cosim.results.formatting import format_value
+
+if TYPE_CHECKING:
+    from cosim.scenario import Scenario
+    from cosim.world.live_view import GuiOptions
 
 EXIT_OK, EXIT_FAILURE, EXIT_BAD_INPUT = 0, 1, 2
 EXIT_INTERRUPTED = 130
@@ -137,7 +141,7 @@ def _cmd_run(args: argparse.Namespace, console: Console) -> int:
     return EXIT_OK
 
 
-def _gui_options(args: argparse.Namespace, scenario: Any) -> Any:
+def _gui_options(args: argparse.Namespace, scenario: Scenario) -> GuiOptions | None:
     """The live view asked for, checked before anything starts (None without --gui)."""
     from cosim.world.live_view import GuiOptions
 

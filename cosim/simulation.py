@@ -48,7 +48,7 @@ from cosim.metrics.safety import (
 )
 from cosim.metrics.tracking import cybercar_metrics, cybercar_rows
 from cosim.results.plots import plot_localisation, plot_safety
-from cosim.results.writer import ColumnWriter, JsonlWriter, write_json
+from cosim.results.writer import ColumnWriter, JsonlWriter, read_jsonl, write_json
 from cosim.scenario import Scenario, file_sha256, input_files
 from cosim.world.actors import Actor, ActorState, actors_of, with_truth
 from cosim.world.central import PlannedPath, plan_path
@@ -471,7 +471,7 @@ class Simulation:
                  reason: str | None = None) -> dict[str, Any]:
         scenario = self.scenario
         table = pq.read_table(self.run_dir / "trajectories.parquet")
-        events = _read_events(self.run_dir / "events.jsonl")
+        events = read_jsonl(self.run_dir / "events.jsonl")
         cars: dict[str, Any] = {}
         for car in self.cars:
             metrics = cybercar_metrics(table, car.id)
@@ -548,11 +548,6 @@ def _write_observations(car: CybercarAgent, events: JsonlWriter) -> None:
                       "beams": m.detection.beams,
                       "mahalanobis2": m.mahalanobis2 if np.isfinite(m.mahalanobis2) else None,
                       "nis": obs.nis})
-
-
-def _read_events(path: Path) -> list[dict[str, Any]]:
-    with path.open(encoding="utf-8") as stream:
-        return [json.loads(line) for line in stream]
 
 
 def _sha256_text(text: str) -> str:

@@ -35,8 +35,11 @@ from matplotlib.patches import Circle, Polygon, Wedge
 from cosim.errors import InputError
 from cosim.geometry import rectangle_corners
 from cosim.scenario import CybercarSpec
-from cosim.world.sensors.ladar import Ladar, LadarParams, TruePoles, build_scene
+from cosim.world.contacts import footprint
+from cosim.world.physics import VehicleState
+from cosim.world.sensors.ladar import Ladar, TruePoles, build_scene
 from cosim.world.sumo_bridge import RoadUsers
+from cosim.world.vehicle import ladar_params
 
 FORMATS = (".gif", ".mp4")
 TRAIL_S = 20.0
@@ -73,12 +76,8 @@ class _Car:
         return int(np.clip(np.searchsorted(self.t, t_s, side="right") - 1, 0, len(self.t) - 1))
 
     def footprint(self, x: float, y: float, heading: float) -> np.ndarray:
-        v = self.spec.vehicle
-        c = 0.5 * v.length_m - v.rear_overhang_m
-        corners = rectangle_corners(np.array([x + c * np.cos(heading)]),
-                                    np.array([y + c * np.sin(heading)]), np.array([heading]),
-                                    np.array([v.length_m]), np.array([v.width_m]))
-        return np.asarray(corners[0])
+        return footprint(VehicleState(float(x), float(y), float(heading), 0.0),
+                         self.spec.vehicle.to_params())
 
 
 def _read(run_dir: Path) -> tuple[dict[str, Any], list[_Car], Any, Any, Any]:
@@ -254,7 +253,7 @@ class _Scene:
             pad = 20.0
             ax.set_xlim(xs.min() - pad, xs.max() + pad)
             ax.set_ylim(ys.min() - pad, ys.max() + pad)
-        ladar = dataclasses.replace(_ladar_params(followed.spec), range_noise_m=0.0)
+        ladar = dataclasses.replace(ladar_params(followed.spec), range_noise_m=0.0)
         self.ladar = Ladar(ladar, np.random.default_rng(0))
 
     def draw(self, t_s: float) -> None:
@@ -327,7 +326,3 @@ class _Scene:
         self.field.set_theta2(np.degrees(heading) + half)
 
 
-def _ladar_params(spec: CybercarSpec) -> LadarParams:
-    from cosim.world.vehicle import ladar_params
-
-    return ladar_params(spec)

@@ -34,6 +34,7 @@ from cosim.metrics.safety import EgoTrack, ttc_samples
 from cosim.metrics.tracking import cybercar_rows
 from cosim.results.formatting import format_value
 from cosim.results.plots import nearest_gaps
+from cosim.results.writer import read_jsonl
 
 EVENT_ROWS_MAX = 300
 """Events listed in a run's table (pole detections are never listed: they are thousands)."""
@@ -134,8 +135,7 @@ def _read_events(run_dir: Path) -> list[dict[str, Any]]:
     path = run_dir / "events.jsonl"
     if not path.is_file():
         return []
-    with path.open(encoding="utf-8") as stream:
-        return [e for e in map(json.loads, stream) if e.get("type") != "pole"]
+    return [e for e in read_jsonl(path) if e.get("type") != "pole"]
 
 
 def _optional(path: Path) -> pa.Table | None:

@@ -50,6 +50,12 @@ def write_text(path: Path, text: str) -> None:
     _finish(tmp, path)
 
 
+def read_jsonl(path: Path) -> list[dict[str, Any]]:
+    """The records of a JSON-lines file written by `JsonlWriter` (events.jsonl)."""
+    with path.open(encoding="utf-8") as stream:
+        return [json.loads(line) for line in stream]
+
+
 class JsonlWriter:
     """Appends one JSON object per line; the file appears under its name on `close`."""
 

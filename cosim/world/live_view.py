@@ -25,6 +25,8 @@ from typing import Any
 
 import numpy as np
 
+from cosim.world.contacts import footprint
+from cosim.world.physics import VehicleState
 from cosim.world.sensors.ladar import TruePoles
 from poles_gis.layout import Pole
 
@@ -107,14 +109,9 @@ class LiveView:
             pose = onboard.pose
             if pose is None or car.body is None:
                 continue
-            v = car.body.params
-            c = v.rear_axle_to_centre_m
-            cx = pose.x_m + c * math.cos(pose.heading_rad)
-            cy = pose.y_m + c * math.sin(pose.heading_rad)
-            ch, sh = math.cos(pose.heading_rad), math.sin(pose.heading_rad)
-            hl, hw = 0.5 * v.length_m, 0.5 * v.width_m
-            body = [(cx + ch * dx - sh * dy, cy + sh * dx + ch * dy)
-                    for dx, dy in ((hl, hw), (-hl, hw), (-hl, -hw), (hl, -hw))]
+            believed = footprint(VehicleState(pose.x_m, pose.y_m, pose.heading_rad, 0.0),
+                                 car.body.params)
+            body = [(float(x), float(y)) for x, y in believed]
             self._shape(f"{car.id} belief", body, BELIEF_COLOUR, fill=False)
             ellipse = covariance_ellipse(pose.x_m, pose.y_m, pose.covariance[:2, :2])
             self._shape(f"{car.id} 3 sigma", ellipse, ELLIPSE_COLOUR, fill=False)
