@@ -3,7 +3,8 @@ with its pole layout and a starter scenario.
 
 What is written into the output directory ``OUT`` (its name is the network's name ``NAME``):
 
-- ``NAME.osm``: a copy of the source, so that the directory rebuilds on its own;
+- ``NAME.osm`` (or ``NAME.osm.gz`` for a gzipped source, which netconvert reads as it is): a
+  copy of the source, so that the directory rebuilds on its own;
 - ``osmNetconvert.typ.xml``, ``osmNetconvertPedestrians.typ.xml``: SUMO's own type maps
   (speeds, lanes, permissions and sidewalk widths of OSM's highway classes), copied from
   the installed SUMO, and ``cybercars.typ.xml``: what cosim changes in them (cybercars, class
@@ -22,18 +23,28 @@ OSM tags and guessed from the street classes, crossings and walking areas, junct
 where OSM splits one crossroads into several nodes, traffic lights from OSM's signals
 (joined, the simple ones discarded), and only the largest connected part of the network
 (islands of OSM data make routes that do not exist).
+
+The network is read once (sumolib) for the starter route, the poles and the validation. The
+wall time of each phase (netconvert, reading the network, the poles, the starter scenario and
+its validation) is reported, so that a slow import of a large city says where the time goes.
 """
 
 from __future__ import annotations
 
 import argparse
+import gzip
+import io
+import itertools
 import math
 import re
 import shutil
 import subprocess
 import tempfile
+import time
 import xml.etree.ElementTree as ET
-from dataclasses import dataclass
+from collections.abc import Iterator
+from contextlib import contextmanager
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -91,6 +102,8 @@ class ImportResult:
     pole_count: int
     route: tuple[str, str]
     """The starter scenario's (from_edge, to_edge)."""
+    phases_s: dict[str, float] = field(default_factory=dict, compare=False)
+    """Wall time of each phase [s], in order: netconvert, network, poles, scenario."""
 
 
 def find_tool(name: str) -> str:
@@ -113,28 +126,46 @@ def _sumo_type_maps() -> Path:
     return typemap
 
 
+def _is_gzipped(path: Path) -> bool:
+    return path.suffix.lower() == ".gz"
+
+
+def _open_osm(path: Path) -> gzip.GzipFile | io.BufferedReader:
+    return gzip.GzipFile(path, "rb") if _is_gzipped(path) else path.open("rb")
+
+
 def check_osm(path: Path) -> None:
-    """A readable OpenStreetMap XML file, or a one-line InputError."""
+    """A readable OpenStreetMap XML file (gzipped if its name ends in .gz), or a one-line
+    InputError."""
     if not path.is_file():
-        raise InputError("file not found: expected an OpenStreetMap file (.osm)", source=path)
+        raise InputError("file not found: expected an OpenStreetMap file (.osm or .osm.gz)",
+                         source=path)
     try:
-        events = ET.iterparse(path, events=("start",))
-        _event, root = next(events)
-        if root.tag != "osm":
-            raise InputError(f"not an OpenStreetMap file: its root is <{root.tag}>, "
-                             "expected <osm>", source=path)
-        for _event, element in events:  # the whole file, so that netconvert gets valid XML
-            element.clear()
+        with _open_osm(path) as stream:
+            events = ET.iterparse(stream, events=("start",))
+            _event, root = next(events)
+            if root.tag != "osm":
+                raise InputError(f"not an OpenStreetMap file: its root is <{root.tag}>, "
+                                 "expected <osm>", source=path)
+            for _event, element in events:  # the whole file, so that netconvert gets valid XML
+                element.clear()
     except StopIteration:
         raise InputError("empty file: expected an OpenStreetMap file", source=path) from None
     except ET.ParseError as exc:
         raise InputError(f"not valid XML: {exc}", source=path) from None
-    except OSError as exc:
-        raise InputError(f"cannot read: {exc.strerror}", source=path) from None
+    except (OSError, EOFError) as exc:
+        reason = getattr(exc, "strerror", None) or str(exc) or type(exc).__name__
+        raise InputError(f"cannot read: {reason}", source=path) from None
 
 
-def netccfg(name: str) -> str:
-    """The netconvert configuration of network `name` (paths relative to it)."""
+def source_name(name: str, osm: Path) -> str:
+    """The name of the copy of the source `osm` in the directory of network `name`."""
+    return f"{name}.osm.gz" if _is_gzipped(osm) else f"{name}.osm"
+
+
+def netccfg(name: str, osm_file: str | None = None) -> str:
+    """The netconvert configuration of network `name` (paths relative to it), reading
+    `osm_file` (default ``NAME.osm``)."""
     options = "\n".join(f'        <{key} value="{value}"/>'
                         for key, value in NETCONVERT_OPTIONS.items())
     types = ",".join([*SUMO_TYPE_MAPS, "cybercars.typ.xml"])
@@ -144,7 +175,7 @@ def netccfg(name: str) -> str:
      Rebuild with: netconvert -c {name}.netccfg (paths are relative to this file). -->
 <netconvertConfiguration>
     <input>
-        <osm-files value="{name}.osm"/>
+        <osm-files value="{osm_file or f"{name}.osm"}"/>
         <type-files value="{types}"/>
     </input>
     <output>
@@ -165,27 +196,40 @@ def import_osm(osm: Path, out_dir: Path, *, spacing_m: float = 50.0,
         InputError: a bad OSM file, netconvert's error (one line), or a network without a
             street the cybercars may use.
     """
-    check_osm(osm)
-    name = out_dir.name
+    phases: dict[str, float] = {}
+    with _timed(phases, "netconvert"):
+        check_osm(osm)
+        name = out_dir.name
+        try:
+            out_dir.mkdir(parents=True, exist_ok=True)
+        except OSError as exc:
+            raise InputError(f"cannot create the directory: {exc.strerror}",
+                             source=out_dir) from None
+        source = out_dir / source_name(name, osm)
+        if osm.resolve() != source.resolve():
+            shutil.copyfile(osm, source)
+        typemap = _sumo_type_maps()
+        for file in SUMO_TYPE_MAPS:
+            shutil.copyfile(typemap / file, out_dir / file)
+        (out_dir / "cybercars.typ.xml").write_text(CYBERCAR_TYPES, encoding="utf-8")
+        config = out_dir / f"{name}.netccfg"
+        config.write_text(netccfg(name, source.name), encoding="utf-8")
+        net_file = out_dir / f"{name}.net.xml"
+        _netconvert(config, net_file, source, osm)
+    return _finish(net_file, out_dir, name, spacing_m, seed, phases)
+
+
+@contextmanager
+def _timed(phases: dict[str, float], name: str) -> Iterator[None]:
+    """Add the wall time of the block to ``phases[name]`` [s]."""
+    start = time.perf_counter()
     try:
-        out_dir.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        raise InputError(f"cannot create the directory: {exc.strerror}", source=out_dir) from None
-    source = out_dir / f"{name}.osm"
-    if osm.resolve() != source.resolve():
-        shutil.copyfile(osm, source)
-    typemap = _sumo_type_maps()
-    for file in SUMO_TYPE_MAPS:
-        shutil.copyfile(typemap / file, out_dir / file)
-    (out_dir / "cybercars.typ.xml").write_text(CYBERCAR_TYPES, encoding="utf-8")
-    config = out_dir / f"{name}.netccfg"
-    config.write_text(netccfg(name), encoding="utf-8")
-    net_file = out_dir / f"{name}.net.xml"
-    _netconvert(config, net_file, osm)
-    return _finish(net_file, out_dir, name, spacing_m, seed)
+        yield
+    finally:
+        phases[name] = phases.get(name, 0.0) + time.perf_counter() - start
 
 
-def _netconvert(config: Path, net_file: Path, osm: Path) -> None:
+def _netconvert(config: Path, net_file: Path, source: Path, osm: Path) -> None:
     """Run the configuration in a scratch copy of its directory and move the network in
     when it is complete.
 
@@ -193,8 +237,7 @@ def _netconvert(config: Path, net_file: Path, osm: Path) -> None:
     ``networks/`` directory it is run as ``networks/build.py`` runs it (from the directory
     above, on ``networks/NAME/NAME.netccfg``), so that ``build.py --check`` agrees.
     """
-    inputs = [config.parent / f for f in (f"{net_file.stem.removesuffix('.net')}.osm",
-                                          *SUMO_TYPE_MAPS, "cybercars.typ.xml")]
+    inputs = [source, *(config.parent / f for f in (*SUMO_TYPE_MAPS, "cybercars.typ.xml"))]
     layout = (Path("networks", config.parent.name) if config.parent.parent.name == "networks"
               else Path())
     with tempfile.TemporaryDirectory(prefix=".netconvert-", dir=config.parent) as scratch:
@@ -219,30 +262,38 @@ def _netconvert(config: Path, net_file: Path, osm: Path) -> None:
         built.replace(net_file)
 
 
-def _finish(net_file: Path, out_dir: Path, name: str, spacing_m: float,
-            seed: int) -> ImportResult:
-    from poles_gis.formats import write_geojson
-    from poles_gis.layout import generate_layout
-    from poles_gis.network import read_network
-
-    network = load_network(net_file)
-    edges = [e for e in network.net.getEdges(withInternal=False)
-             if e.getFunction() == "" and e.allows(CYBERCAR_VCLASS)]
-    if not edges:
-        raise InputError("no street of this map allows cybercars (nor cars)", source=net_file)
-    route = _starter_route(network, edges)
-    net = read_network(net_file)
-    poles = generate_layout(net, spacing_m=spacing_m, seed=seed)
-    poles_file = out_dir / "poles.geojson"
-    write_geojson(poles_file, poles, net)
-    scenario = out_dir / f"{name}.yaml"
-    _write_scenario(scenario, name, route, seed)
+def _finish(net_file: Path, out_dir: Path, name: str, spacing_m: float, seed: int,
+            phases: dict[str, float]) -> ImportResult:
     from cosim.scenario import load_scenario
     from cosim.simulation import check_events, open_network, plan_cybercars
+    from cosim.world.poles import gis_network
+    from poles_gis.errors import PoleInputError
+    from poles_gis.formats import write_geojson
+    from poles_gis.layout import generate_layout
 
-    starter = load_scenario(scenario)  # what a user runs first must work
-    check_events(starter, plan_cybercars(starter, open_network(starter, scenario), scenario),
-                 scenario)
+    with _timed(phases, "network"):
+        network = load_network(net_file)
+    with _timed(phases, "poles"):
+        net = gis_network(network)
+        try:
+            poles = generate_layout(net, spacing_m=spacing_m, seed=seed)
+        except PoleInputError as exc:
+            raise InputError(exc.message, source=exc.source or net_file,
+                             field=exc.field) from None
+        poles_file = out_dir / "poles.geojson"
+        write_geojson(poles_file, poles, net)
+    with _timed(phases, "scenario"):
+        edges = [e for e in network.net.getEdges(withInternal=False)
+                 if e.getFunction() == "" and e.allows(CYBERCAR_VCLASS)]
+        if not edges:
+            raise InputError("no street of this map allows cybercars (nor cars)",
+                             source=net_file)
+        route = _starter_route(network, edges)
+        scenario = out_dir / f"{name}.yaml"
+        _write_scenario(scenario, name, route, seed)
+        starter = load_scenario(scenario)  # what a user runs first must work
+        check_events(starter, plan_cybercars(starter, open_network(starter, scenario),
+                                             scenario), scenario)
     all_edges = network.net.getEdges(withInternal=True)
     lanes_km = sum(lane.getLength() for e in all_edges if e.getFunction() == ""
                    for lane in e.getLanes()) / 1000.0
@@ -251,7 +302,7 @@ def _finish(net_file: Path, out_dir: Path, name: str, spacing_m: float,
         edges=sum(e.getFunction() == "" for e in all_edges), lanes_km=lanes_km,
         crossings=sum(e.getFunction() == "crossing" for e in all_edges),
         traffic_lights=len(network.net.getTrafficLights()), pole_count=len(poles),
-        route=route)
+        route=route, phases_s=phases)
 
 
 def _starter_route(network: RoadNetwork, edges: list[Any]) -> tuple[str, str]:
@@ -271,7 +322,8 @@ def _starter_route(network: RoadNetwork, edges: list[Any]) -> tuple[str, str]:
         nearest.append(edge)
     pairs = sorted(((a, b) for a in nearest for b in nearest if a is not b),
                    key=lambda p: -math.dist(centre(p[0]), centre(p[1])))
-    for a, b in [*pairs, *((a, b) for a in edges for b in edges if a is not b)]:
+    anywhere = ((a, b) for a in edges for b in edges if a is not b)  # lazily: N^2 pairs
+    for a, b in itertools.chain(pairs, anywhere):
         path, _ = net.getShortestPath(a, b, vClass=CYBERCAR_VCLASS)
         if path is not None and len(path) > 1:
             return str(a.getID()), str(b.getID())
@@ -310,7 +362,7 @@ def add_parser(sub: Any) -> None:
                                       parser_class=type(network))
     osm = commands.add_parser(
         "import-osm", help="a pedestrian-ready network, its poles and a starter scenario")
-    osm.add_argument("osm", type=Path, help="OpenStreetMap file (.osm)")
+    osm.add_argument("osm", type=Path, help="OpenStreetMap file (.osm, or gzipped .osm.gz)")
     osm.add_argument("--out", type=Path, required=True, metavar="DIR",
                      help="directory to write (its name names the network), e.g. networks/NAME")
     osm.add_argument("--spacing", type=argtypes.positive, default=50.0, metavar="M",
@@ -327,5 +379,7 @@ def _cmd_import_osm(args: argparse.Namespace, console: Console) -> int:
         f"{result.crossings} crossings, {result.traffic_lights} traffic lights\n"
         f"{result.poles}: {result.pole_count} poles\n"
         f"{result.scenario}: a starter scenario, one cybercar from {result.route[0]} to "
-        f"{result.route[1]} (cosim run {result.scenario})")
+        f"{result.route[1]} (cosim run {result.scenario})\n"
+        "wall time: " + ", ".join(f"{phase} {seconds:.1f} s"
+                                  for phase, seconds in result.phases_s.items()))
     return 0

@@ -12,7 +12,9 @@ forward coordinate in the vehicle frame is >= 0).
 Each lane is cut into n = ceil(length / step_m) equal intervals; the vehicle is placed at the
 middle of each interval, and an interval counts as covered when a pole is seen from there.
 Lengths, fractions and gaps are sums of whole intervals, so they are exact to within one
-interval (at most ``step_m``) at each end of each covered stretch.
+interval (at most ``step_m``) at each end of each covered stretch. Lane shapes are read through
+`poles_gis.network.clean_shape`: a zero-length lane (real OSM networks have some) is one sample
+of length 0, which weighs nothing in the totals.
 """
 
 from __future__ import annotations
@@ -35,7 +37,15 @@ from numpy.typing import NDArray
 from poles_gis.database import PoleDatabase
 from poles_gis.errors import PoleInputError
 from poles_gis.layout import Pole
-from poles_gis.network import DEFAULT_VCLASS, Lane, Network, as_points, check_vclass
+from poles_gis.network import (
+    DEFAULT_VCLASS,
+    Lane,
+    Network,
+    as_points,
+    check_vclass,
+    lane_shape,
+    query_points,
+)
 
 Stretch = tuple[float, float]
 """(start, end) along a lane, in metres from its start."""
@@ -135,8 +145,7 @@ def coverage(
     results = []
     tree = shapely.STRtree(as_points(xy))
     for lane in chosen:
-        shape = np.asarray(lane.getShape(), dtype=np.float64)[:, :2]
-        length, mid, heading = _samples(shape, step_m)
+        length, mid, heading = _samples(lane_shape(lane), step_m)
         seen = _seen(tree, xy, mid, heading, range_m, fov_deg)
         results.append(_lane_coverage(lane.getID(), length, seen))
     return CoverageReport(tuple(results), range_m, fov_deg, step_m)
@@ -155,7 +164,8 @@ def visible_from(
     This is the test `coverage` applies along lanes, for any path (a cybercar's route, say).
 
     Args:
-        points_xy: N x 2 scanner positions (net coordinates, m).
+        points_xy: N x 2 scanner positions (net coordinates, m); a pose with a non-finite
+            coordinate sees nothing.
         headings_rad: N headings (rad, counter-clockwise from east).
         poles: the pole layout.
         range_m: scanner range (m, > 0).
@@ -193,8 +203,13 @@ def _chosen_lanes(net: Network, vclass: str, lane_ids: Sequence[str] | None) -> 
 
 
 def _pole_xy(poles: PoleDatabase | Sequence[Pole]) -> NDArray[np.float64]:
+    """N x 2 pole positions (m); PoleInputError naming a pole whose position is not finite."""
     if isinstance(poles, PoleDatabase):
         return np.asarray(poles.xy)
+    for pole in poles:
+        if not (math.isfinite(pole.x) and math.isfinite(pole.y)):
+            raise PoleInputError(f"pole {pole.id!r} at ({pole.x}, {pole.y}): expected a "
+                                 "finite position", field="poles")
     return np.array([(p.x, p.y) for p in poles], dtype=np.float64).reshape(-1, 2)
 
 
@@ -221,7 +236,7 @@ def _seen(
     heading: NDArray[np.float64], range_m: float, fov_deg: float,
 ) -> NDArray[np.bool_]:
     """For each sample: is a pole within range and within the field of view ahead?"""
-    sample, pole = tree.query(as_points(mid), predicate="dwithin", distance=range_m)
+    sample, pole = query_points(tree, mid, within_m=range_m)
     v = xy[pole] - mid[sample]
     cos_h, sin_h = np.cos(heading[sample]), np.sin(heading[sample])
     ahead = v[:, 0] * cos_h + v[:, 1] * sin_h
@@ -265,8 +280,7 @@ def plot_coverage(
     figure = Figure(figsize=_figure_size(net.bounds), dpi=150)
     FigureCanvasAgg(figure)
     axes = figure.add_subplot()
-    every_lane = [np.asarray(lane.getShape())[:, :2] for edge in net.sumo.getEdges()
-                  for lane in edge.getLanes()]
+    every_lane = [lane_shape(lane) for edge in net.sumo.getEdges() for lane in edge.getLanes()]
     axes.add_collection(LineCollection(every_lane, colors="#d9d9d9", linewidths=0.6, zorder=1))
     covered, uncovered = _stretch_lines(net, report)
     axes.add_collection(LineCollection(uncovered, colors="#d62728", linewidths=1.2, zorder=2))
@@ -311,7 +325,7 @@ def _stretch_lines(
     covered: list[NDArray[np.float64]] = []
     uncovered: list[NDArray[np.float64]] = []
     for lane in report.lanes:
-        line = shapely.LineString(net.lane(lane.lane_id).getShape())
+        line = shapely.LineString(lane_shape(net.lane(lane.lane_id)))
         for stretches, out in ((lane.covered, covered), (lane.uncovered, uncovered)):
             for a, b in stretches:
                 part = shapely.ops.substring(line, a, b)

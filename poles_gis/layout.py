@@ -40,9 +40,14 @@ node). A straight 500 m two-way street with spacing 50 m thus gets 11 poles on i
 direction used and ``sides="right"`` it gets the 11.
 
 **Filters**, in this order: a pole is dropped if it falls in a junction between two edges of its
-street, if it is nearer than ``offset_m`` to any vehicle lane of the network (internal lanes
-included), if it is inside or on a junction shape, and finally if it is nearer than
-``min_spacing_m`` to a pole kept before it.
+street, if its kerb has no room for it (the kerb line of a short lane with a tight corner
+vanishes when offset by more than the corner's radius: real OSM networks have such lanes), if it
+is nearer than ``offset_m`` to any vehicle lane of the network (internal lanes included), if it
+is inside or on a junction shape, and finally if it is nearer than ``min_spacing_m`` to a pole
+kept before it.
+
+Lane and edge shapes are read through `poles_gis.network.clean_shape`: repeated points and
+zero-length lanes (netconvert writes both on real data) change nothing in the layout.
 """
 
 from __future__ import annotations
@@ -64,10 +69,12 @@ from poles_gis.network import (
     Edge,
     Lane,
     Network,
-    as_points,
     check_vclass,
+    clean_shape,
     is_vehicle_lane,
     lane_lines,
+    lane_shape,
+    query_points,
 )
 
 Side = Literal["right", "left"]
@@ -288,17 +295,22 @@ def _road_units(net: Network, used: Sequence[Edge]) -> list[_Unit]:
 
 def _reverse_of(edge: Edge) -> Edge | None:
     """The edge running the other way over the same geometry, if any (nearest one)."""
-    shape = np.asarray(edge.getRawShape(), dtype=np.float64)[:, :2]
+    shape = _raw_shape(edge)
     best, best_distance = None, REVERSE_TOLERANCE_M
     for other in edge.getToNode().getOutgoing():
         if other.getToNode() is not edge.getFromNode() or other.isSpecial():
             continue
         if not any(is_vehicle_lane(lane) for lane in other.getLanes()):
             continue
-        distance = _shape_distance(shape, np.asarray(other.getRawShape())[::-1, :2])
+        distance = _shape_distance(shape, _raw_shape(other)[::-1])
         if distance <= best_distance:
             best, best_distance = other, distance
     return best
+
+
+def _raw_shape(edge: Edge) -> NDArray[np.float64]:
+    """An edge's geometry between its nodes (N x 2, m), through `clean_shape`."""
+    return clean_shape(edge.getRawShape(), field=f"edge {edge.getID()} shape")
 
 
 def _shape_distance(a: NDArray[np.float64], b: NDArray[np.float64]) -> float:
@@ -381,7 +393,8 @@ class _Links:
         """Heading (rad) of `edge` over its first or last HEADING_WINDOW_M."""
         key = (edge.getID(), at_end)
         if key not in self._headings:
-            self._headings[key] = _heading(edge.getShape(), at_end=at_end)
+            self._headings[key] = _heading(
+                clean_shape(edge.getShape(), field=f"edge {edge.getID()} shape"), at_end=at_end)
         return self._headings[key]
 
 
@@ -390,8 +403,9 @@ def _compatible(first: _Unit, then: _Unit) -> bool:
     return first.key != then.key and (first.behind is None) == (then.behind is None)
 
 
-def _heading(shape: Sequence[tuple[float, float]], *, at_end: bool) -> float:
-    """Heading (rad) over the first or last HEADING_WINDOW_M of a polyline."""
+def _heading(shape: NDArray[np.float64], *, at_end: bool) -> float:
+    """Heading (rad) over the first or last HEADING_WINDOW_M of a polyline (0 for a polyline
+    of length 0)."""
     line = shapely.LineString(shape)
     window = min(HEADING_WINDOW_M, line.length)
     if at_end:
@@ -470,8 +484,7 @@ def _place(
 
 def _length(lane: Lane) -> float:
     """Length of a lane's centre line (m)."""
-    shape = np.asarray(lane.getShape(), dtype=np.float64)[:, :2]
-    return float(np.hypot(*np.diff(shape, axis=0).T).sum())
+    return float(np.hypot(*np.diff(lane_shape(lane), axis=0).T).sum())
 
 
 class _Frame:
@@ -479,7 +492,7 @@ class _Frame:
     the gaps between one lane's end and the next one's start included."""
 
     def __init__(self, lanes: Sequence[Lane]) -> None:
-        shapes = [np.asarray(lane.getShape(), dtype=np.float64)[:, :2] for lane in lanes]
+        shapes = [lane_shape(lane) for lane in lanes]
         self.lengths = np.array([_length(lane) for lane in lanes])
         gaps = np.array([0.0] + [float(np.hypot(*(b[0] - a[-1]))) for a, b in pairwise(shapes)])
         self.starts = np.cumsum(gaps) + np.concatenate([[0.0], np.cumsum(self.lengths)[:-1]])
@@ -521,7 +534,8 @@ def _on_kerbs(
 
     The kerb line of a piece is its lane's centre line offset (mitred) by half the lane width
     plus `offset_m`; a pole is the point of that line nearest to the lane point at `s`, moved
-    outwards (away from that lane point) by its jitter.
+    outwards (away from that lane point) by its jitter. Where the kerb line vanishes (a tight
+    corner of a short lane, a zero-length lane) the position is NaN: no room for a pole.
     """
     used, inverse = np.unique(index, return_inverse=True)
     lanes = [pieces[i].lane for i in used]
@@ -542,7 +556,8 @@ def _on_kerbs(
 
 
 def _longest_line(geometry: shapely.Geometry) -> shapely.LineString:
-    """`geometry` if it is a LineString, else its longest LineString part."""
+    """`geometry` if it is a LineString, else its longest LineString part (an empty
+    LineString if it has none)."""
     if isinstance(geometry, shapely.LineString):
         return geometry
     parts = [g for g in shapely.get_parts(geometry) if isinstance(g, shapely.LineString)]
@@ -550,14 +565,14 @@ def _longest_line(geometry: shapely.Geometry) -> shapely.LineString:
 
 
 def _clear_of_roads(net: Network, candidates: _Candidates, offset_m: float) -> NDArray[np.intp]:
-    """Indices of the candidates clear of every vehicle lane by `offset_m` and of junctions."""
-    points = as_points(candidates.xy)
-    bad = np.asarray(~np.isfinite(candidates.xy).all(axis=1), dtype=bool)
-    near_lane, _ = net.vehicle_lane_index.query(
-        points, predicate="dwithin", distance=offset_m - min(CLEARANCE_TOLERANCE_M, offset_m / 2)
-    )
+    """Indices of the candidates clear of every vehicle lane by `offset_m` and of junctions
+    (a candidate without a position, NaN, is not)."""
+    xy = candidates.xy
+    bad = np.asarray(~np.isfinite(xy).all(axis=1), dtype=bool)
+    near_lane, _ = query_points(net.vehicle_lane_index, xy,
+                                within_m=offset_m - min(CLEARANCE_TOLERANCE_M, offset_m / 2))
     bad[near_lane] = True
-    in_junction, _ = net.junction_index.query(points, predicate="intersects")
+    in_junction, _ = query_points(net.junction_index, xy)
     bad[in_junction] = True
     return np.flatnonzero(~bad)
 

@@ -3,10 +3,19 @@
 Frames and units: *net coordinates* are SUMO's Cartesian coordinates in metres (x east, y north)
 as written in the .net.xml, i.e. the projected coordinates plus the network's ``netOffset``.
 *WGS84* coordinates are longitude and latitude in degrees (EPSG:4326, longitude first).
+
+**Degenerate geometry.** netconvert writes, on real OpenStreetMap data, internal lanes of zero
+length (two identical shape points), shapes with repeated points, walking areas that touch
+themselves and kerbs too tight to offset. Every lane or edge shape that poles_gis turns into
+geometry is read through `clean_shape` (repeated points merged, at least two points kept, a
+non-finite coordinate refused), and point queries go through `query_points`, which never hands
+GEOS a non-finite point (GEOS raises on them).
 """
 
 from __future__ import annotations
 
+import itertools
+import math
 import xml.sax
 from collections.abc import Sequence
 from functools import cached_property
@@ -61,9 +70,80 @@ def as_points(xy: NDArray[np.float64]) -> NDArray[np.object_]:
                       dtype=object).reshape(-1)
 
 
+def query_points(
+    tree: shapely.STRtree, xy: NDArray[np.float64], *, within_m: float | None = None
+) -> tuple[NDArray[np.intp], NDArray[np.intp]]:
+    """The tree geometries that the points of an N x 2 array (net coordinates) intersect, or
+    that lie within `within_m` metres of them; rows with a non-finite coordinate are left out
+    (they match nothing; GEOS would raise on them).
+
+    Returns:
+        (row indices into `xy`, indices of the tree geometries they match), pair by pair.
+    """
+    xy = np.asarray(xy, dtype=np.float64).reshape(-1, 2)
+    finite = np.flatnonzero(np.isfinite(xy).all(axis=1))
+    if len(finite) == 0:
+        return np.empty(0, dtype=np.intp), np.empty(0, dtype=np.intp)
+    points = as_points(xy[finite])
+    if within_m is None:
+        rows, matches = tree.query(points, predicate="intersects")
+    else:
+        rows, matches = tree.query(points, predicate="dwithin", distance=within_m)
+    return np.asarray(finite[rows], dtype=np.intp), np.asarray(matches, dtype=np.intp)
+
+
+REPEATED_POINT_M = 1e-3
+"""Consecutive shape points nearer than this (m) are one point (netconvert writes 0.01 m)."""
+
+
+def clean_shape(points: Sequence[Sequence[float]], *, field: str = "shape",
+                source: Path | str | None = None) -> FloatArray:
+    """A polyline (N x 2, net coordinates, m) without repeated consecutive points.
+
+    A shape that collapses to a single point (a zero-length lane) keeps two copies of it, so
+    that it still makes a LineString (of length 0). Heights (a third coordinate) are dropped.
+
+    Raises:
+        PoleInputError: no point, or a coordinate that is not a finite number (naming `field`
+            and `source`; `check_geometry` finds these when a network is read).
+    """
+    kept: list[tuple[float, float]] = []
+    for point in points:  # a plain loop: shapes have a few points, and this runs per lane
+        x, y = float(point[0]), float(point[1])
+        if not (math.isfinite(x) and math.isfinite(y)):
+            raise PoleInputError("a coordinate is not a finite number", source, field)
+        if kept and math.hypot(x - kept[-1][0], y - kept[-1][1]) < REPEATED_POINT_M:
+            continue
+        kept.append((x, y))
+    if not kept:
+        raise PoleInputError("no point: expected a polyline", source, field)
+    if len(kept) == 1:
+        kept.append(kept[0])
+    return np.array(kept, dtype=np.float64)
+
+
+def lane_shape(lane: Lane) -> FloatArray:
+    """The centre line of a lane through `clean_shape` (N x 2, net coordinates, m)."""
+    return clean_shape(lane.getShape(), field=f"lane {lane.getID()} shape")
+
+
+def check_geometry(sumo_net: Any, source: Path | str) -> None:
+    """PoleInputError naming the first lane or junction of a ``sumolib.net.Net`` whose shape
+    has a coordinate that is not a finite number (``nan``, ``inf``: GEOS cannot use them)."""
+    for edge in sumo_net.getEdges(withInternal=True):
+        for lane in edge.getLanes():
+            if not all(map(math.isfinite, itertools.chain.from_iterable(lane.getShape()))):
+                clean_shape(lane.getShape(), field=f"lane {lane.getID()} shape", source=source)
+    for node in sumo_net.getNodes():
+        outline = node.getShape()
+        if not all(map(math.isfinite, itertools.chain.from_iterable(outline))):
+            clean_shape(outline, field=f"junction {node.getID()} shape", source=source)
+
+
 def lane_lines(lanes: Sequence[Lane]) -> NDArray[np.object_]:
-    """The centre line of each lane (shapely LineStrings, net coordinates)."""
-    shapes = [np.asarray(lane.getShape(), dtype=np.float64)[:, :2] for lane in lanes]
+    """The centre line of each lane (shapely LineStrings, net coordinates), through
+    `clean_shape`: a zero-length lane is a LineString of length 0."""
+    shapes = [lane_shape(lane) for lane in lanes]
     if not shapes:
         return np.empty(0, dtype=object)
     indices = np.repeat(np.arange(len(shapes)), [len(shape) for shape in shapes])
@@ -71,7 +151,8 @@ def lane_lines(lanes: Sequence[Lane]) -> NDArray[np.object_]:
 
 
 def lane_polygons(lanes: Sequence[Lane]) -> NDArray[np.object_]:
-    """The area of each lane: its centre line buffered by half its width (round caps)."""
+    """The area of each lane: its centre line buffered by half its width (round caps); the
+    area of a zero-length lane is the disc of half its width about its point."""
     widths = np.array([lane.getWidth() for lane in lanes], dtype=np.float64)
     return np.asarray(shapely.buffer(lane_lines(lanes), widths / 2.0), dtype=object)
 
@@ -230,16 +311,32 @@ class Network:
 
     @cached_property
     def junction_shapes(self) -> dict[str, BaseGeometry]:
-        """Junction id to its shape (shapely polygon, net coordinates), for shapes with area."""
+        """Junction id to its shape (shapely polygon, net coordinates), for shapes with area.
+
+        An outline is read through `clean_shape`; one that crosses or touches itself is
+        repaired (``make_valid``) and only its polygonal parts are kept.
+        """
         shapes: dict[str, BaseGeometry] = {}
         for node in self.sumo.getNodes():
             outline = node.getShape()
-            if len(outline) < 3:
+            if not outline:
                 continue
-            polygon = shapely.make_valid(shapely.Polygon(outline))
+            ring = clean_shape(outline, field=f"junction {node.getID()} shape",
+                               source=self.source)
+            if len(ring) < 3:
+                continue
+            polygon = _polygonal(shapely.make_valid(shapely.Polygon(ring)))
             if polygon.area > 0.0:
                 shapes[node.getID()] = polygon
         return shapes
+
+
+def _polygonal(geometry: BaseGeometry) -> BaseGeometry:
+    """The polygons of a geometry (the lines and points that ``make_valid`` may leave of a
+    self-touching outline dropped), as one geometry."""
+    parts = [g for g in shapely.get_parts(geometry)
+             if isinstance(g, shapely.Polygon | shapely.MultiPolygon)]
+    return shapely.union_all(parts) if parts else shapely.Polygon()
 
 
 def read_network(path: Path | str) -> Network:
@@ -262,4 +359,5 @@ def read_network(path: Path | str) -> Network:
         ) from error
     if not sumo_net.getEdges(withInternal=False):
         raise PoleInputError("not a SUMO network: it has no edges", path)
+    check_geometry(sumo_net, path)
     return Network(sumo_net, path)

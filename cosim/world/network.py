@@ -1,7 +1,8 @@
 """The road network as the world sees it: a SUMO .net.xml read with sumolib.
 
-Loading checks that the file is a SUMO network; edge and route look-ups fail with a
-one-line `InputError` that names the scenario field and suggests close edge ids.
+Loading checks that the file is a SUMO network whose shapes are finite numbers (GEOS, the
+geometry engine of the pole layouts, cannot use ``nan`` or ``inf``); edge and route look-ups
+fail with a one-line `InputError` that names the scenario field and suggests close edge ids.
 """
 
 from __future__ import annotations
@@ -18,6 +19,8 @@ from typing import Any
 import sumolib
 
 from cosim.errors import InputError
+from poles_gis.errors import PoleInputError
+from poles_gis.network import check_geometry
 
 CYBERCAR_VCLASS = "custom1"
 """SUMO vehicle class of the cybercars: allowed on ordinary roads and in pedestrian zones."""
@@ -125,4 +128,8 @@ def load_network(path: Path) -> RoadNetwork:
         raise InputError(f"not a readable SUMO network ({exc})", source=path) from None
     if not net.getEdges(withInternal=False):
         raise InputError("not a SUMO network: it has no edges", source=path)
+    try:
+        check_geometry(net, path)
+    except PoleInputError as exc:
+        raise InputError(exc.message, source=path, field=exc.field) from None
     return RoadNetwork(path, net)
