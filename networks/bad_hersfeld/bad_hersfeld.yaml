@@ -1,0 +1,18 @@
+# A starter scenario for bad_hersfeld, written by `cosim network import-osm`: one cybercar
+# across the network among some traffic. Run it with: cosim run bad_hersfeld.yaml
+name: bad_hersfeld
+network: bad_hersfeld.net.xml
+poles: poles.geojson
+duration_s: 600
+seed: 1
+demand:
+  pedestrians_per_hour: 600
+  vehicles_per_hour: 200
+  bicycles_per_hour: 30
+cybercars:
+  - id: cc0
+    route: {from_edge: "-23696275#0", to_edge: "-26013133#2"}
+    depart_s: 10
+    cruise_speed_mps: 4.0
+    localisation: {mode: ekf}
+    anticollision: {enabled: true}

@@ -1,0 +1,18 @@
+# A starter scenario for helsinki, written by `cosim network import-osm`: one cybercar
+# across the network among some traffic. Run it with: cosim run helsinki.yaml
+name: helsinki
+network: helsinki.net.xml
+poles: poles.geojson
+duration_s: 600
+seed: 1
+demand:
+  pedestrians_per_hour: 600
+  vehicles_per_hour: 200
+  bicycles_per_hour: 30
+cybercars:
+  - id: cc0
+    route: {from_edge: "117164342#1", to_edge: "-34905748#0"}
+    depart_s: 10
+    cruise_speed_mps: 4.0
+    localisation: {mode: ekf}
+    anticollision: {enabled: true}
