@@ -61,8 +61,8 @@ def override(scenario: Scenario, fields: Mapping[str, Any]) -> Scenario:
     except ValidationError as exc:  # as one line naming the field, like the files' errors
         first = exc.errors()[0]
         where = ".".join(str(part) for part in first["loc"])
-        raise InputError(f"{first['msg']} (got {first.get('input')!r})",
-                         field=where) from None
+        message = str(first["msg"]).removeprefix("Value error, ")
+        raise InputError(f"{message} (got {first.get('input')!r})", field=where) from None
 
 
 @dataclass(frozen=True)
@@ -184,17 +184,22 @@ def run(scenario: Scenario | str | Path, out: str | Path | None = None, *,
         out: the run directory (default: runs/NAME-sSEED, as `cosim run`).
         progress: called as progress(simulated seconds, total seconds) during the run.
 
+    A shortened run is ``override(scenario, {"stop_at_s": T})``: the first T seconds of the
+    full run, record for record (``cosim run --duration T``).
+
     Raises:
-        InputError: bad input found while preparing the run.
+        InputError: bad input found while preparing the run, or an `out` that cannot be
+            a run directory (see `cosim.paths.check_output_dir`).
         RunError: SUMO or the run failed.
     """
+    from cosim.paths import check_output_dir
     from cosim.simulation import Simulation
 
     source = None
     if not isinstance(scenario, Scenario):
         source = Path(scenario)
         scenario = load_scenario(source)
-    run_dir = Path(out) if out is not None else (
-        Path("runs") / f"{scenario.name}-s{scenario.seed}")
+    run_dir = check_output_dir(Path(out) if out is not None else (
+        Path("runs") / f"{scenario.name}-s{scenario.seed}"), "out")
     summary = Simulation(scenario, run_dir, source=source, progress=progress).run()
     return Result(run_dir, Summary.from_json(summary))

@@ -92,7 +92,7 @@ def run_sumo_alone(scenario: Scenario, work_dir: Path,
     routes = generate_demand(scenario.demand, scenario.network, scenario.duration_s,
                              scenario.seed, work_dir / "demand")
     stand_in_file = write_stand_ins(scenario, work_dir / "stand_ins.rou.xml")
-    steps = round(scenario.duration_s / scenario.step_length_s)
+    steps = round(scenario.end_s / scenario.step_length_s)
     bridge = SumoBridge()
     ends: list[float] = []
     max_persons = max_vehicles = 0
@@ -112,7 +112,7 @@ def run_sumo_alone(scenario: Scenario, work_dir: Path,
             max_vehicles = max(max_vehicles, vehicles)
             ends.append(time.perf_counter() - start)
             if progress is not None:
-                progress((step + 1) * scenario.step_length_s, scenario.duration_s)
+                progress((step + 1) * scenario.step_length_s, scenario.end_s)
     finally:
         bridge.close()
     return BaselineRun(steps, ends[-1] if ends else 0.0, ends, max_persons, max_vehicles,

@@ -54,7 +54,9 @@ def _build_parser() -> _Parser:
     run.add_argument("--out", type=Path, help="run directory (default: runs/NAME-sSEED)")
     run.add_argument("--seed", type=argtypes.seed, help="override the scenario's seed")
     run.add_argument("--duration", type=argtypes.positive, metavar="S",
-                     help="override the scenario's duration [s]")
+                     help="stop the run at S seconds, at most the scenario's duration_s (the "
+                          "first S seconds of the full run: the demand stays that of "
+                          "duration_s)")
     run.add_argument("--quiet", action="store_true", help="print nothing but errors")
     run.add_argument("--gui", action="store_true",
                      help="run in sumo-gui (through traci) and draw what the cybercars believe")
@@ -103,21 +105,34 @@ def _build_parser() -> _Parser:
     return parser
 
 
-def _overrides(args: argparse.Namespace) -> dict[str, Any]:
-    out: dict[str, Any] = {}
-    if getattr(args, "seed", None) is not None:
-        out["seed"] = args.seed
-    if getattr(args, "duration", None) is not None:
-        out["duration_s"] = args.duration
-    return out
+def _load_run(args: argparse.Namespace) -> Scenario:
+    """The scenario of `cosim run`, with its --seed and --duration (as ``stop_at_s``).
+
+    Raises:
+        InputError: a bad scenario, or a --duration longer than its ``duration_s``.
+    """
+    from cosim.scenario import load_scenario
+
+    overrides: dict[str, Any] = {}
+    if args.seed is not None:
+        overrides["seed"] = args.seed
+    scenario = load_scenario(args.scenario, overrides)
+    if args.duration is None:
+        return scenario
+    if args.duration > scenario.duration_s:
+        raise InputError(f"{args.duration:g} s is longer than the scenario's duration_s "
+                         f"({scenario.duration_s:g} s): --duration stops a run early; to "
+                         "make it longer, change duration_s", field="--duration")
+    return load_scenario(args.scenario, {**overrides, "stop_at_s": args.duration})
 
 
 def _cmd_run(args: argparse.Namespace, console: Console) -> int:
-    from cosim.scenario import load_scenario
+    from cosim.paths import check_output_dir
     from cosim.simulation import Simulation
 
-    scenario = load_scenario(args.scenario, _overrides(args))
-    run_dir = args.out or Path("runs") / f"{scenario.name}-s{scenario.seed}"
+    scenario = _load_run(args)
+    run_dir = check_output_dir(args.out or Path("runs") / f"{scenario.name}-s{scenario.seed}",
+                               "--out")
     simulation = Simulation(scenario, run_dir, source=args.scenario,
                             gui=_gui_options(args, scenario))
     show_progress = not args.quiet and console.is_terminal
@@ -125,7 +140,7 @@ def _cmd_run(args: argparse.Namespace, console: Console) -> int:
         with Progress(TextColumn("[bold]{task.description}"), BarColumn(),
                       TextColumn("{task.completed:>7.1f}/{task.total:.0f} s"),
                       TimeRemainingColumn(), console=console, transient=True) as bar:
-            task = bar.add_task(scenario.name, total=scenario.duration_s)
+            task = bar.add_task(scenario.name, total=scenario.end_s)
             simulation.progress = _progress_to(bar, task)
             simulation.phase = lambda what: bar.update(
                 task, description=f"{scenario.name}: {what}")
@@ -176,12 +191,15 @@ _fmt = format_value
 
 
 def _print_summary(console: Console, summary: dict[str, Any], run_dir: Path) -> None:
+    simulated, duration = summary["sim_time_s"], summary["duration_s"]
+    of = f" of {duration:.0f}" if simulated < duration else ""
+    sumo = summary["sumo"]
     console.print(
         f"[bold]{summary['scenario']}[/] seed {summary['seed']}: "
-        f"{summary['sim_time_s']:.0f} s simulated in {summary['wall_time_s']:.1f} s "
+        f"{simulated:.0f}{of} s simulated in {summary['wall_time_s']:.1f} s "
         f"(x{summary['real_time_factor']:.1f} real time); up to "
-        f"{summary['sumo']['max_persons']} persons and {summary['sumo']['max_vehicles']} "
-        "vehicles in SUMO")
+        f"{sumo['max_persons']} persons and {sumo['max_vehicles']} vehicles in SUMO, "
+        f"{sumo['collisions']} collision(s) among SUMO's own road users")
     table = Table(show_edge=False, header_style="bold")
     for column in ("cybercar", "done", "distance m", "speed m/s", "path RMS/max m",
                    "localisation", "pose RMS/max m", "collisions/at fault", "min TTC s"):

@@ -736,7 +736,11 @@ class Scenario(StrictModel):
     """Reflective-pole layout (GeoJSON or CSV, see `cosim poles`): the poles that stand in the
     world, and the cybercars' GIS pole database."""
     duration_s: float = Field(600.0, gt=0.0, le=7 * 86_400.0)
-    """Simulated time [s]."""
+    """Simulated time [s]; the background demand departs over it."""
+    stop_at_s: float | None = Field(None, gt=0.0, le=7 * 86_400.0)
+    """Stop the run at this time [s], at most `duration_s` (`cosim run --duration`): the
+    demand is still made for `duration_s`, so the run is the beginning of the full run,
+    record for record. None: run to `duration_s`."""
     seed: int = Field(1, ge=0, le=2**31 - 1)
     """Seed of every random generator of the run, SUMO's included."""
     step_length_s: float = Field(0.1, gt=0.0, le=1.0)
@@ -778,6 +782,20 @@ class Scenario(StrictModel):
                 raise ValueError(f"events[{i}].id: {name!r} is used twice")
             ids.add(name)
         return events
+
+    @field_validator("stop_at_s")
+    @classmethod
+    def _stop_within_the_run(cls, value: float | None, info: ValidationInfo) -> float | None:
+        duration = info.data.get("duration_s")
+        if value is not None and duration is not None and value > duration:
+            raise ValueError(f"stop_at_s {value:g} s is after the end of the run (duration_s "
+                             f"{duration:g} s): a run can only be stopped early")
+        return value
+
+    @property
+    def end_s(self) -> float:
+        """When the run stops [s]: `stop_at_s`, or `duration_s` without it."""
+        return self.stop_at_s if self.stop_at_s is not None else self.duration_s
 
     @field_validator("step_length_s")
     @classmethod

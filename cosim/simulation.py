@@ -147,7 +147,7 @@ def true_poles(poles: list[Pole]) -> TruePoles:
 
 
 ProgressCallback = Callable[[float, float], None]
-"""Called with (simulated time, duration) [s] as the run advances."""
+"""Called with (simulated time, time the run stops at) [s] as the run advances."""
 PhaseCallback = Callable[[str], None]
 """Called with a short description of what the run is doing, when that changes."""
 
@@ -194,7 +194,8 @@ class Simulation:
     # ------------------------------------------------------------------ run
 
     def run(self) -> dict[str, Any]:
-        """Run to the end; returns the summary (also written to summary.json).
+        """Run to the end (`Scenario.end_s`: `stop_at_s`, else `duration_s`); returns the
+        summary (also written to summary.json).
 
         Ctrl-C (SIGINT) or SIGTERM stops the run at the end of the current step: what was
         recorded is written out and measured, and summary.json says `"complete": false`
@@ -219,7 +220,7 @@ class Simulation:
         trajectories = ColumnWriter(self.run_dir / "trajectories.parquet", TRAJECTORY_SCHEMA)
         neighbours = ColumnWriter(self.run_dir / "neighbours.parquet", NEIGHBOUR_SCHEMA)
         events = JsonlWriter(self.run_dir / "events.jsonl")
-        steps = round(scenario.duration_s / scenario.step_length_s)
+        steps = round(scenario.end_s / scenario.step_length_s)
         done = 0
         stop: list[str] = []
         try:
@@ -251,7 +252,7 @@ class Simulation:
                             break
                         done = step + 1
                         if self.progress is not None:
-                            self.progress(done * scenario.step_length_s, scenario.duration_s)
+                            self.progress(done * scenario.step_length_s, scenario.end_s)
             except SumoError as exc:
                 raise RunError(f"SUMO failed: {exc}") from None
             finally:
@@ -494,6 +495,7 @@ class Simulation:
             "scenario": scenario.name,
             "seed": scenario.seed,
             "sim_time_s": sim_time_s,
+            "duration_s": scenario.duration_s,
             "wall_time_s": wall_s,
             "real_time_factor": sim_time_s / wall_s if wall_s > 0 else None,
             "cosim_version": __version__,
@@ -502,7 +504,8 @@ class Simulation:
                 "scenario_sha256": _sha256_text(scenario_json),
                 "files": {p.name: file_sha256(p) for p in input_files(scenario)},
             },
-            "sumo": {"max_persons": self.max_persons, "max_vehicles": self.max_vehicles},
+            "sumo": {"max_persons": self.max_persons, "max_vehicles": self.max_vehicles,
+                     "collisions": self.bridge.sumo_collisions},
             "cybercars": cars,
         }
 

@@ -3,7 +3,17 @@
 A sweep is the cartesian product of the seeds and of the values of each ``--set`` option:
 ``--set cybercars.0.cruise_speed_mps=3,4 --set cybercars.*.localisation.mode=ekf,odometry``
 makes four variants, each run once per seed. Every (variant, seed) is one run, written to
-``OUT/runs/<variant>/seed-<n>/`` (a complete run directory, as ``cosim run`` writes it).
+``OUT/runs/<directory>/seed-<n>/`` (a complete run directory, as ``cosim run`` writes it).
+``--duration T`` stops every run at T seconds (the scenario's ``stop_at_s``).
+
+A variant has a readable name, ``key=value,key=value`` as the --set options give it
+(``cybercars.0.cruise_speed_mps=3,cybercars.*.localisation.mode=ekf``), shown in every
+output, and a directory name that SUMO and every file system take as it is
+(`variant_slug`): ``key=value+key=value`` with ``*`` written ``all``, made of lower-case
+letters, digits and ``. _ = + -`` only, else shortened and ended with a digest of the
+variant (no commas, which SUMO splits file lists on; no upper case, which a
+case-insensitive file system would merge). ``OUT/runs/<directory>/variant.json`` holds the
+readable name and the values.
 
 Execution. libsumo allows one simulation per process, so every run happens in a worker
 process, one after the other in each worker:
@@ -26,12 +36,13 @@ the runs whose ``summary.json`` is complete and was made from the same inputs (s
 
 Outputs in ``OUT``, each written atomically (``NAME.tmp`` renamed over ``NAME``):
 
-- ``results.csv``: one row per run, in plan order (variant, then seed): ``variant`` (the
-  run directory's name), one column per ``--set`` field path (its value), ``seed``,
-  ``status`` (ok, skipped-done, failed), ``error``, ``wall_time_s``, then the run metrics in
-  alphabetical order (see `run_metrics`). Everything but ``wall_time_s`` (and ``status``,
-  ``ok`` on the run that made a result and ``skipped-done`` on later ones) depends only on
-  the runs' summary.json files, whatever the executor and the number of workers.
+- ``results.csv``: one row per run, in plan order (variant, then seed): ``variant`` (its
+  readable name), one column per ``--set`` field path (its value), ``seed``, ``status``
+  (ok, skipped-done, failed), ``error``, ``run_dir`` (``runs/<directory>/seed-<n>``),
+  ``wall_time_s``, then the run metrics in alphabetical order (see `run_metrics`).
+  Everything but ``wall_time_s`` (and ``status``, ``ok`` on the run that made a result and
+  ``skipped-done`` on later ones) depends only on the runs' summary.json files, whatever
+  the executor and the number of workers.
 - ``summary.md``: a header (scenario, seeds, variants, the aggregation rule), then per
   variant a table ``metric | n | mean | 95 % CI | min | max`` over its seeds; the confidence
   interval is Student's t on the per-run values (n >= 2).
@@ -45,8 +56,8 @@ block of summary.json is a metric named by its dotted path (``distance_m``,
 values (nulls left out) are then summed for counts (``collisions``, ``collisions_at_fault``,
 ``emergency_stops``, ``conflicts*``, ``poles_*``), the minimum is taken for minima (``min_*``,
 ``*_min_*``, e.g. ``post_encroachment_time_min_s``), the maximum for maxima (``max_*``,
-``*_max_*``), and the mean for everything else. The run-level ``sumo.max_persons`` and
-``sumo.max_vehicles`` are added as they are.
+``*_max_*``), and the mean for everything else. The run-level ``sumo.max_persons``,
+``sumo.max_vehicles`` and ``sumo.collisions`` are added as they are.
 """
 
 from __future__ import annotations
@@ -81,13 +92,16 @@ from rich.progress import (
     TimeRemainingColumn,
 )
 
+from cosim import argtypes
 from cosim.errors import InputError, RunError
-from cosim.results.writer import write_text
+from cosim.paths import check_output_dir
+from cosim.results.writer import write_json, write_text
 
 __all__ = ["FAILED", "HEADLINE_METRICS", "OK", "SKIPPED_DONE", "WALL_CLOCK_COLUMNS",
            "RunOutcome", "RunSpec", "Stats", "SweepResult", "add_parser", "aggregation",
            "cmd_sweep", "describe", "execute", "parse_seeds", "parse_sets", "plan_runs",
-           "run_metrics", "run_sweep", "scalar_text", "t_quantile_975", "variant_slug"]
+           "run_metrics", "run_sweep", "scalar_text", "t_quantile_975", "variant_name",
+           "variant_slug"]
 
 OK, SKIPPED_DONE, FAILED = "ok", "skipped-done", "failed"
 """Statuses of a run: made now, found complete from an earlier sweep, failed."""
@@ -113,13 +127,15 @@ HEADLINE_METRICS = (
 )
 """Metrics plotted in plots/, when the runs have them."""
 
-FIXED_COLUMNS = ("seed", "status", "error", "wall_time_s")
+FIXED_COLUMNS = ("seed", "status", "error", "run_dir", "wall_time_s")
 """results.csv columns between the variant parameters and the metrics."""
 WALL_CLOCK_COLUMNS = ("wall_time_s",)
 """results.csv columns that depend on the machine, not on the runs' inputs."""
 
 _COUNT_LEAVES = frozenset({"collisions", "collisions_at_fault", "emergency_stops"})
 _SLUG_MAX = 80
+_DIR_PART = re.compile(r"[a-z0-9._=\-]+")
+"""A ``key=value`` that a variant's directory name can hold as it is."""
 _DEATHS_BEFORE_GIVING_UP = 3
 _SEEDS_RE = re.compile(r"^\s*(\d+)\s*(?:-\s*(\d+)\s*)?$")
 
@@ -135,11 +151,12 @@ class RunSpec:
         scenario: the scenario file (absolute).
         seed: the run's seed (overrides the scenario's).
         params: the variant: (dotted field path, value) pairs, in --set order.
-        variant: the variant's slug, the name of its directory.
+        variant: the variant's directory name (`variant_slug`).
         variant_index: position of the variant in the plan.
         out_dir: the sweep's output directory.
         inputs_sha256: digest of the run's inputs (the ``inputs`` of its summary.json), to
             recognise a complete earlier run of the same inputs; None: any complete run.
+        stop_at_s: the time the run stops at [s] (``--duration``), None: the scenario's.
     """
 
     scenario: Path
@@ -149,6 +166,7 @@ class RunSpec:
     variant_index: int
     out_dir: Path
     inputs_sha256: str | None = None
+    stop_at_s: float | None = None
 
     @property
     def run_dir(self) -> Path:
@@ -156,14 +174,22 @@ class RunSpec:
         return self.out_dir / "runs" / self.variant / f"seed-{self.seed}"
 
     @property
+    def variant_name(self) -> str:
+        """The variant's readable name (`variant_name`)."""
+        return variant_name(self.params)
+
+    @property
     def overrides(self) -> dict[str, Any]:
-        """Field overrides for `load_scenario`: the variant's and the seed."""
-        return {**dict(self.params), "seed": self.seed}
+        """Field overrides for `load_scenario`: the variant's, the seed, ``stop_at_s``."""
+        out = {**dict(self.params), "seed": self.seed}
+        if self.stop_at_s is not None:
+            out["stop_at_s"] = self.stop_at_s
+        return out
 
     @property
     def label(self) -> str:
-        """``variant seed n``, for messages."""
-        return f"{self.variant} seed {self.seed}"
+        """``variant seed n``, for messages (the readable name)."""
+        return f"{self.variant_name} seed {self.seed}"
 
 
 def scalar_text(value: Any) -> str:
@@ -251,22 +277,34 @@ def parse_seeds(text: str) -> list[int]:
     return sorted(seeds)
 
 
-def variant_slug(params: Sequence[tuple[str, Any]]) -> str:
-    """The directory name of a variant: ``key=value,key=value`` (``*`` written ``all``).
+def variant_name(params: Sequence[tuple[str, Any]]) -> str:
+    """The readable name of a variant: ``key=value,key=value`` as the --set options give it;
+    ``base`` for a sweep without --set."""
+    if not params:
+        return "base"
+    return ",".join(f"{key}={scalar_text(value)}" for key, value in params)
 
-    Stable and filesystem-safe: when the text has other characters than letters, digits and
-    ``. _ = , + -``, or is longer than 80 characters, it is shortened and ends with a digest
-    of the variant. A sweep without --set has the single variant ``base``.
+
+def variant_slug(params: Sequence[tuple[str, Any]]) -> str:
+    """The directory name of a variant: ``key=value+key=value`` (``*`` written ``all``).
+
+    Stable, distinct for distinct variants, and safe for SUMO's option parser and for every
+    file system: made of lower-case letters, digits and ``. _ = + -`` only, at most 80
+    characters, never ending with a dot. Any other variant (other characters, upper case, a
+    ``+`` in a value, a longer text) is shortened and ends with a digest of the variant. A
+    sweep without --set has the single variant ``base``.
     """
     if not params:
         return "base"
-    raw = ",".join(f"{key}={scalar_text(value)}" for key, value in params)
-    text = ",".join(f"{key.replace('*', 'all')}={scalar_text(value)}" for key, value in params)
-    safe = re.sub(r"[^A-Za-z0-9._=,+\-]", "_", text)
-    if safe == text and len(safe) <= _SLUG_MAX:
-        return safe
-    digest = hashlib.sha256(raw.encode("utf-8")).hexdigest()[:10]
-    return f"{safe[:_SLUG_MAX - 11].rstrip('._,=')}-{digest}"
+    parts = [f"{key.replace('*', 'all')}={scalar_text(value)}" for key, value in params]
+    text = "+".join(parts)
+    if (all(_DIR_PART.fullmatch(part) for part in parts) and len(text) <= _SLUG_MAX
+            and not text.endswith(".")):
+        return text
+    exact = json.dumps([[key, scalar_text(value)] for key, value in params])
+    digest = hashlib.sha256(exact.encode("utf-8")).hexdigest()[:10]
+    safe = re.sub(r"[^A-Za-z0-9._=+\-]", "_", text)
+    return f"{safe[:_SLUG_MAX - 11].rstrip('._=+-')}-{digest}"
 
 
 def _variant_option(params: Sequence[tuple[str, Any]]) -> str:
@@ -275,15 +313,20 @@ def _variant_option(params: Sequence[tuple[str, Any]]) -> str:
 
 def plan_runs(scenario_path: str | Path, seeds: Sequence[int],
               sets: Sequence[tuple[str, Sequence[Any]]], out_dir: str | Path = ".",
-              ) -> list[RunSpec]:
+              stop_at_s: float | None = None) -> list[RunSpec]:
     """Validate a sweep and list its runs: variants in product order, seeds ascending.
 
     The first --set varies slowest. Every run's scenario is validated (schema, seed), and
     every variant's routes and pole layout are checked against its network.
 
+    Args:
+        stop_at_s: stop every run at this time [s] (``--duration``); None: at the
+            scenario's own ``stop_at_s`` or ``duration_s``.
+
     Raises:
         InputError: a bad scenario, seed, field path or value; a variant's error names its
-            --set option(s).
+            --set option(s); a `stop_at_s` after a variant's ``duration_s`` names
+            ``--duration``.
     """
     scenario_path = Path(scenario_path).resolve()
     out_dir = Path(out_dir).resolve()
@@ -302,26 +345,31 @@ def plan_runs(scenario_path: str | Path, seeds: Sequence[int],
     if len(variants) * len(seeds) > MAX_RUNS:
         raise InputError(f"{len(variants)} variants x {len(seeds)} seeds is more than "
                          f"{MAX_RUNS} runs", field="--seeds")
-    checker = _Checker(scenario_path)
+    if stop_at_s is not None and not (math.isfinite(stop_at_s) and stop_at_s > 0.0):
+        raise InputError(f"expected a time > 0 s, got {stop_at_s!r}", field="--duration")
+    checker = _Checker(scenario_path, stop_at_s)
     specs: list[RunSpec] = []
     slugs: dict[str, tuple[tuple[str, Any], ...]] = {}
     for index, params in enumerate(variants):
         slug = variant_slug(params)
-        if slug in slugs:
+        if slug.casefold() in slugs:  # a case-insensitive file system would merge them
             raise InputError(f"gives the same run directory {slug!r} as "
-                             f"{_variant_option(slugs[slug])}", field=_variant_option(params))
-        slugs[slug] = params
+                             f"{_variant_option(slugs[slug.casefold()])}",
+                             field=_variant_option(params))
+        slugs[slug.casefold()] = params
         for seed in seeds:
             inputs = checker.inputs_sha256(params, seed)
-            specs.append(RunSpec(scenario_path, seed, params, slug, index, out_dir, inputs))
+            specs.append(RunSpec(scenario_path, seed, params, slug, index, out_dir, inputs,
+                                 stop_at_s))
     return specs
 
 
 class _Checker:
     """Validates the variants of a scenario, blaming the --set option at fault."""
 
-    def __init__(self, path: Path) -> None:
+    def __init__(self, path: Path, stop_at_s: float | None = None) -> None:
         self.path = path
+        self.stop_at_s = stop_at_s
         self.base_error: InputError | None = None
         try:
             self._load({})
@@ -344,6 +392,8 @@ class _Checker:
             scenario = self._load({**dict(params), "seed": seed})
         except InputError as exc:
             raise self._blame(params, exc) from None
+        if self.stop_at_s is not None:
+            scenario = self._stopped(scenario, params, seed)
         error = self._semantic_error(scenario)
         if error is not None:
             raise self._blame_semantics(params, error)
@@ -356,6 +406,16 @@ class _Checker:
         inputs = {"scenario_sha256": hashlib.sha256(text.encode("utf-8")).hexdigest(),
                   "files": files}
         return _digest(inputs)
+
+    def _stopped(self, scenario: Any, params: tuple[tuple[str, Any], ...], seed: int) -> Any:
+        """The run's scenario with the sweep's --duration as its ``stop_at_s``."""
+        assert self.stop_at_s is not None
+        if self.stop_at_s > scenario.duration_s:
+            which = f" of {_variant_option(params)}" if params else ""
+            raise InputError(f"{self.stop_at_s:g} s is longer than the duration_s{which} "
+                             f"({scenario.duration_s:g} s): --duration stops the runs early",
+                             field="--duration")
+        return self._load({**dict(params), "seed": seed, "stop_at_s": self.stop_at_s})
 
     def _blame(self, params: tuple[tuple[str, Any], ...], exc: InputError) -> InputError:
         if not params:
@@ -783,9 +843,10 @@ def _rows(outcomes: Sequence[RunOutcome]) -> tuple[list[str], list[str], list[di
     metrics: set[str] = set()
     for outcome in outcomes:
         spec = outcome.spec
-        row: dict[str, Any] = {"variant": spec.variant}
+        row: dict[str, Any] = {"variant": spec.variant_name}
         row.update({key: scalar_text(value) for key, value in spec.params})
         row.update(seed=spec.seed, status=outcome.status, error=outcome.error,
+                   run_dir=f"runs/{spec.variant}/seed-{spec.seed}",
                    wall_time_s=outcome.wall_time_s)
         if outcome.summary is not None:
             values = run_metrics(outcome.summary)
@@ -853,6 +914,9 @@ def _summary_md(result_scenario: Path, seeds: Sequence[int],
         lines.append(f"- variants: {len(groups)} ({shown})")
     else:
         lines.append("- variants: 1 (the scenario as it is)")
+    stop = outcomes[0].spec.stop_at_s if outcomes else None
+    if stop is not None:
+        lines.append(f"- every run stopped at {stop:g} s (--duration)")
     lines += [
         f"- runs: {len(outcomes)}, {done} done, {len(outcomes) - done} failed",
         "- metrics: per run, aggregated over its cybercars: the sum of counts (collisions, "
@@ -958,7 +1022,8 @@ ProgressCallback = Callable[[RunOutcome, int, int], None]
 def run_sweep(scenario_path: str | Path, seeds: Sequence[int],
               sets: Sequence[tuple[str, Sequence[Any]]], out_dir: str | Path,
               workers: int = 2, scheduler: str | None = None,
-              progress: ProgressCallback | None = None) -> SweepResult:
+              progress: ProgressCallback | None = None,
+              stop_at_s: float | None = None) -> SweepResult:
     """Validate, run (skipping complete runs) and summarise a sweep.
 
     Args:
@@ -969,19 +1034,22 @@ def run_sweep(scenario_path: str | Path, seeds: Sequence[int],
         workers: processes of the local pool (ignored with `scheduler`).
         scheduler: address of a Dask scheduler (``tcp://HOST:PORT``): run there instead.
         progress: called after each run (see `ProgressCallback`).
+        stop_at_s: stop every run at this time [s] (``--duration``; the scenario's
+            ``stop_at_s``); None: as the scenario says.
 
     Raises:
-        InputError: bad scenario, seeds, --set, --workers, --scheduler or --out; nothing
-            has been run then.
+        InputError: bad scenario, seeds, --set, --duration, --workers, --scheduler or
+            --out; nothing has been run then.
         RunError: the Dask cluster cannot be used.
     """
     start = time.perf_counter()
     if workers < 1:
         raise InputError(f"expected at least 1 worker, got {workers}", field="--workers")
-    out = Path(out_dir).resolve()
-    specs = plan_runs(scenario_path, seeds, sets, out)
+    out = check_output_dir(Path(out_dir), "--out").resolve()
+    specs = plan_runs(scenario_path, seeds, sets, out, stop_at_s)
     try:
         out.mkdir(parents=True, exist_ok=True)
+        _write_variants(specs)
     except OSError as exc:
         raise InputError(f"cannot create {out}: {exc.strerror or exc}", field="--out") from None
     outcomes: dict[RunSpec, RunOutcome] = {}
@@ -1015,17 +1083,34 @@ def run_sweep(scenario_path: str | Path, seeds: Sequence[int],
     return result
 
 
+def _write_variants(specs: Sequence[RunSpec]) -> None:
+    """``runs/<directory>/variant.json`` of each variant: its readable name and values."""
+    written: set[str] = set()
+    for spec in specs:
+        if spec.variant in written:
+            continue
+        written.add(spec.variant)
+        directory = spec.out_dir / "runs" / spec.variant
+        directory.mkdir(parents=True, exist_ok=True)
+        write_json(directory / "variant.json", {
+            "variant": spec.variant_name, "directory": spec.variant,
+            "set": {key: value for key, value in spec.params}})
+
+
 # ---------------------------------------------------------------------- command line
 
-USAGE = ("cosim sweep SCENARIO --seeds SEEDS [--set KEY=V1,V2 ...] [--workers N] "
-         "[--scheduler tcp://HOST:PORT] --out DIR")
+USAGE = ("cosim sweep SCENARIO --seeds SEEDS [--set KEY=V1,V2 ...] [--duration S] "
+         "[--workers N] [--scheduler tcp://HOST:PORT] --out DIR")
 
 _EPILOG = """\
 Each --set names a field of the scenario by its dotted path (cybercars.0.cruise_speed_mps,
 cybercars.*.localisation.mode, demand.pedestrians_per_hour) and gives comma-separated
 values, read as YAML scalars (3, 2.5, true, ekf). Every combination of the values is a
-variant, run once per seed into DIR/runs/VARIANT/seed-N/. Runs already complete in DIR are
-not run again: rerun the same command to resume an interrupted sweep.
+variant, run once per seed into DIR/runs/VARIANT/seed-N/ (VARIANT: key=value+key=value,
+shortened with a digest when it has other characters than a-z 0-9 . _ = + -; its
+variant.json has the readable name). Runs already complete in DIR are not run again: rerun
+the same command to resume an interrupted sweep. --duration S stops every run at S seconds
+(the first S seconds of the full run; the demand stays that of duration_s).
 
 Outputs: DIR/results.csv (one row per run), DIR/summary.md (per variant: mean, 95 % CI,
 min, max of each metric), DIR/plots/METRIC.png.
@@ -1068,6 +1153,8 @@ def add_parser(sub: Any) -> None:
                        help="seeds to run: 1-20, 1,4,7 or 1-5,10")
     sweep.add_argument("--set", action="append", default=[], metavar="KEY=V1,V2",
                        dest="sets", help="a field to vary and its values (repeatable)")
+    sweep.add_argument("--duration", type=argtypes.positive, metavar="S",
+                       help="stop every run at S seconds, at most the scenario's duration_s")
     sweep.add_argument("--workers", type=_workers_arg, default=2, metavar="N",
                        help="local worker processes (default 2; not used with --scheduler)")
     sweep.add_argument("--scheduler", metavar="tcp://HOST:PORT",
@@ -1095,7 +1182,8 @@ def cmd_sweep(args: argparse.Namespace, console: Console) -> int:
                 bar.update(task, completed=finished, total=total, failed=failed[0])
 
             result = run_sweep(args.scenario, seeds, sets, args.out, workers=args.workers,
-                               scheduler=args.scheduler, progress=progress)
+                               scheduler=args.scheduler, progress=progress,
+                               stop_at_s=args.duration)
     else:  # a log: one line per finished run
         def log(outcome: RunOutcome, finished: int, total: int) -> None:
             took = (f" in {outcome.wall_time_s:.0f} s" if outcome.wall_time_s is not None
@@ -1104,7 +1192,7 @@ def cmd_sweep(args: argparse.Namespace, console: Console) -> int:
                           markup=False, highlight=False)
 
         result = run_sweep(args.scenario, seeds, sets, args.out, workers=args.workers,
-                           scheduler=args.scheduler, progress=log)
+                           scheduler=args.scheduler, progress=log, stop_at_s=args.duration)
     _print_result(console, result)
     return 1 if result.failed else 0
 

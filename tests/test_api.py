@@ -33,6 +33,16 @@ def test_overrides_give_a_new_validated_scenario(scenario_file: Path) -> None:
     assert changed.network == base.network  # paths stay resolved
 
 
+def test_an_override_stops_a_run_early_within_its_duration(scenario_file: Path) -> None:
+    base = cosim.load_scenario(scenario_file)
+    short = cosim.override(base, {"stop_at_s": 7.5})
+    assert (short.stop_at_s, short.duration_s, short.end_s) == (7.5, 20.0, 7.5)
+    with pytest.raises(cosim.InputError) as info:
+        cosim.override(short, {"duration_s": 5.0})
+    assert info.value.one_line().startswith(
+        "stop_at_s: stop_at_s 7.5 s is after the end of the run (duration_s 5 s)")
+
+
 def test_a_bad_override_names_the_field(scenario_file: Path) -> None:
     base = cosim.load_scenario(scenario_file)
     with pytest.raises(cosim.InputError, match=r"cybercars\.1\.cruise_speed_mps.*greater"):

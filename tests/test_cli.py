@@ -105,6 +105,43 @@ def test_run_quiet_prints_nothing_and_writes_the_run(tmp_path: Path) -> None:
     assert summary["sim_time_s"] == pytest.approx(10.0)
 
 
+def test_run_duration_stops_early_and_never_lengthens_the_run(tmp_path: Path) -> None:
+    body = "cybercars:\n  - id: a\n    route: {edges: [w2c, c2e]}\n"
+    path = scenario(tmp_path, body)
+    done = cosim("run", str(path), "--duration", "31", "--out", str(tmp_path / "r"))
+    assert one_error_line(done) == (
+        "error: --duration: 31 s is longer than the scenario's duration_s (30 s): --duration "
+        "stops a run early; to make it longer, change duration_s")
+    assert not (tmp_path / "r").exists()
+
+
+def test_run_into_a_directory_whose_name_sumo_would_split(tmp_path: Path) -> None:
+    body = ("demand: {pedestrians_per_hour: 600, vehicles_per_hour: 1800}\n"
+            "cybercars:\n  - id: a\n    route: {edges: [w2c, c2e]}\n")
+    out = tmp_path / "runs" / "a,b c"
+    done = cosim("run", str(scenario(tmp_path, body)), "--out", str(out), "--duration", "6")
+    assert done.returncode == 0, done.stderr
+    assert "t seed 1: 6 of 30 s simulated" in done.stdout
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["complete"] is True
+    assert summary["sumo"]["max_persons"] + summary["sumo"]["max_vehicles"] >= 3
+    assert "Loading route-files" in (out / "sumo.log").read_text()
+
+
+@pytest.mark.parametrize(("out", "expected"), [
+    ("a\nb", "has control characters"),
+    ("file/run", "is a file, not a directory"),
+])
+def test_run_refuses_an_output_directory_it_cannot_use(tmp_path: Path, out: str,
+                                                       expected: str) -> None:
+    (tmp_path / "file").write_text("")
+    body = "cybercars:\n  - id: a\n    route: {edges: [w2c, c2e]}\n"
+    done = cosim("run", str(scenario(tmp_path, body)), "--out", out, cwd=tmp_path)
+    line = one_error_line(done)
+    assert line.startswith("error: --out: ")
+    assert expected in line
+
+
 def test_run_prints_a_summary_table(tmp_path: Path) -> None:
     body = "cybercars:\n  - id: a\n    route: {edges: [w2c, c2e]}\n"
     done = cosim("run", str(scenario(tmp_path, body)), "--out", str(tmp_path / "r"), "--seed",

@@ -82,6 +82,9 @@ def test_overrides_replace_fields_and_are_validated(scenario_dir: Path) -> None:
     ("  vehicles_per_hour: 300", "  vehicle_per_hour: 300", "demand.vehicle_per_hour", 8,
      "did you mean 'vehicles_per_hour'"),
     ("    depart_s: 5", "    depart_s: 700", "cybercars", 12, "not before the end"),
+    ("duration_s: 600", "duration_s: 600\nstop_at_s: 601", "stop_at_s", 4,
+     "stop_at_s 601 s is after the end of the run (duration_s 600 s)"),
+    ("duration_s: 600", "duration_s: 600\nstop_at_s: 0", "stop_at_s", 4, "greater than 0"),
     ("    cruise_speed_mps: 4.0", "    cruise_speed_mps: 9.0", "cybercars[0]", 12,
      "exceeds the vehicle's max_speed_mps"),
     ("    localisation: {mode: ground_truth}", "    localisation: {mode: magic}",
@@ -107,6 +110,14 @@ def test_bad_fields_name_the_file_line_and_field(scenario_dir: Path, replace: st
     text = error.one_line()
     assert "\n" not in text
     assert text.startswith(f"{scenario_dir / 's.yaml'}:{line}: {field}: ")
+
+
+def test_stop_at_is_when_the_run_ends(scenario_dir: Path) -> None:
+    path = write(scenario_dir, MINIMAL)
+    assert load_scenario(path).end_s == 600.0
+    stopped = load_scenario(path, {"stop_at_s": 250})
+    assert (stopped.stop_at_s, stopped.duration_s, stopped.end_s) == (250, 600.0, 250)
+    assert load_scenario(path, {"stop_at_s": 600.0}).end_s == 600.0
 
 
 def test_yaml_syntax_error_gives_the_line(scenario_dir: Path) -> None:

@@ -49,8 +49,10 @@ def test_summary_fields(tiny_run: Path) -> None:
     assert summary["complete"] is True
     assert summary["scenario"] == "tiny"
     assert summary["sim_time_s"] == pytest.approx(90.0)
+    assert summary["duration_s"] == 90.0
     assert summary["sumo"]["max_persons"] > 0
     assert summary["sumo"]["max_vehicles"] >= 2
+    assert summary["sumo"]["collisions"] == 0  # SUMO's own traffic never overlapped
     cc0 = summary["cybercars"]["cc0"]
     assert cc0["completed"] is True
     assert cc0["distance_m"] == pytest.approx(cc0["path_length_m"], abs=0.5)
@@ -127,6 +129,39 @@ def test_same_scenario_and_seed_give_identical_outputs(tiny_run: Path, tmp_path:
         first.pop(key)
         second.pop(key)
     assert first == second
+
+
+def records_before(table: pq.ParquetFile | Path, t_s: float) -> str:
+    """The rows of a records file before `t_s`, as exact text (floats by repr, NaN kept)."""
+    rows = pq.read_table(table).to_pylist()
+    return json.dumps([r for r in rows if r["t"] < t_s - 1e-9])
+
+
+def test_a_run_stopped_early_is_the_beginning_of_the_full_run(tiny_run: Path,
+                                                              tmp_path: Path) -> None:
+    scenario_file = tiny_run.parent / "tiny.yaml"
+    stop = 40.0
+    cut = tmp_path / "cut"
+    summary = run_scenario(load_scenario(scenario_file, {"stop_at_s": stop}), cut,
+                           source=scenario_file)
+    assert summary["complete"] is True
+    assert (summary["sim_time_s"], summary["duration_s"]) == (pytest.approx(stop), 90.0)
+    for demand in (tiny_run / "demand").iterdir():  # the demand of the whole 90 s
+        assert (cut / "demand" / demand.name).read_bytes() == demand.read_bytes()
+    for name, least in (("trajectories.parquet", 2000), ("neighbours.parquet", 50)):
+        part = pq.read_table(cut / name)
+        assert part.num_rows >= least, name
+        assert max(part["t"].to_pylist()) < stop
+        assert records_before(cut / name, stop) == records_before(tiny_run / name, stop), name
+        assert pq.read_table(tiny_run / name).num_rows > part.num_rows  # the full run went on
+    # events, line for line; a conflict still going on at the stop is measured up to it
+    def kept(run_dir: Path) -> list[str]:
+        lines = (run_dir / "events.jsonl").read_text().splitlines()
+        return [line for line in lines if (e := json.loads(line))["t"] < stop
+                and not (e["type"] == "conflict" and e["end_s"] >= stop - 0.1)]
+
+    assert len(kept(cut)) > 20
+    assert kept(cut) == kept(tiny_run)
 
 
 def test_another_seed_gives_other_traffic(tiny_run: Path, tmp_path: Path) -> None:

@@ -6,6 +6,7 @@ import argparse
 import csv
 import dataclasses
 import io
+import json
 import os
 import re
 import time
@@ -100,8 +101,10 @@ def test_plan_is_the_cartesian_product_in_order(scenario: Path, tmp_path: Path) 
                                     (1, 3, "odometry", 1)]
     assert [s.seed for s in specs] == [1, 2, 3] * 4
     first, last = specs[0], specs[-1]
-    assert first.variant == f"{CRUISE}=3,cybercars.all.localisation.mode=ekf"
-    assert last.variant == f"{CRUISE}=4.5,cybercars.all.localisation.mode=odometry"
+    assert first.variant == f"{CRUISE}=3+cybercars.all.localisation.mode=ekf"
+    assert last.variant == f"{CRUISE}=4.5+cybercars.all.localisation.mode=odometry"
+    assert first.variant_name == f"{CRUISE}=3,cybercars.*.localisation.mode=ekf"
+    assert first.label == f"{CRUISE}=3,cybercars.*.localisation.mode=ekf seed 1"
     assert first.run_dir == tmp_path.resolve() / "runs" / first.variant / "seed-1"
     assert last.overrides == {CRUISE: 4.5, "cybercars.*.localisation.mode": "odometry",
                               "seed": 3}
@@ -154,9 +157,13 @@ def test_plan_errors_of_the_scenario_itself_are_not_blamed_on_set(tmp_path: Path
         sweep.plan_runs(write_scenario(tmp_path), [], [])
 
 
+SAFE_DIR = re.compile(r"[A-Za-z0-9._=+\-]*[A-Za-z0-9_=+\-]")
+"""A directory name that SUMO's option parser and every file system take as it is."""
+
+
 def test_variant_slugs_are_stable_safe_and_distinct() -> None:
     assert sweep.variant_slug([("anticollision.enabled", False), ("cruise", 4)]) == \
-        "anticollision.enabled=false,cruise=4"
+        "anticollision.enabled=false+cruise=4"
     long = [("cybercars.*.localisation.model.gyro_bias_walk_degps_per_sqrt_s", 0.005),
             ("cybercars.*.guidance.lookahead_time_s", 0.55)]
     slug = sweep.variant_slug(long)
@@ -164,8 +171,22 @@ def test_variant_slugs_are_stable_safe_and_distinct() -> None:
     assert slug == sweep.variant_slug(list(long))
     assert slug != sweep.variant_slug([long[0], (long[1][0], 0.56)])
     odd = sweep.variant_slug([("name", "a/b c")])
-    assert re.fullmatch(r"[A-Za-z0-9._=,+\-]+", odd)
+    assert SAFE_DIR.fullmatch(odd)
     assert odd != sweep.variant_slug([("name", "a_b_c")])
+
+
+@pytest.mark.parametrize("params", [
+    [("a", "x,y")], [("a", "x+y"), ("b", 1)], [("a", "x"), ("b", "+y")], [("a", "EKF")],
+    [("a", "x.")], [("a", " x ")], [("a", "x;y")], [("a", "é")], [("a", "x:y*?<>|\\")],
+])
+def test_variant_slugs_need_no_quoting_anywhere(params: list[tuple[str, Any]]) -> None:
+    slug = sweep.variant_slug(params)
+    assert SAFE_DIR.fullmatch(slug), slug
+    assert "," not in slug
+    # a separator inside a value, or case, never makes two variants share a directory
+    others = [[("a", "x"), ("b", "y")], [("a", "x+y")], [("a", "ekf")], [("a", "x")]]
+    assert all(slug.casefold() != sweep.variant_slug(o).casefold() for o in others
+               if o != params)
 
 
 # ---------------------------------------------------------------------- metrics, statistics
@@ -273,15 +294,19 @@ def test_pool_sweep_results_csv(pool_sweep: Swept) -> None:
     result = pool_sweep.result
     assert [o.status for o in result.outcomes] == [sweep.OK] * 4, result.failed
     rows = read_csv(pool_sweep.out / "results.csv", drop=())
-    assert [(r["variant"], r[CRUISE], r["seed"]) for r in rows] == [
-        (f"{CRUISE}=3", "3", "1"), (f"{CRUISE}=3", "3", "2"),
-        (f"{CRUISE}=4", "4", "1"), (f"{CRUISE}=4", "4", "2")]
+    assert [(r["variant"], r[CRUISE], r["seed"], r["run_dir"]) for r in rows] == [
+        (f"{CRUISE}=3", "3", "1", f"runs/{CRUISE}=3/seed-1"),
+        (f"{CRUISE}=3", "3", "2", f"runs/{CRUISE}=3/seed-2"),
+        (f"{CRUISE}=4", "4", "1", f"runs/{CRUISE}=4/seed-1"),
+        (f"{CRUISE}=4", "4", "2", f"runs/{CRUISE}=4/seed-2")]
     columns = list(rows[0])
-    assert columns[:6] == ["variant", CRUISE, "seed", "status", "error", "wall_time_s"]
-    metrics = columns[6:]
+    assert columns[:7] == ["variant", CRUISE, "seed", "status", "error", "run_dir",
+                           "wall_time_s"]
+    metrics = columns[7:]
     assert metrics == sorted(metrics)
     assert {"collisions", "distance_m", "mean_speed_mps", "localisation.position_rmse_m",
-            "localisation.poles_matched", "completed", "sumo.max_persons"} <= set(metrics)
+            "localisation.poles_matched", "completed", "sumo.max_persons",
+            "sumo.collisions"} <= set(metrics)
     assert all(r["status"] == "ok" and r["error"] == "" and float(r["wall_time_s"]) > 0
                for r in rows)
     # the values are those of each run's summary.json
@@ -439,6 +464,55 @@ def test_a_failing_run_is_recorded_and_the_others_complete(tmp_path: Path) -> No
     code, text = run_cli(*argv)
     assert code == 1
     assert "2 run(s) (2 variant(s) x 1 seed(s)): 0 ran, 1 already done, 1 failed" in text
+
+
+def test_two_sets_with_traffic_into_a_directory_with_a_comma(tmp_path: Path) -> None:
+    path = write_scenario(tmp_path, ", vehicles_per_hour: 1800")
+    out = tmp_path / "sweeps, first"  # SUMO would split this path at the comma
+    mode = "cybercars.*.localisation.mode"
+    argv = (str(path), "--seeds", "1", "--set", f"{CRUISE}=3,4", "--set",
+            f"{mode}=ekf", "--duration", "12", "--out", str(out))
+    code, text = run_cli(*argv)
+    assert code == 0, text
+    assert "2 run(s) (2 variant(s) x 1 seed(s)): 2 ran, 0 already done, 0 failed" in text
+    assert f"{CRUISE}=3,{mode}=ekf seed 1: ok" in text  # readable in the log
+    rows = read_csv(out / "results.csv")
+    assert [(r["variant"], r["status"], r["run_dir"]) for r in rows] == [
+        (f"{CRUISE}={v},{mode}=ekf", "ok",
+         f"runs/{CRUISE}={v}+cybercars.all.localisation.mode=ekf/seed-1") for v in (3, 4)]
+    for row in rows:
+        assert "," not in row["run_dir"]
+        summary = json.loads((out / row["run_dir"] / "summary.json").read_text())
+        assert (summary["complete"], summary["sim_time_s"], summary["duration_s"]) == (
+            True, pytest.approx(12.0), 20.0)
+        assert summary["sumo"]["max_vehicles"] >= 2  # background cars beside cc0
+        variant = json.loads((out / row["run_dir"]).parent.joinpath("variant.json").read_text())
+        assert variant["variant"] == row["variant"]
+        assert variant["set"] == {CRUISE: int(row[CRUISE]), mode: "ekf"}
+    assert f"## {CRUISE} = 3, {mode} = ekf" in (out / "summary.md").read_text()
+    assert "- every run stopped at 12 s (--duration)" in (out / "summary.md").read_text()
+    # the same command resumes: nothing to run again
+    code, text = run_cli(*argv)
+    assert code == 0
+    assert "2 run(s) (2 variant(s) x 1 seed(s)): 0 ran, 2 already done, 0 failed" in text
+    # another --duration is another run
+    specs = sweep.plan_runs(path, [1], sweep.parse_sets([f"{CRUISE}=3,4", f"{mode}=ekf"]),
+                            out, stop_at_s=6.0)
+    assert [sweep._done(spec) for spec in specs] == [None, None]
+
+
+def test_sweep_duration_longer_than_the_scenario_is_refused(scenario: Path,
+                                                            tmp_path: Path) -> None:
+    with pytest.raises(InputError) as info:
+        sweep.plan_runs(scenario, [1], [], tmp_path, stop_at_s=30.0)
+    assert info.value.one_line() == (
+        "--duration: 30 s is longer than the duration_s (20 s): --duration stops the runs "
+        "early")
+    with pytest.raises(InputError) as info:
+        sweep.plan_runs(scenario, [1], sweep.parse_sets(["duration_s=40,10"]), tmp_path,
+                        stop_at_s=15.0)
+    assert info.value.one_line().startswith(
+        "--duration: 15 s is longer than the duration_s of --set duration_s=10 (10 s)")
 
 
 def test_cli_bad_set_is_one_input_error_before_anything_runs(scenario: Path,

@@ -171,12 +171,16 @@ def _run_table(summary: dict[str, Any]) -> str:
     status = ("complete" if complete else
               f'<span class="bad">incomplete: {_esc(summary.get("reason"))}</span>')
     sumo = summary.get("sumo", {})
+    simulated, duration = summary.get("sim_time_s"), summary.get("duration_s")
+    of = (f" of {_fmt(duration, 1)}" if isinstance(simulated, int | float)
+          and isinstance(duration, int | float) and simulated < duration else "")
     rows = [("status", status),
-            ("simulated", f"{_fmt(summary.get('sim_time_s'), 1)} s in "
+            ("simulated", f"{_fmt(simulated, 1)}{of} s in "
                           f"{_fmt(summary.get('wall_time_s'), 1)} s "
                           f"(x{_fmt(summary.get('real_time_factor'), 1)} real time)"),
             ("SUMO at most", f"{_fmt(sumo.get('max_persons'))} persons, "
                              f"{_fmt(sumo.get('max_vehicles'))} vehicles"),
+            ("SUMO's own collisions", _fmt(sumo.get("collisions"))),
             ("versions", f"cosim {_esc(summary.get('cosim_version'))}, SUMO "
                          f"{_esc(summary.get('sumo_version'))}")]
     inputs = summary.get("inputs", {})

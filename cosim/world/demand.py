@@ -13,7 +13,6 @@ import os
 import re
 import subprocess
 import sys
-import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -21,6 +20,7 @@ import numpy as np
 import sumo
 
 from cosim.errors import InputError
+from cosim.paths import private_directory, sumo_safe_path
 from cosim.results.writer import write_text
 from cosim.scenario import DemandSpec
 
@@ -62,6 +62,10 @@ def generate_demand(demand: DemandSpec, net_file: Path, duration_s: float, seed:
                     out_dir: Path, source: Path | None = None) -> list[Path]:
     """Write the trip files of each mode with a non-zero rate into `out_dir`.
 
+    The trips depart over [0, `duration_s`): the scenario's whole duration, also when the
+    run stops earlier (`Scenario.stop_at_s`), so that a shortened run is the beginning of
+    the full one.
+
     Returns:
         The generated route files, then the scenario's own route files.
 
@@ -75,10 +79,10 @@ def generate_demand(demand: DemandSpec, net_file: Path, duration_s: float, seed:
         if rate <= 0.0:
             continue
         out = out_dir / f"{mode.key}.rou.xml"
-        with tempfile.TemporaryDirectory(prefix="cosim-demand-") as work:
-            trips = Path(work) / out.name
-            _random_trips(net_file, trips, mode, rate, duration_s, _mode_seed(seed, index),
-                          source)
+        with private_directory("cosim-demand-") as work:
+            trips = work / out.name
+            net = sumo_safe_path(net_file, work, f"net-{net_file.name}")
+            _random_trips(net, trips, mode, rate, duration_s, _mode_seed(seed, index), source)
             text = _HEADER.sub("", trips.read_text(encoding="utf-8"), count=1)
         write_text(out, text)
         files.append(out)

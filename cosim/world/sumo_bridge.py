@@ -25,7 +25,6 @@ import math
 import os
 import shutil
 import sys
-import tempfile
 from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -36,6 +35,7 @@ import numpy as np
 from libsumo import constants as tc
 
 from cosim.geometry import FloatArray
+from cosim.paths import private_directory, sumo_safe_path
 from cosim.world.network import CYBERCAR_VCLASS
 from cosim.world.physics import VehicleParams
 
@@ -200,6 +200,11 @@ class SumoBridge:
         self._fresh: set[str] = set()
         self._person_radius: dict[str, float] = {}
         self._params: dict[str, VehicleParams] = {}
+        self._ours: set[str] = set()
+        """Cybercars and scripted actors: road users whose collisions cosim measures."""
+        self._colliding: set[frozenset[str]] = set()
+        self.sumo_collisions = 0
+        """Collisions among SUMO's own road users so far (see `step`)."""
 
     # ------------------------------------------------------------------ lifecycle
 
@@ -207,26 +212,43 @@ class SumoBridge:
               seed: int, log_file: Path, extra_args: Sequence[str] = ()) -> None:
         """Start SUMO on a network with background demand.
 
+        SUMO splits file options on commas: a path it would split (a run directory named
+        ``a,b``) is handed over as a link with a plain name in a private temporary
+        directory (see `cosim.paths`). Only a true overlap counts as a collision in SUMO
+        (``--collision.mingap-factor 0``), and a collision does not teleport anyone.
+
         Raises:
             SumoError: SUMO refused to start (its message on one line).
+            RunError: the private temporary directory cannot be made.
         """
+        try:
+            self._start(net_file, route_files, step_length_s, seed, log_file, extra_args)
+        except BaseException:
+            self._exit_stack.close()
+            raise
+        self._running = True
+
+    def _start(self, net_file: Path, route_files: Sequence[Path], step_length_s: float,
+               seed: int, log_file: Path, extra_args: Sequence[str]) -> None:
+        work = self._exit_stack.enter_context(private_directory("cosim-sumo-"))
         args = [
-            "sumo", "--net-file", str(net_file),
+            "sumo", "--net-file", str(sumo_safe_path(net_file, work, f"net-{net_file.name}")),
             "--step-length", repr(step_length_s),
             "--seed", str(seed),
             "--collision.action", "warn",
             "--collision.check-junctions", "true",
+            "--collision.mingap-factor", "0",
             "--no-step-log", "true",
             "--duration-log.disable", "true",
-            "--log", str(log_file),
+            "--log", str(sumo_safe_path(log_file, work, "sumo.log")),
             "--begin", "0",
         ]
         if route_files:
-            args += ["--route-files", ",".join(str(p) for p in route_files)]
+            args += ["--route-files", ",".join(
+                str(sumo_safe_path(p, work, f"routes-{i}-{p.name}"))
+                for i, p in enumerate(route_files))]
         # The cybercars' type: SUMO must never teleport away a vehicle that the
         # co-simulation drives, however long it waits (SUMO's default: after 300 s).
-        work = Path(self._exit_stack.enter_context(tempfile.TemporaryDirectory(
-            prefix="cosim-sumo-")))
         vtype = work / "cybercar.vtype.xml"
         vtype.write_text(f'<additional>\n  <vType id="{CYBERCAR_TYPE}" '
                          f'vClass="{CYBERCAR_VCLASS}" color="255,40,200" '
@@ -243,9 +265,7 @@ class SumoBridge:
             self.api.start(args)
         except (self.api.TraCIException, getattr(self.api, "FatalTraCIError", OSError),
                 OSError) as exc:
-            self._exit_stack.close()
             raise SumoError(_one_line(exc)) from None
-        self._running = True
 
     def connection_lost(self, exc: BaseException) -> bool:
         """Whether `exc` says that sumo-gui went away (its window closed by the user)."""
@@ -285,6 +305,20 @@ class SumoBridge:
         except self.api.TraCIException as exc:
             raise SumoError(_one_line(exc)) from None
         self._fresh.clear()
+        self._count_collisions()
+
+    def _count_collisions(self) -> None:
+        """Add the step's new collisions among SUMO's own road users to `sumo_collisions`.
+
+        SUMO reports a collision again at every step while its two road users overlap
+        (``--collision.action warn``): a pair counts once per uninterrupted stretch of
+        steps. Collisions with a cybercar or a scripted actor are left out (cosim measures
+        those on the true footprints).
+        """
+        now = {frozenset((c.collider, c.victim)) for c in self.api.simulation.getCollisions()
+               if c.collider not in self._ours and c.victim not in self._ours}
+        self.sumo_collisions += len(now - self._colliding)
+        self._colliding = now
 
     def departed_ids(self) -> tuple[str, ...]:
         """Vehicles SUMO inserted in the last step."""
@@ -318,6 +352,7 @@ class SumoBridge:
             raise SumoError(_one_line(exc)) from None
         self._routes[car_id] = tuple(route)
         self._fresh.add(car_id)
+        self._ours.add(car_id)
         self._params[car_id] = params
         self.place(car_id, x_m, y_m, heading, speed_mps)
         self.api.vehicle.subscribeContext(car_id, tc.CMD_GET_PERSON_VARIABLE, sensing_radius_m,
@@ -424,6 +459,7 @@ class SumoBridge:
         except self.api.TraCIException as exc:
             raise SumoError(_one_line(exc)) from None
         self._person_radius[type_id] = 0.5 * diameter_m
+        self._ours.add(person_id)
         self.move_person(person_id, x_m, y_m, heading)
 
     def move_person(self, person_id: str, x_m: float, y_m: float, heading: float) -> None:
@@ -455,6 +491,7 @@ class SumoBridge:
         except self.api.TraCIException as exc:
             raise SumoError(_one_line(exc)) from None
         self._fresh.add(vehicle_id)
+        self._ours.add(vehicle_id)
         self.move_vehicle(vehicle_id, x_m, y_m, heading, 0.0, length_m)
 
     def hold_vehicle(self, vehicle_id: str) -> bool:

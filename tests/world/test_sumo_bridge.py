@@ -175,3 +175,70 @@ def test_a_removed_cybercar_is_gone_and_others_carry_on(bridge: SumoBridge) -> N
     assert "cc" not in bridge.vehicle_ids()
     assert "cc2" in bridge.vehicle_ids()
     bridge.remove("cc")  # idempotent
+
+
+def test_sumo_is_told_that_only_an_overlap_is_a_collision(bridge: SumoBridge) -> None:
+    options = bridge.api.simulation.getOption
+    assert options("collision.mingap-factor") == "0"
+    assert options("collision.action") == "warn"
+    assert options("collision.check-junctions") == "true"
+
+
+def behind(bridge: SumoBridge, follower: str, leader: str, gap_m: float) -> None:
+    """Put `follower` on w2c `gap_m` behind the rear of `leader`."""
+    api = bridge.api
+    rear = api.vehicle.getLanePosition(leader) - api.vehicle.getLength(leader)
+    api.vehicle.moveTo(follower, "w2c_1", rear - gap_m)
+
+
+def test_collisions_among_sumos_own_road_users_are_counted_once_each(
+        bridge: SumoBridge) -> None:
+    api = bridge.api
+    bridge.add_vehicle("lead", ["w2c", "c2e"], depart_pos_m=50.0)
+    bridge.add_vehicle("follow", ["w2c", "c2e"], depart_pos_m=5.0)
+    bridge.step()
+    for car in ("lead", "follow"):  # SUMO's own cars, told to ignore their safe speed
+        api.vehicle.setSpeedMode(car, 0)
+        api.vehicle.setSpeed(car, 0.0)
+    # 1 m apart: less than SUMO's minGap (a "collision" by SUMO's default), no overlap
+    assert api.vehicle.getMinGap("follow") == pytest.approx(2.5)
+    behind(bridge, "follow", "lead", 1.0)
+    for _ in range(20):
+        bridge.step()
+    assert bridge.sumo_collisions == 0
+    # the follower rams the leader and keeps pushing: one collision, reported every step
+    api.vehicle.setSpeed("follow", 2.0)
+    steps_reported = 0
+    for _ in range(30):
+        bridge.step()
+        steps_reported += bool(api.simulation.getCollisions())
+    assert steps_reported > 10
+    assert bridge.sumo_collisions == 1
+    # pulled apart and rammed again: a second one
+    api.vehicle.setSpeed("follow", 0.0)
+    behind(bridge, "follow", "lead", 5.0)
+    for _ in range(5):
+        bridge.step()
+    api.vehicle.setSpeed("follow", 3.0)
+    for _ in range(30):
+        bridge.step()
+    assert bridge.sumo_collisions == 2
+
+
+def test_collisions_of_a_cybercar_are_not_sumos_own(bridge: SumoBridge) -> None:
+    api = bridge.api
+    bridge.add_vehicle("car", ["w2c", "c2e"], depart_pos_m=50.0)
+    bridge.step()
+    api.vehicle.setSpeedMode("car", 0)
+    api.vehicle.setSpeed("car", 0.0)
+    car_x, _, _, _, length = bridge.vehicle_footprint("car")
+    # the cybercar's front 1 m into the car's rear, on the same lane
+    x = car_x - 0.5 * length - PARAMS.rear_axle_to_front_m + 1.0
+    bridge.insert("cc", ["w2c", "c2e"], x, 198.4, 0.0, 0.0, PARAMS, 30.0)
+    reported = 0
+    for _ in range(10):
+        bridge.place("cc", x, 198.4, 0.0, 0.0)
+        bridge.step()
+        reported += len(api.simulation.getCollisions())
+    assert reported > 0
+    assert bridge.sumo_collisions == 0
