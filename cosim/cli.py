@@ -190,13 +190,18 @@ def _progress_to(bar: Progress, task: Any) -> Callable[[float, float], None]:
 _fmt = format_value
 
 
+def _seconds(value: float) -> str:
+    """A time [s] to a tenth, without a trailing ``.0``: ``720``, ``1.5``."""
+    return f"{value:.1f}".removesuffix(".0")
+
+
 def _print_summary(console: Console, summary: dict[str, Any], run_dir: Path) -> None:
     simulated, duration = summary["sim_time_s"], summary["duration_s"]
-    of = f" of {duration:.0f}" if simulated < duration else ""
+    of = f" of {_seconds(duration)}" if simulated < duration else ""
     sumo = summary["sumo"]
     console.print(
         f"[bold]{summary['scenario']}[/] seed {summary['seed']}: "
-        f"{simulated:.0f}{of} s simulated in {summary['wall_time_s']:.1f} s "
+        f"{_seconds(simulated)}{of} s simulated in {summary['wall_time_s']:.1f} s "
         f"(x{summary['real_time_factor']:.1f} real time); up to "
         f"{sumo['max_persons']} persons and {sumo['max_vehicles']} vehicles in SUMO, "
         f"{sumo['collisions']} collision(s) among SUMO's own road users")
@@ -213,7 +218,8 @@ def _print_summary(console: Console, summary: dict[str, Any], run_dir: Path) -> 
                       f"{_fmt(m['path_lateral_error_max_m'], 3)}",
                       loc["mode"],
                       f"{_fmt(loc['position_rmse_m'], 3)} / {_fmt(loc['position_max_m'], 3)}",
-                      f"{m['safety']['collisions']} / {m['safety']['collisions_at_fault']}",
+                      f"{_fmt(m['safety']['collisions'])} / "
+                      f"{_fmt(m['safety']['collisions_at_fault'])}",
                       _fmt(m["safety"]["min_ttc_s"]))
     console.print(table)
     console.print(f"outputs in {run_dir}")

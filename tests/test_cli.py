@@ -115,6 +115,17 @@ def test_run_duration_stops_early_and_never_lengthens_the_run(tmp_path: Path) ->
     assert not (tmp_path / "r").exists()
 
 
+def test_run_stopped_before_a_cybercar_departs(tmp_path: Path) -> None:
+    body = "cybercars:\n  - id: a\n    route: {edges: [w2c, c2e]}\n    depart_s: 5\n"
+    out = tmp_path / "r"
+    done = cosim("run", str(scenario(tmp_path, body)), "--duration", "2.5", "--out", str(out))
+    assert done.returncode == 0, done.stderr
+    assert done.stderr == ""  # no warning from the plots of a cybercar that did not drive
+    assert "t seed 1: 2.5 of 30 s simulated" in done.stdout
+    car = json.loads((out / "summary.json").read_text())["cybercars"]["a"]
+    assert (car["completed"], car["distance_m"], car["depart_time_s"]) == (False, None, None)
+
+
 def test_run_into_a_directory_whose_name_sumo_would_split(tmp_path: Path) -> None:
     body = ("demand: {pedestrians_per_hour: 600, vehicles_per_hour: 1800}\n"
             "cybercars:\n  - id: a\n    route: {edges: [w2c, c2e]}\n")

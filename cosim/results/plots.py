@@ -63,12 +63,14 @@ def plot_localisation(table: pa.Table, run_dir: Path, paths: Sequence[PlannedPat
             ax_head.plot(t, np.degrees(eh), lw=0.8, label="heading error")
             ax_head.plot(t, hb, lw=0.8, color="tab:red", label="+-3 sigma")
             ax_head.plot(t, -hb, lw=0.8, color="tab:red")
+            ax_pos.legend(loc="upper right", fontsize="small")
+            ax_head.legend(loc="upper right", fontsize="small")
+        else:  # not departed yet when the run stopped
+            ax_pos.set_title(f"{car} did not drive", fontsize="small")
         ax_pos.set_ylabel(f"{car}: m")
         ax_head.set_ylabel("deg")
         ax_pos.set_xlabel("t (s)")
         ax_head.set_xlabel("t (s)")
-        ax_pos.legend(loc="upper right", fontsize="small")
-        ax_head.legend(loc="upper right", fontsize="small")
     figure.tight_layout()
     _save(figure, run_dir / "localisation.png")
 
