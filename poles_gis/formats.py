@@ -12,6 +12,16 @@ Frames and units: ``x``/``y``/``x_net``/``y_net`` are net coordinates in metres 
 
 Files are written atomically (to ``NAME.tmp``, then renamed). Readers raise PoleInputError with
 a one-line message naming the file and the feature or line at fault.
+
+**Geo-reference.** Read against a network, a layout must belong to it. A GeoJSON's positions
+are its geometry: WGS84 longitude/latitude projected through the network's own projection
+(pyproj, from its ``projParameter`` and ``netOffset``), or net coordinates when the file has
+our ``crs_note``; ``x_net``/``y_net``, which the writer adds, must agree with that position to
+within `AGREEMENT_M` (1 m), and every pole must lie within `BOUNDS_MARGIN_M` (50 m) of the
+network's bounding box. So a layout made for another city, or for another version of the
+network with another ``netOffset``, is refused in one line instead of being used where it
+does not belong. CSV positions (``x,y`` or ``lon,lat``) are checked against the bounding box.
+Without a network nothing can be checked: ``x_net``/``y_net`` are taken as they are.
 """
 
 from __future__ import annotations
@@ -40,6 +50,9 @@ DEFAULT_DIAMETER_M = 0.05
 NET_DECIMALS = 4  # 0.1 mm
 GEO_DECIMALS = 9  # about 0.1 mm
 BOUNDS_MARGIN_M = 50.0
+"""How far beyond the network's bounding box a pole may stand [m]."""
+AGREEMENT_M = 1.0
+"""Largest distance between a GeoJSON pole's geometry and its ``x_net``/``y_net`` [m]."""
 
 
 def write_geojson(path: Path | str, poles: Sequence[Pole], net: Network) -> bool:
@@ -81,40 +94,89 @@ def write_geojson(path: Path | str, poles: Sequence[Pole], net: Network) -> bool
 def read_geojson(path: Path | str, net: Network | None = None) -> list[Pole]:
     """Poles from a GeoJSON FeatureCollection of Points.
 
-    Positions come from the ``x_net``/``y_net`` properties when present; else from the
-    coordinates: net coordinates if the file has our ``crs_note``, otherwise WGS84 lon/lat
-    converted with `net`'s projection (so `net` is then required). Ids come from the ``id``
+    With `net`, positions come from the geometry (module docstring: geo-reference): WGS84
+    coordinates through `net`'s projection (so it must have one), or net coordinates if the
+    file has our ``crs_note``; ``x_net``/``y_net``, where present, must agree with them, and
+    the poles must lie on the network. Without `net`, positions are the ``x_net``/``y_net``
+    properties, or the coordinates of a file with our ``crs_note``. Ids come from the ``id``
     property or the feature's ``id``, else ``P0001``... by feature order; they must be unique.
     """
     path = Path(path)
     document = _read_json(path)
     features = _feature_list(path, document)
     in_net = "crs_note" in document
-    xy = np.full((len(features), 2), np.nan)
-    geo: list[int] = []
+    wheres = [f"features[{i}]" for i in range(len(features))]
+    geometry = np.full((len(features), 2), np.nan)
+    stated = np.full((len(features), 2), np.nan)
     records: list[dict[str, Any]] = []
-    for i, feature in enumerate(features):
-        where = f"features[{i}]"
+    for i, (feature, where) in enumerate(zip(features, wheres, strict=True)):
         point, props = _point_and_properties(feature, path, where)
-        record = _pole_properties(props, feature.get("id"), path, where)
+        records.append(_pole_properties(props, feature.get("id"), path, where))
+        geometry[i] = point
         if "x_net" in props and "y_net" in props:
-            xy[i] = [_number(props[k], k, path, where) for k in ("x_net", "y_net")]
-        elif in_net:
-            xy[i] = point
-        else:
-            _check_lonlat(point, path, where)
-            xy[i] = point
-            geo.append(i)
-        records.append(record)
-    if geo:
-        if net is None:
+            stated[i] = [_number(props[k], k, path, where) for k in ("x_net", "y_net")]
+    has_stated = np.isfinite(stated).all(axis=1)
+    if in_net:
+        xy = geometry
+    elif net is not None:
+        xy = _projected(geometry, net, path, wheres)
+    else:
+        missing = np.flatnonzero(~has_stated)
+        if len(missing):
             raise PoleInputError(
                 "positions are longitude/latitude: the network is needed to convert them",
-                path, f"features[{geo[0]}]",
+                path, wheres[missing[0]],
             )
-        projection = net.require_projection(f"place the WGS84 poles of {path}")
-        xy[geo, 0], xy[geo, 1] = projection.from_lonlat(xy[geo, 0], xy[geo, 1])
-    return _poles(records, xy, path, [f"features[{i}]" for i in range(len(features))])
+        xy = stated
+    poles = _poles(records, xy, path, wheres)
+    if net is not None:
+        check_within_network(poles, net, source=path, fields=wheres)
+    _check_agreement(xy, stated, has_stated, geometry, in_net, net, path, wheres)
+    return poles
+
+
+def _projected(lonlat: NDArray[np.float64], net: Network, path: Path,
+               wheres: Sequence[str]) -> NDArray[np.float64]:
+    """WGS84 (lon, lat) rows in net coordinates through `net`'s projection (m)."""
+    for point, where in zip(lonlat, wheres, strict=True):
+        _check_lonlat(point, path, where)
+    projection = net.require_projection(f"place the WGS84 poles of {path}")
+    xy = np.column_stack(projection.from_lonlat(lonlat[:, 0], lonlat[:, 1])).reshape(-1, 2)
+    lost = np.flatnonzero(~np.isfinite(xy).all(axis=1))
+    if len(lost):
+        lon, lat = lonlat[lost[0]]
+        raise PoleInputError(
+            f"({lon}, {lat}) cannot be projected into {net.source.name} (its projection does "
+            "not reach there): a layout made for another place?", path, wheres[lost[0]],
+        )
+    return xy
+
+
+def _check_agreement(
+    xy: NDArray[np.float64], stated: NDArray[np.float64], has_stated: NDArray[np.bool_],
+    geometry: NDArray[np.float64], in_net: bool, net: Network | None, path: Path,
+    wheres: Sequence[str],
+) -> None:
+    """PoleInputError for the first feature whose ``x_net``/``y_net`` lie more than
+    `AGREEMENT_M` from its position from the geometry (when both are known)."""
+    if not in_net and net is None:
+        return
+    gap = np.where(has_stated, np.hypot(*(xy - stated).T), 0.0)
+    bad = np.flatnonzero(gap > AGREEMENT_M)
+    if not len(bad):
+        return
+    i = bad[0]
+    if in_net:
+        origin = "the geometry's net coordinates"
+    else:
+        assert net is not None
+        lon, lat = geometry[i]
+        origin = f"the geometry ({lon}, {lat}) through the projection of {net.source.name}"
+    raise PoleInputError(
+        f"x_net/y_net ({stated[i, 0]:.2f}, {stated[i, 1]:.2f}) are {gap[i]:.1f} m from "
+        f"{origin}, ({xy[i, 0]:.2f}, {xy[i, 1]:.2f}): expected at most {AGREEMENT_M:g} m "
+        "(a layout made for another network?)", path, wheres[i],
+    )
 
 
 def write_csv(
@@ -140,7 +202,8 @@ def write_csv(
 
 def read_csv(path: Path | str, net: Network | None = None) -> list[Pole]:
     """Poles from a CSV with columns ``id,x,y`` or ``id,lon,lat`` (needs `net`), optional
-    ``diameter_m`` (default 0.05 m). Blank lines are skipped."""
+    ``diameter_m`` (default 0.05 m). Blank lines are skipped. With `net`, the poles must lie
+    on the network (`check_within_network`)."""
     path = Path(path)
     rows, lines = _csv_rows(path)
     header = [name.strip() for name in rows[0]] if rows else []
@@ -170,9 +233,11 @@ def read_csv(path: Path | str, net: Network | None = None) -> list[Pole]:
     if columns == ("lon", "lat") and len(xy):
         if net is None:
             raise PoleInputError("columns lon,lat: the network is needed to convert them", path)
-        projection = net.require_projection(f"place the WGS84 poles of {path}")
-        xy[:, 0], xy[:, 1] = projection.from_lonlat(xy[:, 0], xy[:, 1])
-    return _poles(records, xy, path, wheres)
+        xy = _projected(xy, net, path, wheres)
+    poles = _poles(records, xy, path, wheres)
+    if net is not None:
+        check_within_network(poles, net, source=path, fields=wheres)
+    return poles
 
 
 def write_poi_file(path: Path | str, poles: Sequence[Pole], *, color: str = "255,128,0") -> None:
@@ -191,39 +256,40 @@ def write_poi_file(path: Path | str, poles: Sequence[Pole], *, color: str = "255
 
 
 def read_poles(path: Path | str, net: Network | None = None) -> list[Pole]:
-    """Poles from a .geojson/.json or .csv file; with `net`, also checks that they lie within
-    the network's bounding box (see `check_within_network`)."""
+    """Poles from a .geojson/.json or .csv file; with `net`, checked to belong to the network
+    (module docstring: geo-reference)."""
     path = Path(path)
     suffix = path.suffix.lower()
     if suffix in (".geojson", ".json"):
-        poles = read_geojson(path, net)
-    elif suffix == ".csv":
-        poles = read_csv(path, net)
-    else:
-        raise PoleInputError(f"unknown pole file type {suffix!r}: expected .geojson or .csv", path)
-    if net is not None:
-        check_within_network(poles, net, source=path)
-    return poles
+        return read_geojson(path, net)
+    if suffix == ".csv":
+        return read_csv(path, net)
+    raise PoleInputError(f"unknown pole file type {suffix!r}: expected .geojson or .csv", path)
 
 
 def check_within_network(
     poles: Sequence[Pole], net: Network, *, margin_m: float = BOUNDS_MARGIN_M,
-    source: Path | str | None = None,
+    source: Path | str | None = None, fields: Sequence[str] | None = None,
 ) -> None:
     """PoleInputError ("pole layout outside the network") unless every pole lies within the
-    network's bounding box grown by `margin_m` metres."""
+    network's bounding box grown by `margin_m` metres; `fields` names where each pole comes
+    from in `source` (``features[3]``, ``line 5``), for the message."""
     xmin, ymin, xmax, ymax = net.bounds
-    for pole in poles:
+    for k, pole in enumerate(poles):
         dx = max(xmin - pole.x, pole.x - xmax, 0.0)
         dy = max(ymin - pole.y, pole.y - ymax, 0.0)
         if math.hypot(dx, dy) > margin_m:
             raise PoleInputError(
                 f"pole layout outside the network: pole {pole.id!r} at "
-                f"({pole.x:.1f}, {pole.y:.1f}) is {math.hypot(dx, dy):.0f} m from the bounding "
-                f"box of {net.source.name} ({xmin:.0f}..{xmax:.0f}, {ymin:.0f}..{ymax:.0f}); "
-                f"expected at most {margin_m:g} m",
-                source,
+                f"({pole.x:.1f}, {pole.y:.1f}) is {_distance_text(math.hypot(dx, dy))} from "
+                f"the bounding box of {net.source.name} ({xmin:.0f}..{xmax:.0f}, "
+                f"{ymin:.0f}..{ymax:.0f}); expected at most {margin_m:g} m",
+                source, None if fields is None else fields[k],
             )
+
+
+def _distance_text(metres: float) -> str:
+    return f"{metres:.0f} m" if metres < 10_000 else f"{metres / 1000:.0f} km"
 
 
 def _write_atomically(path: Path, text: str) -> None:

@@ -18,13 +18,16 @@ def gis_network(network: RoadNetwork) -> Network:
 
 
 def load_layout(path: Path, network: RoadNetwork, *, source: Path | None = None) -> list[Pole]:
-    """The poles of a layout file, checked to lie on the network.
+    """The poles of a layout file, checked to belong to the network: read through the
+    network's own projection, ``x_net``/``y_net`` agreeing with the geometry, every pole on
+    the network (see `poles_gis.formats`).
 
     Raises:
-        InputError: unreadable layout or one outside the network, naming the scenario field.
+        InputError: unreadable layout or one made for another network, naming the scenario
+            field, the layout file and the feature or line at fault.
     """
     try:
         return read_poles(path, gis_network(network))
     except PoleInputError as exc:
-        raise InputError(f"{exc.source or path}: {exc.message}", source=source,
-                         field="poles") from None
+        where = ": ".join(part for part in (exc.source or str(path), exc.field) if part)
+        raise InputError(f"{where}: {exc.message}", source=source, field="poles") from None
