@@ -3,7 +3,9 @@
 SUMO's own collision check does not see our vehicles' real footprints, so contacts are
 computed here, geometrically, from the true pose of the cybercar and SUMO's state of the
 others: the cybercar and vehicles are oriented rectangles, persons are circles. A contact
-is reported once, when it begins.
+is reported once, when it begins. Touching counts, so degenerate shapes are not missed: a
+vehicle of no length or width is a segment or a point, a person of no radius a point, and
+each is a contact when it lies on or inside the cybercar's footprint.
 """
 
 from __future__ import annotations
@@ -22,6 +24,9 @@ from cosim.geometry import (
 )
 from cosim.world.physics import VehicleParams, VehicleState
 from cosim.world.sumo_bridge import RoadUsers
+
+_TOUCH_M = 1e-9
+"""Rounding allowance of the person-footprint distance [m]: touching counts."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -107,7 +112,7 @@ class ContactMonitor:
         if len(near_p):
             gap = rectangle_circle_distance(corners, users.person_x_m[near_p],
                                             users.person_y_m[near_p])
-            hit = near_p[gap < users.person_radius_m[near_p]]
+            hit = near_p[gap <= users.person_radius_m[near_p] + _TOUCH_M]
             closing = closing_speeds(state, params, corners, users.person_x_m[hit],
                                      users.person_y_m[hit])
             for i, toward in zip(hit, closing, strict=True):
