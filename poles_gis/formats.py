@@ -16,12 +16,16 @@ a one-line message naming the file and the feature or line at fault.
 **Geo-reference.** Read against a network, a layout must belong to it. A GeoJSON's positions
 are its geometry: WGS84 longitude/latitude projected through the network's own projection
 (pyproj, from its ``projParameter`` and ``netOffset``), or net coordinates when the file has
-our ``crs_note``; ``x_net``/``y_net``, which the writer adds, must agree with that position to
+our ``crs_note``. ``x_net``/``y_net``, which the writer adds, must agree with that position to
 within `AGREEMENT_M` (1 m), and every pole must lie within `BOUNDS_MARGIN_M` (50 m) of the
-network's bounding box. So a layout made for another city, or for another version of the
-network with another ``netOffset``, is refused in one line instead of being used where it
-does not belong. CSV positions (``x,y`` or ``lon,lat``) are checked against the bounding box.
-Without a network nothing can be checked: ``x_net``/``y_net`` are taken as they are.
+network's bounding box: a layout made for another city, or for another conversion of the
+network with another ``netOffset``, is refused in one line instead of being used where it does
+not belong. Where ``x_net``/``y_net`` agree with the geometry to within `SAME_POINT_M` (1 mm:
+the writer renders one point both ways, each to 0.1 mm), they are that point in net
+coordinates and are taken as they are, so that a layout read back gives the positions it was
+written with, bit for bit. CSV positions (``x,y``, or ``lon,lat`` through the projection) are
+checked against the bounding box. Without a network nothing can be checked: ``x_net`` and
+``y_net`` are taken as they are.
 """
 
 from __future__ import annotations
@@ -34,6 +38,7 @@ import math
 import os
 import xml.etree.ElementTree as ET
 from collections.abc import Sequence
+from dataclasses import replace
 from pathlib import Path
 from typing import Any, cast
 
@@ -53,6 +58,8 @@ BOUNDS_MARGIN_M = 50.0
 """How far beyond the network's bounding box a pole may stand [m]."""
 AGREEMENT_M = 1.0
 """Largest distance between a GeoJSON pole's geometry and its ``x_net``/``y_net`` [m]."""
+SAME_POINT_M = 1e-3
+"""A geometry and ``x_net``/``y_net`` this close are one point written twice [m]."""
 
 
 def write_geojson(path: Path | str, poles: Sequence[Pole], net: Network) -> bool:
@@ -132,7 +139,9 @@ def read_geojson(path: Path | str, net: Network | None = None) -> list[Pole]:
     if net is not None:
         check_within_network(poles, net, source=path, fields=wheres)
     _check_agreement(xy, stated, has_stated, geometry, in_net, net, path, wheres)
-    return poles
+    same = has_stated & (np.hypot(*(xy - stated).T) <= SAME_POINT_M)
+    return [replace(pole, x=float(stated[i, 0]), y=float(stated[i, 1])) if same[i] else pole
+            for i, pole in enumerate(poles)]
 
 
 def _projected(lonlat: NDArray[np.float64], net: Network, path: Path,

@@ -83,6 +83,14 @@ def test_positions_come_from_the_geometry(tmp_path: Path, old_town: Network,
                     [p.y - q.y for p, q in zip(poles, layout, strict=True)]).max() < 1e-3
 
 
+def test_a_layout_read_back_has_the_positions_it_was_written_with(
+    tmp_path: Path, old_town: Network, layout: list[Pole]
+) -> None:
+    """x_net/y_net within a millimetre of the geometry are the same point: taken as written."""
+    poles = read_geojson(save(tmp_path, written(tmp_path, layout, old_town)), old_town)
+    assert [(p.x, p.y) for p in poles] == [(round(q.x, 4), round(q.y, 4)) for q in layout]
+
+
 @pytest.mark.parametrize(("key", "shift_m"), [("x_net", 1.5), ("y_net", -3.0)])
 def test_x_net_y_net_that_disagree_with_the_geometry_are_refused(
     tmp_path: Path, old_town: Network, layout: list[Pole], key: str, shift_m: float
