@@ -109,6 +109,7 @@ def onboard_config(spec: CybercarSpec, clock: Clock, pole_diameter_m: float = 0.
     loc = spec.localisation
     m = loc.model
     ladar = spec.sensors.ladar
+    steering_response_s = vehicle.steer_time_constant_s + 1.0 / g.steer_kp_per_s
     model = FilterModel(
         wheelbase_m=vehicle.wheelbase_m,
         steering_noise_rad=math.radians(m.steering_noise_deg),
@@ -137,6 +138,7 @@ def onboard_config(spec: CybercarSpec, clock: Clock, pole_diameter_m: float = 0.
         odometry=OdometryCalibration(vehicle.wheelbase_m, spec.sensors.encoder.wheel_radius_m,
                                      spec.sensors.encoder.counts_per_rev),
         planner=PlannerConfig(g.lookahead_min_m, g.lookahead_time_s,
+                              lead_time_s=0.5 * steering_response_s,
                               anticollision=anticollision_config(spec)),
         tracker=(TrackerConfig(ladar.mount_x_m, ladar.mount_y_m)
                  if spec.anticollision.enabled else None),
@@ -146,6 +148,8 @@ def onboard_config(spec: CybercarSpec, clock: Clock, pole_diameter_m: float = 0.
             speed_ki_per_s2=g.speed_ki_per_s2, wheelbase_m=vehicle.wheelbase_m,
             max_steer_rad=vehicle.max_steer_rad,
             max_steer_rate_radps=vehicle.max_steer_rate_radps,
+            steering_response_s=steering_response_s,
+            lateral_accel_max_mps2=g.lateral_accel_max_mps2,
             max_accel_mps2=min(vehicle.max_accel_mps2, g.accel_comfort_mps2),
             max_brake_mps2=vehicle.max_brake_mps2, anticollision=anticollision_config(spec),
             end_brake_mps2=0.8 * g.decel_comfort_mps2),

@@ -24,6 +24,23 @@ def wrap_angles(angles_rad: FloatArray) -> FloatArray:
     return np.asarray((angles_rad + np.pi) % (2.0 * np.pi) - np.pi, dtype=np.float64)
 
 
+def arc_move(
+    x_m: float, y_m: float, heading_rad: float, distance_m: float, curvature_1pm: float
+) -> tuple[float, float, float]:
+    """Pose after travelling `distance_m` along a circular arc of constant curvature."""
+    dpsi = distance_m * curvature_1pm
+    if abs(dpsi) < 1e-9:
+        # Second-order expansion of the arc: exact to rounding for tiny angles.
+        mid = heading_rad + 0.5 * dpsi
+        return (x_m + distance_m * math.cos(mid), y_m + distance_m * math.sin(mid),
+                heading_rad + dpsi)
+    radius = 1.0 / curvature_1pm
+    psi1 = heading_rad + dpsi
+    return (x_m + radius * (math.sin(psi1) - math.sin(heading_rad)),
+            y_m - radius * (math.cos(psi1) - math.cos(heading_rad)),
+            psi1)
+
+
 def to_vehicle_frame(
     x_m: float, y_m: float, heading_rad: float, px_m: float, py_m: float
 ) -> tuple[float, float]:

@@ -4,26 +4,38 @@ The same agent as in the co-simulation (sensors, onboard software, physics) driv
 path among the poles of a layout. Without SUMO a run costs a fraction of a second per
 simulated minute, which is what Monte Carlo consistency tests and localisation benchmarks
 over many seeds need.
+
+`step_response` puts the tracking law to the test on a straight path: the cybercar is
+pushed off its path by a lateral offset and a heading error (while cruising, or before it
+moves off), and its return is recorded.
 """
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
+import numpy as np
 import pyarrow as pa
 
-from cosim.agent import EMPTY_ROAD, TRAJECTORY_SCHEMA, CybercarAgent, Status
+from cosim.agent import EMPTY_ROAD, TRAJECTORY_SCHEMA, CybercarAgent, Status, onboard_config
 from cosim.clock import Clock
+from cosim.geometry import FloatArray, PolylineCursor, polyline_lengths
+from cosim.messages import PathMessage
+from cosim.onboard.cybercar import OnboardComputer
 from cosim.onboard.localisation import PoleObservation
 from cosim.scenario import CybercarSpec, Fault
 from cosim.simulation import true_poles
 from cosim.world.central import plan_path
 from cosim.world.faults import NO_FAULTS, SensorFaults, poles_in_the_world
 from cosim.world.network import load_network
+from cosim.world.physics import VehicleState
 from cosim.world.poles import load_layout
+from cosim.world.sensors.ladar import TruePoles, build_scene
 from cosim.world.sumo_bridge import RoadUsers
+from cosim.world.vehicle import CybercarBody
 from poles_gis.database import PoleDatabase
 
 
@@ -72,3 +84,81 @@ def drive(spec: CybercarSpec, net_file: Path, poles_file: Path, duration_s: floa
         [pa.array(col, type=f.type) for col, f in zip(columns, TRAJECTORY_SCHEMA, strict=True)],
         schema=TRAJECTORY_SCHEMA)
     return TrackRun(table, observations, agent.status is Status.DONE)
+
+
+@dataclass(frozen=True)
+class StepResponse:
+    """A cybercar's return to a straight path after being pushed off it.
+
+    Attributes:
+        t_s: time since the push [s].
+        offset_m: lateral offset of M from the path, left > 0 [m].
+        steering_rad: true steering angle [rad].
+        speed_mps: true speed [m/s].
+    """
+
+    t_s: FloatArray
+    offset_m: FloatArray
+    steering_rad: FloatArray
+    speed_mps: FloatArray
+
+    def overshoot_m(self, offset_m: float, heading_rad: float) -> float:
+        """Largest excursion beyond the path, on the side opposite to where the error
+        started (the side of the offset; of the heading error for a pure heading error)
+        [m]."""
+        side = math.copysign(1.0, offset_m if offset_m != 0.0 else heading_rad)
+        return max(float(-(side * self.offset_m).min()), 0.0)
+
+    def swing_m(self, after_s: float) -> float:
+        """Largest |offset| from `after_s` on [m]: what is left of the error (a limit
+        cycle keeps it large)."""
+        return float(np.abs(self.offset_m[self.t_s >= after_s]).max())
+
+
+def straight_path(length_m: float, cruise_mps: float, decel_mps2: float = 1.0) -> PathMessage:
+    """A straight path east from the origin, poses 0.5 m apart, at `cruise_mps` with a stop
+    at the end."""
+    x = np.arange(0.0, length_m + 0.25, 0.5)
+    y = np.zeros_like(x)
+    s = polyline_lengths(x, y)
+    speed = np.minimum(cruise_mps, np.sqrt(2.0 * decel_mps2 * (s[-1] - s)))
+    return PathMessage(0.0, s, x, y, np.zeros_like(x), np.zeros_like(x), speed, False)
+
+
+def step_response(spec: CybercarSpec, offset_m: float, heading_rad: float, *,
+                  moving: bool, duration_s: float = 25.0, seed: int = 1) -> StepResponse:
+    """Push the cybercar `offset_m` to the left of a straight path (negative: right) and
+    turn it by `heading_rad` (counter-clockwise), and record its return for `duration_s`.
+
+    With `moving`, the push comes after 12 s of driving, at the cruise speed (the onboard
+    software knows nothing of it but what its sensors tell); otherwise the cybercar starts
+    there at rest. Its localisation should be `ground_truth` to test the control alone.
+    """
+    clock = Clock.for_step(0.1)
+    settle_s = 12.0 if moving else 0.0
+    path = straight_path(spec.cruise_speed_mps * (settle_s + duration_s) + 100.0,
+                         spec.cruise_speed_mps)
+    start = VehicleState(0.0, 0.0, 0.0) if moving else VehicleState(0.0, offset_m, heading_rad)
+    body = CybercarBody(spec, start, seed, clock.dt_s, clock.base_rate_hz)
+    onboard = OnboardComputer(onboard_config(spec, clock))
+    onboard.receive(path)
+    no_poles = TruePoles(np.zeros(0), np.zeros(0), np.zeros(0))
+    cursor = PolylineCursor(path.x_m, path.y_m, path.s_m, path.loop)
+    push = round(settle_s * clock.base_rate_hz)
+    rows: list[tuple[float, float, float, float]] = []
+    for tick in range(push + round(duration_s * clock.base_rate_hz)):
+        if moving and tick == push:
+            state = body.state
+            body.state = replace(state, y_m=state.y_m + offset_m,
+                                 heading_rad=state.heading_rad + heading_rad)
+        for message in body.sense(tick, clock.time_s(tick), lambda: build_scene(
+                body.state.x_m, body.state.y_m, 25.0, no_poles, EMPTY_ROAD)):
+            onboard.receive(message)
+        command = onboard.tick(tick)
+        if tick >= push:
+            state = body.state
+            rows.append((clock.time_s(tick - push), cursor.locate(state.x_m, state.y_m)[1],
+                         state.steering_rad, state.speed_mps))
+        body.actuate(command)
+    t, offset, steering, speed = (np.array(c, dtype=np.float64) for c in zip(*rows, strict=True))
+    return StepResponse(t, offset, steering, speed)

@@ -11,6 +11,7 @@ from cosim.geometry import PolylineCursor, polyline_lengths, wrap_angles
 from cosim.messages import PathMessage
 from cosim.onboard.cybercar import OnboardComputer
 from cosim.scenario import CybercarSpec
+from cosim.track import step_response
 from cosim.world.physics import VehicleState
 from cosim.world.sensors.ladar import TruePoles, build_scene
 from cosim.world.vehicle import CybercarBody
@@ -101,3 +102,49 @@ def test_recovers_from_an_initial_lateral_offset_without_overshooting_much() -> 
     assert settled.max() < 0.05
     crossing = np.argmax(offsets < 0.02)
     assert offsets[crossing:round(8.0 * 30)].max() < 0.15  # overshoot below 25 %
+
+
+def ground_truth_cybercar(cruise: float) -> CybercarSpec:
+    return CybercarSpec.model_validate({"id": "cc", "route": {"edges": ["x"]},
+                                        "localisation": {"mode": "ground_truth"},
+                                        "cruise_speed_mps": cruise})
+
+
+LARGE_ERRORS = [(2.0, 0.0), (-2.0, 0.0), (2.0, 45.0), (2.0, -45.0), (0.0, 45.0),
+                (1.0, 20.0)]
+"""(lateral offset [m], heading error [deg]): 2 m off, turned 45 deg away from or towards
+the path, or only turned."""
+
+
+@pytest.mark.parametrize("cruise", [1.0, 2.0, 3.0, 4.0, 5.0])
+def test_pushed_off_its_path_while_cruising_it_returns_without_overshoot(cruise: float
+                                                                         ) -> None:
+    """Without delay compensation and the speed bound this swung +-1.4-1.7 m for good at
+    3-5 m/s (a limit cycle of the rate-limited steering)."""
+    spec = ground_truth_cybercar(cruise)
+    for offset, heading_deg in LARGE_ERRORS:
+        heading = math.radians(heading_deg)
+        response = step_response(spec, offset, heading, moving=True)
+        assert response.overshoot_m(offset, heading) <= 0.2, (offset, heading_deg)
+        assert response.swing_m(after_s=15.0) < 0.05, (offset, heading_deg)
+
+
+@pytest.mark.parametrize("cruise", [1.0, 3.0, 5.0])
+def test_starting_off_its_path_it_joins_it_without_overshoot(cruise: float) -> None:
+    spec = ground_truth_cybercar(cruise)
+    for offset, heading_deg in [(2.0, 45.0), (2.0, -45.0), (-2.0, 45.0)]:
+        heading = math.radians(heading_deg)
+        response = step_response(spec, offset, heading, moving=False)
+        assert response.overshoot_m(offset, heading) <= 0.2, (offset, heading_deg)
+        assert response.swing_m(after_s=20.0) < 0.05, (offset, heading_deg)
+
+
+def test_no_limit_cycle_even_where_the_steering_cannot_avoid_overshooting() -> None:
+    """Heading 45 deg towards the path from 0.3-1 m at 5 m/s, the path is crossed before
+    full lock can turn the vehicle (full lock and full braking from the push still cross it
+    by 0.8-1.6 m): it overshoots, but settles."""
+    spec = ground_truth_cybercar(5.0)
+    for offset in (0.3, 1.0):
+        response = step_response(spec, offset, math.radians(-45.0), moving=True)
+        assert response.overshoot_m(offset, -1.0) < 1.7
+        assert response.swing_m(after_s=15.0) < 0.05

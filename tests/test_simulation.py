@@ -87,7 +87,7 @@ def test_a_finished_cybercar_leaves_sumo_and_the_records(tiny_run: Path) -> None
     cc0 = table[table.cybercar == "cc0"]
     assert cc0.t.max() < arrivals[0]["t"]
     assert cc0.speed.iloc[-1] < 0.1  # last row is the state one tick before it stood still
-    assert table.t.max() > arrivals[0]["t"] + 10.0  # the run went on without it
+    assert table.t.max() > arrivals[0]["t"] + 5.0  # the run went on without it
 
 
 def test_trajectory_columns_and_rates(tiny_run: Path) -> None:

@@ -4,11 +4,18 @@ the nearest obstacle").
 
 The planner projects the estimated pose on the path (a local search around the last foot
 point), then picks the target pose one lookahead distance further along the path:
-lookahead = max(lookahead_min, lookahead_time * v). The target carries the speed allowed
-there (`v_max` of eq. 11), taken from the path's speed profile a little ahead of the vehicle
-so that the speed loop's lag does not carry it into a bend too fast. Past the end of an open
-path the target slides along the tangent of the last pose, and the allowed speed falls to
-zero exactly at the end. The obstacles on the path lower it further (`anticollision.py`).
+lookahead = max(lookahead_min, lookahead_time * v), plus `lead_time * v`. The lead is half
+the steering response time: the tracking law looks at the target from the pose predicted
+one response time ahead (`tracking`), so without a lead the lookahead it sees would shrink
+by v times that time (under-damping slow-steering vehicles), and with all of it the target
+would lie far enough ahead to cut the entries of bends (a 5 m corner entered from a
+straight: 0.10 m off with all of it, 0.07 m with half).
+
+The target carries the speed allowed there (`v_max` of eq. 11), taken from the path's speed
+profile a little ahead of the vehicle so that the speed loop's lag does not carry it into a
+bend too fast. Past the end of an open path the target slides along the tangent of the last
+pose, and the allowed speed falls to zero exactly at the end. The obstacles on the path
+lower it further (`anticollision.py`).
 """
 
 from __future__ import annotations
@@ -40,6 +47,8 @@ class PlannerConfig:
     """Shortest lookahead [m]."""
     lookahead_time_s: float
     """Lookahead per unit of speed [s]."""
+    lead_time_s: float = 0.0
+    """Extra lookahead per unit of speed for the steering's response [s]."""
     speed_preview_s: float = 0.5
     """How far ahead (in time at the current speed) the allowed speed is read [s]."""
     arrival_tolerance_m: float = 0.05
@@ -114,7 +123,7 @@ class TargetPlanner:
         path = self.path
         s, _ = self._cursor.locate(pose.x_m, pose.y_m)
         lookahead = max(cfg.lookahead_min_m, cfg.lookahead_time_s * speed_mps)
-        x, y, heading = self._pose_at(s + lookahead)
+        x, y, heading = self._pose_at(s + lookahead + cfg.lead_time_s * speed_mps)
         finished = False
         remaining = math.inf
         if path.loop:

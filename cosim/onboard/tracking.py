@@ -22,14 +22,37 @@ zeta = (k_xy + k_psi) / (2 sqrt(k_xy)); the defaults k_xy = 1.6, k_psi = 0.2 giv
 Low level (eq. 12). The steering PI drives the steering motor (a rate command) from the
 steering-angle error; the speed PI drives traction and brakes (an acceleration command)
 from the speed error.
+
+Large errors. The linear analysis above holds only while the steering can follow the law:
+the steering motor has a lag and a rate limit, and the angle a mechanical limit. Far from
+the path (after a corner taken wide, a re-acquired pose) the law as written asks for full
+lock and then for the opposite lock faster than the motor turns, and the vehicle swings
+about its path for good (a limit cycle: +-1.6 m at 5 m/s from a 2 m offset). Three
+additions keep the law the nominal one near the path and make it converge from far off:
+
+- *Delay compensation*: the errors are taken from the pose the vehicle will have once its
+  steering has answered, predicted along its present arc (measured speed and steering) over
+  the steering's response time (motor time constant + 1 / K_P of the steering PI) plus
+  half the time the motor needs, at its rate limit, to reach the last command. The target
+  is planned that much further ahead (half of it: see `guidance`).
+- *Normalisation by the distance to the target* (K_xy = k_xy / D, K_psi = k_psi / D with D
+  the distance from the vehicle to the target) instead of the planned lookahead: on an arc
+  the law stays exact (e_y / e_x = tan(kappa D / 2), e_psi = kappa D), and far from the
+  path D grows with the offset, so the gains fall off smoothly instead of saturating.
+- *Speed from the curvature commanded*: v_c = min(v_max cos e_psi, sqrt(a_lat / |kappa_c|)),
+  the lateral-acceleration bound of the path's speed profile applied to the curvature the
+  law actually asks for, so that a vehicle far from its path slows down while it returns.
+  With a heading error beyond 90 degrees eq. 11 would command v_c = 0 and the vehicle would
+  stand at full lock for ever; it creeps on instead (at most `TURNING_CREEP_MPS`), turning
+  back towards its path.
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
-from cosim.geometry import to_vehicle_frame, wrap_angle
+from cosim.geometry import arc_move, to_vehicle_frame, wrap_angle
 from cosim.messages import ActuatorCommand
 from cosim.onboard.anticollision import (
     BRAKE_START_FRACTION,
@@ -43,6 +66,8 @@ from cosim.onboard.pi import PI
 
 CREEP_MPS = 0.5
 """Below this speed the end of a stop is braked at the planned rate, never as an emergency."""
+TURNING_CREEP_MPS = 0.5
+"""Speed kept while turning back towards a path the vehicle faces away from [m/s]."""
 _MIN_EX_FRACTION = 0.25
 """e_x is floored at this fraction of the lookahead, for a target that fell beside or behind."""
 
@@ -63,6 +88,10 @@ class ControllerConfig:
     """Nominal wheelbase d [m]."""
     max_steer_rad: float
     max_steer_rate_radps: float
+    steering_response_s: float
+    """Time the steering takes to answer a command: motor time constant + 1 / steer_kp [s]."""
+    lateral_accel_max_mps2: float
+    """Largest lateral acceleration of the curvature commanded [m/s^2]."""
     max_accel_mps2: float
     max_brake_mps2: float
     anticollision: AnticollisionConfig | None = None
@@ -85,15 +114,30 @@ class TrackingCommand:
 
 
 def tracking_law(pose: PoseEstimate, target: Target, k_xy: float, k_psi: float,
-                 wheelbase_m: float, max_steer_rad: float) -> TrackingCommand:
-    """Eq. 10-11: steering and speed commands towards the target pose."""
+                 wheelbase_m: float, max_steer_rad: float,
+                 lateral_accel_max_mps2: float = math.inf) -> TrackingCommand:
+    """Eq. 10-11: steering and speed commands towards the target pose, with the gains
+    normalised by the distance to the target and the speed bounded by the lateral
+    acceleration of the curvature commanded (see the module doc)."""
     e_x, e_y = to_vehicle_frame(pose.x_m, pose.y_m, pose.heading_rad, target.x_m, target.y_m)
     e_psi = wrap_angle(target.heading_rad - pose.heading_rad)
-    lookahead = target.lookahead_m
-    e_x = max(e_x, _MIN_EX_FRACTION * lookahead)
-    curvature = (k_xy * e_y / e_x + k_psi * math.sin(e_psi)) / lookahead
+    distance = max(math.hypot(e_x, e_y), _MIN_EX_FRACTION * target.lookahead_m, 1e-3)
+    e_x = max(e_x, _MIN_EX_FRACTION * distance)
+    curvature = (k_xy * e_y / e_x + k_psi * math.sin(e_psi)) / distance
     steering = max(-max_steer_rad, min(max_steer_rad, math.atan(wheelbase_m * curvature)))
-    return TrackingCommand(steering, max(target.speed_mps * math.cos(e_psi), 0.0))
+    speed = target.speed_mps * math.cos(e_psi)
+    if curvature != 0.0:
+        speed = min(speed, math.sqrt(lateral_accel_max_mps2 / abs(curvature)))
+    return TrackingCommand(steering, max(speed, min(target.speed_mps, TURNING_CREEP_MPS)))
+
+
+def predicted_pose(pose: PoseEstimate, steering_rad: float, speed_mps: float,
+                   wheelbase_m: float, horizon_s: float) -> PoseEstimate:
+    """Where the vehicle will be after `horizon_s` on its present arc (measured steering
+    and speed), with the same uncertainty."""
+    x, y, heading = arc_move(pose.x_m, pose.y_m, pose.heading_rad, speed_mps * horizon_s,
+                             math.tan(steering_rad) / wheelbase_m)
+    return replace(pose, x_m=x, y_m=y, heading_rad=heading)
 
 
 class Controller:
@@ -114,8 +158,12 @@ class Controller:
                 steering_rad: float, speed_mps: float) -> ActuatorCommand:
         """Actuator command from the belief (pose, measured steering and speed)."""
         cfg = self.config
-        law = tracking_law(pose, target, cfg.k_xy, cfg.k_psi, cfg.wheelbase_m,
-                           cfg.max_steer_rad)
+        horizon = cfg.steering_response_s
+        if self.last is not None:
+            horizon += 0.5 * abs(self.last.steering_rad - steering_rad) / cfg.max_steer_rate_radps
+        ahead = predicted_pose(pose, steering_rad, speed_mps, cfg.wheelbase_m, horizon)
+        law = tracking_law(ahead, target, cfg.k_xy, cfg.k_psi, cfg.wheelbase_m,
+                           cfg.max_steer_rad, cfg.lateral_accel_max_mps2)
         self.last = law
         rate = self.steering_pi.update(law.steering_rad - steering_rad, self.dt_s)
         demand = self._obstacle_braking(t_s, target, speed_mps)

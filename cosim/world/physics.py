@@ -23,6 +23,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+from cosim.geometry import arc_move
+
 
 @dataclass(frozen=True, slots=True)
 class VehicleParams:
@@ -163,23 +165,6 @@ def speed_step(
         distance += params.max_speed_mps * (dt_s - t_top)
         return params.max_speed_mps, min(accel, 0.0), distance
     return v1, accel, v0 * dt_s + dl
-
-
-def arc_move(
-    x_m: float, y_m: float, heading_rad: float, distance_m: float, curvature_1pm: float
-) -> tuple[float, float, float]:
-    """Pose after travelling `distance_m` along a circular arc of constant curvature."""
-    dpsi = distance_m * curvature_1pm
-    if abs(dpsi) < 1e-9:
-        # Second-order expansion of the arc: exact to rounding for tiny angles.
-        mid = heading_rad + 0.5 * dpsi
-        return (x_m + distance_m * math.cos(mid), y_m + distance_m * math.sin(mid),
-                heading_rad + dpsi)
-    radius = 1.0 / curvature_1pm
-    psi1 = heading_rad + dpsi
-    return (x_m + radius * (math.sin(psi1) - math.sin(heading_rad)),
-            y_m - radius * (math.cos(psi1) - math.cos(heading_rad)),
-            psi1)
 
 
 def step(

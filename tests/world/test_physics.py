@@ -5,7 +5,8 @@ import math
 
 import pytest
 
-from cosim.world.physics import VehicleParams, VehicleState, arc_move, step
+from cosim.geometry import arc_move
+from cosim.world.physics import VehicleParams, VehicleState, step
 
 DT = 1.0 / 30.0
 PARAMS = VehicleParams()
