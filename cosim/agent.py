@@ -26,6 +26,7 @@ from cosim.onboard.obstacles import TrackerConfig
 from cosim.onboard.odometry import OdometryCalibration
 from cosim.onboard.pole_matching import SensorGeometry
 from cosim.onboard.pose_filter import FilterModel
+from cosim.onboard.progress import ProgressConfig
 from cosim.onboard.tracking import ControllerConfig
 from cosim.scenario import CybercarSpec, LocalisationSpec
 from cosim.world.central import PathFollower, PlannedPath
@@ -155,6 +156,7 @@ def onboard_config(spec: CybercarSpec, clock: Clock, pole_diameter_m: float = 0.
             end_brake_mps2=0.8 * g.decel_comfort_mps2),
         base_rate_hz=clock.base_rate_hz,
         planning_divider=clock.base_rate_hz // 10,
+        progress=ProgressConfig(g.stall_timeout_s),
     )
 
 

@@ -206,13 +206,13 @@ def _print_summary(console: Console, summary: dict[str, Any], run_dir: Path) -> 
         f"{sumo['max_persons']} persons and {sumo['max_vehicles']} vehicles in SUMO, "
         f"{sumo['collisions']} collision(s) among SUMO's own road users")
     table = Table(show_edge=False, header_style="bold")
-    for column in ("cybercar", "done", "distance m", "speed m/s", "path RMS/max m",
+    for column in ("cybercar", "status", "distance m", "speed m/s", "path RMS/max m",
                    "localisation", "pose RMS/max m", "collisions/at fault", "min TTC s"):
         table.add_column(column, justify="left" if column == "cybercar" else "right",
                          no_wrap=True)
     for car_id, m in summary["cybercars"].items():
         loc = m["localisation"]
-        table.add_row(car_id, _fmt(m["completed"]), _fmt(m["distance_m"], 1),
+        table.add_row(car_id, _status(m), _fmt(m["distance_m"], 1),
                       _fmt(m["mean_speed_mps"]),
                       f"{_fmt(m['path_lateral_error_rms_m'], 3)} / "
                       f"{_fmt(m['path_lateral_error_max_m'], 3)}",
@@ -222,7 +222,29 @@ def _print_summary(console: Console, summary: dict[str, Any], run_dir: Path) -> 
                       f"{_fmt(m['safety']['collisions_at_fault'])}",
                       _fmt(m["safety"]["min_ttc_s"]))
     console.print(table)
+    for car_id, m in summary["cybercars"].items():
+        stall = m.get("stall")
+        if stall is not None:
+            console.print(
+                f"[bold red]{car_id} stalled[/] at t = {stall['t']:.1f} s, "
+                f"{stall['path_m']:.1f} m along its path ({stall['x']:.1f}, {stall['y']:.1f}): "
+                "no progress while nothing held it back; it stopped there")
+        elif m.get("stop_reason") not in (None, "driving", "not departed", "stopped for an "
+                                          "obstacle"):
+            console.print(f"{car_id} ended in degraded mode: {m['stop_reason']}")
     console.print(f"outputs in {run_dir}")
+
+
+def _status(metrics: dict[str, Any]) -> str:
+    """One word for where a cybercar stood at the end of the run."""
+    reason = metrics.get("stop_reason")
+    if metrics["completed"]:
+        return "arrived"
+    if reason in ("stalled", "driving", "not departed"):
+        return str(reason)
+    if reason == "stopped for an obstacle":
+        return "waiting"
+    return "degraded" if reason else "-"
 
 
 def _cmd_validate(args: argparse.Namespace, console: Console) -> int:

@@ -15,7 +15,8 @@ What is written into the output directory ``OUT`` (its name is the network's nam
   geo-reference (UTM projection, in ``<location>``), which the pole layout's WGS84
   coordinates need;
 - ``poles.geojson``: poles every 50 m along every street the cybercars may use;
-- ``NAME.yaml``: a starter scenario, one cybercar across the network among some traffic,
+- ``NAME.yaml``: a starter scenario, one cybercar on a route of 600-1500 m it can drive
+  (drawn with the seed) among some traffic, with the time it needs,
   validated before the command returns.
 
 The netconvert options are those of a network for pedestrian simulation: sidewalks from the
@@ -34,7 +35,6 @@ from __future__ import annotations
 import argparse
 import gzip
 import io
-import itertools
 import math
 import re
 import shutil
@@ -42,16 +42,20 @@ import subprocess
 import tempfile
 import time
 import xml.etree.ElementTree as ET
-from collections.abc import Iterator
+from collections.abc import Iterator, Sequence
 from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+import numpy as np
 from rich.console import Console
 
 from cosim.errors import InputError
-from cosim.world.network import CYBERCAR_VCLASS, RoadNetwork, load_network
+from cosim.world.central import PATH_SPACING_M
+from cosim.world.network import RoadNetwork, load_network
+from cosim.world.routes import DrawnRoute
+from poles_gis.layout import Pole
 
 NETCONVERT_OPTIONS = {
     "sidewalks.guess": "true",
@@ -283,14 +287,11 @@ def _finish(net_file: Path, out_dir: Path, name: str, spacing_m: float, seed: in
         poles_file = out_dir / "poles.geojson"
         write_geojson(poles_file, poles, net)
     with _timed(phases, "scenario"):
-        edges = [e for e in network.net.getEdges(withInternal=False)
-                 if e.getFunction() == "" and e.allows(CYBERCAR_VCLASS)]
-        if not edges:
-            raise InputError("no street of this map allows cybercars (nor cars)",
-                             source=net_file)
-        route = _starter_route(network, edges)
+        drawn = _starter_route(network, poles, seed)
+        route = (drawn.from_edge, drawn.to_edge)
         scenario = out_dir / f"{name}.yaml"
-        _write_scenario(scenario, name, route, seed)
+        _write_scenario(scenario, name, route, seed,
+                        starter_duration_s(drawn.planned.message.length_m))
         starter = load_scenario(scenario)  # what a user runs first must work
         check_events(starter, plan_cybercars(starter, open_network(starter, scenario),
                                              scenario), scenario)
@@ -305,33 +306,53 @@ def _finish(net_file: Path, out_dir: Path, name: str, spacing_m: float, seed: in
         route=route, phases_s=phases)
 
 
-def _starter_route(network: RoadNetwork, edges: list[Any]) -> tuple[str, str]:
-    """Two cybercar edges far apart with a route between them: the farthest pair among the
-    edges nearest the corners of the map."""
-    net = network.net
-    xmin, ymin, xmax, ymax = net.getBoundary()
-    corners = [(xmin, ymin), (xmax, ymax), (xmin, ymax), (xmax, ymin)]
+STARTER_LENGTHS_M = ((600.0, 1500.0), (200.0, 5000.0))
+"""Lengths of the starter route's path looked for, in this order [m]."""
+STARTER_CRUISE_MPS = 4.0
+STARTER_CANDIDATES = 20
+"""Drivable routes drawn, of which the starter takes the one best covered by poles."""
 
-    def centre(edge: Any) -> tuple[float, float]:
-        x, y = edge.getShape()[len(edge.getShape()) // 2]
-        return float(x), float(y)
 
-    nearest = []
-    for cx, cy in corners:
-        edge = min(edges, key=lambda e: math.dist(centre(e), (cx, cy)))
-        nearest.append(edge)
-    pairs = sorted(((a, b) for a in nearest for b in nearest if a is not b),
-                   key=lambda p: -math.dist(centre(p[0]), centre(p[1])))
-    anywhere = ((a, b) for a in edges for b in edges if a is not b)  # lazily: N^2 pairs
-    for a, b in itertools.chain(pairs, anywhere):
-        path, _ = net.getShortestPath(a, b, vClass=CYBERCAR_VCLASS)
-        if path is not None and len(path) > 1:
-            return str(a.getID()), str(b.getID())
-    raise InputError("no two streets of this map are connected for cybercars",
+def _starter_route(network: RoadNetwork, poles: Sequence[Pole], seed: int) -> DrawnRoute:
+    """A route the starter cybercar can drive, 600-1500 m long if the map has one (else
+    200-5000 m): of `STARTER_CANDIDATES` such routes drawn with the import's seed, the one
+    with the shortest stretch without a pole in the scanner's view (12 m, 180 degrees),
+    since the cybercar localises on the poles."""
+    from cosim.scenario import CybercarSpec
+    from cosim.world.routes import cybercar_edges, draw_routes
+    from poles_gis.coverage import visible_from
+
+    def longest_blind_m(route: DrawnRoute) -> float:
+        m = route.planned.message
+        seen = (visible_from(np.column_stack([m.x_m, m.y_m]), m.heading_rad, poles)
+                if poles else np.zeros(len(m.x_m), dtype=bool))
+        blind = np.diff(np.concatenate([[0], (~seen).astype(np.int8), [0]]))
+        runs = np.flatnonzero(blind == -1) - np.flatnonzero(blind == 1)
+        return float(runs.max(initial=0)) * PATH_SPACING_M
+
+    edges = cybercar_edges(network)
+    if not edges:
+        raise InputError("no street of this map allows cybercars (nor cars)",
+                         source=network.path)
+    template = CybercarSpec.model_validate({"id": "cc0", "route": {"edges": [edges[0]]},
+                                            "cruise_speed_mps": STARTER_CRUISE_MPS})
+    for low, high in STARTER_LENGTHS_M:
+        draw = draw_routes(network, template, np.random.default_rng(seed),
+                           count=STARTER_CANDIDATES, min_m=low, max_m=high, max_tries=400)
+        if draw.routes:
+            return min(draw.routes, key=longest_blind_m)
+    raise InputError("no two streets of this map are joined by a route a cybercar can drive",
                      source=network.path)
 
 
-def _write_scenario(path: Path, name: str, route: tuple[str, str], seed: int) -> None:
+def starter_duration_s(path_length_m: float) -> float:
+    """Time the starter scenario gives its cybercar: departure at 10 s, then its path at
+    half the cruise speed (traffic, bends, crossings), in whole minutes [s]."""
+    return 60.0 * math.ceil((10.0 + path_length_m / (0.5 * STARTER_CRUISE_MPS)) / 60.0)
+
+
+def _write_scenario(path: Path, name: str, route: tuple[str, str], seed: int,
+                    duration_s: float) -> None:
     demand = "\n".join(f"  {k}: {v}" for k, v in STARTER_DEMAND.items())
     path.write_text(f"""\
 # A starter scenario for {name}, written by `cosim network import-osm`: one cybercar
@@ -339,7 +360,7 @@ def _write_scenario(path: Path, name: str, route: tuple[str, str], seed: int) ->
 name: {name}
 network: {name}.net.xml
 poles: poles.geojson
-duration_s: 600
+duration_s: {duration_s:g}
 seed: {seed}
 demand:
 {demand}
@@ -347,7 +368,7 @@ cybercars:
   - id: cc0
     route: {{from_edge: "{route[0]}", to_edge: "{route[1]}"}}
     depart_s: 10
-    cruise_speed_mps: 4.0
+    cruise_speed_mps: {STARTER_CRUISE_MPS:g}
     localisation: {{mode: ekf}}
     anticollision: {{enabled: true}}
 """, encoding="utf-8")

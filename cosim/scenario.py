@@ -406,6 +406,13 @@ class GuidanceSpec(StrictModel):
     """Largest acceleration the speed loop asks for [m/s^2]."""
     decel_comfort_mps2: float = Field(1.0, gt=0.05, le=5.0)
     """Deceleration the speed profile plans with (curves, end of path) [m/s^2]."""
+    stall_timeout_s: float = Field(10.0, gt=0.0, le=3600.0)
+    """With nothing holding it back (no obstacle in its corridor, no degraded mode, not at
+    the end), a cybercar whose position along its path has not advanced 0.5 m in this time
+    has stalled: it stops for good, with a `degraded` event of reason `stalled` [s]."""
+    turn_radius_margin: float = Field(0.15, ge=0.0, le=2.0)
+    """Paths turn no tighter than the vehicle's turning radius times (1 + this): the
+    steering keeps some lock in hand to correct errors in the tightest bends."""
 
     @model_validator(mode="after")
     def _arc_exact(self) -> Self:

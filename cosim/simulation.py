@@ -47,6 +47,7 @@ from cosim.metrics.safety import (
     safety_metrics,
 )
 from cosim.metrics.tracking import cybercar_metrics, cybercar_rows
+from cosim.onboard.cybercar import STALLED
 from cosim.results.plots import plot_localisation, plot_safety
 from cosim.results.writer import ColumnWriter, JsonlWriter, read_jsonl, write_json
 from cosim.scenario import Scenario, file_sha256, input_files
@@ -181,6 +182,8 @@ class Simulation:
         self._held: set[str] = set()
         """Scripted vehicles that stand at a SUMO stop (no longer moved every step)."""
         self._degraded: dict[str, str | None] = {}
+        self._stalls: dict[str, dict[str, float]] = {}
+        """Where and when each stalled cybercar stalled."""
         self.layout = layout
         self.world_poles = world_poles
         self.gui = gui
@@ -343,8 +346,13 @@ class Simulation:
         now = car.onboard.degraded
         before = self._degraded.get(car.id)
         if now is not None and now != before:
+            assert car.body is not None
+            state = car.body.state
+            where = {"x": state.x_m, "y": state.y_m, "path_m": car.follower.s_m}
             events.write({"t": t, "type": "degraded", "cybercar": car.id, "reason": now,
-                          "speed_limit_mps": car.onboard.degraded_limit_mps})
+                          "speed_limit_mps": car.onboard.degraded_limit_mps, **where})
+            if now == STALLED:
+                self._stalls[car.id] = {"t": t, **where}
         elif now is None and before is not None:
             events.write({"t": t, "type": "recovered", "cybercar": car.id, "reason": before})
         self._degraded[car.id] = now
@@ -481,6 +489,8 @@ class Simulation:
             metrics["arrival_time_s"] = car.arrival_time_s
             metrics["path_length_m"] = car.planned.message.length_m
             metrics["collisions"] = car.contacts.total
+            metrics["stop_reason"] = stop_reason(car)
+            metrics["stall"] = self._stalls.get(car.id)
             metrics["localisation"] = localisation_metrics(
                 table, events, car.id, car.spec.localisation.mode)
             metrics["safety"] = safety[car.id]
@@ -534,6 +544,21 @@ def _stop_requests() -> Iterator[list[str]]:
     finally:
         for sig, handler in previous.items():
             signal.signal(sig, handler)
+
+
+def stop_reason(car: CybercarAgent) -> str | None:
+    """Why a cybercar had not completed its path when the run ended (None: it had)."""
+    if car.status is Status.DONE:
+        return None
+    if car.status is Status.WAITING or car.body is None:
+        return "not departed"
+    if car.onboard.degraded is not None:
+        return car.onboard.degraded
+    target = car.onboard.telemetry().target
+    if (car.body.state.speed_mps < 0.05 and target is not None
+            and target.clearance.speed_mps < 0.05):
+        return "stopped for an obstacle"
+    return "driving"
 
 
 def true_poles_xy(poles: TruePoles) -> np.ndarray:

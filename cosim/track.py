@@ -134,31 +134,70 @@ def step_response(spec: CybercarSpec, offset_m: float, heading_rad: float, *,
     software knows nothing of it but what its sensors tell); otherwise the cybercar starts
     there at rest. Its localisation should be `ground_truth` to test the control alone.
     """
-    clock = Clock.for_step(0.1)
     settle_s = 12.0 if moving else 0.0
     path = straight_path(spec.cruise_speed_mps * (settle_s + duration_s) + 100.0,
                          spec.cruise_speed_mps)
-    start = VehicleState(0.0, 0.0, 0.0) if moving else VehicleState(0.0, offset_m, heading_rad)
-    body = CybercarBody(spec, start, seed, clock.dt_s, clock.base_rate_hz)
+    if moving:
+        run = follow(spec, path, settle_s + duration_s, push_at_s=settle_s,
+                     push=(offset_m, heading_rad), seed=seed)
+    else:
+        run = follow(spec, path, duration_s, start=VehicleState(0.0, offset_m, heading_rad),
+                     seed=seed)
+    after = run.t_s >= settle_s - 1e-9
+    return StepResponse(run.t_s[after] - settle_s, run.offset_m[after],
+                        run.steering_rad[after], run.speed_mps[after])
+
+
+@dataclass(frozen=True)
+class PathRun:
+    """A cybercar driving a path it was sent directly (no network).
+
+    Attributes:
+        t_s, offset_m, steering_rad, speed_mps: as in `StepResponse`, from the start.
+        progress_m: arc length of the true position along the path [m].
+        degraded: the onboard degraded-mode reason at each tick ("" when none).
+    """
+
+    t_s: FloatArray
+    offset_m: FloatArray
+    steering_rad: FloatArray
+    speed_mps: FloatArray
+    progress_m: FloatArray
+    degraded: list[str]
+
+
+def follow(spec: CybercarSpec, path: PathMessage, duration_s: float, *,
+           start: VehicleState | None = None, push_at_s: float | None = None,
+           push: tuple[float, float] = (0.0, 0.0), seed: int = 1) -> PathRun:
+    """Send `path` to the cybercar standing at `start` (default: the path's first pose) and
+    let it drive for `duration_s`, with no poles and nobody around. At `push_at_s` its
+    true pose is moved `push[0]` to the left and turned `push[1]` [m, rad]."""
+    clock = Clock.for_step(0.1)
+    first = VehicleState(float(path.x_m[0]), float(path.y_m[0]), float(path.heading_rad[0]))
+    body = CybercarBody(spec, start or first, seed, clock.dt_s, clock.base_rate_hz)
     onboard = OnboardComputer(onboard_config(spec, clock))
     onboard.receive(path)
     no_poles = TruePoles(np.zeros(0), np.zeros(0), np.zeros(0))
     cursor = PolylineCursor(path.x_m, path.y_m, path.s_m, path.loop)
-    push = round(settle_s * clock.base_rate_hz)
-    rows: list[tuple[float, float, float, float]] = []
-    for tick in range(push + round(duration_s * clock.base_rate_hz)):
-        if moving and tick == push:
+    push_tick = -1 if push_at_s is None else round(push_at_s * clock.base_rate_hz)
+    rows: list[tuple[float, float, float, float, float]] = []
+    degraded: list[str] = []
+    for tick in range(round(duration_s * clock.base_rate_hz)):
+        if tick == push_tick:
             state = body.state
-            body.state = replace(state, y_m=state.y_m + offset_m,
-                                 heading_rad=state.heading_rad + heading_rad)
+            left = state.heading_rad + 0.5 * math.pi
+            body.state = replace(state, x_m=state.x_m + push[0] * math.cos(left),
+                                 y_m=state.y_m + push[0] * math.sin(left),
+                                 heading_rad=state.heading_rad + push[1])
         for message in body.sense(tick, clock.time_s(tick), lambda: build_scene(
                 body.state.x_m, body.state.y_m, 25.0, no_poles, EMPTY_ROAD)):
             onboard.receive(message)
         command = onboard.tick(tick)
-        if tick >= push:
-            state = body.state
-            rows.append((clock.time_s(tick - push), cursor.locate(state.x_m, state.y_m)[1],
-                         state.steering_rad, state.speed_mps))
+        state = body.state
+        s, offset = cursor.locate(state.x_m, state.y_m)
+        rows.append((clock.time_s(tick), offset, state.steering_rad, state.speed_mps, s))
+        degraded.append(onboard.degraded or "")
         body.actuate(command)
-    t, offset, steering, speed = (np.array(c, dtype=np.float64) for c in zip(*rows, strict=True))
-    return StepResponse(t, offset, steering, speed)
+    t, offsets, steering, speed, progress = (np.array(c, dtype=np.float64)
+                                             for c in zip(*rows, strict=True))
+    return PathRun(t, offsets, steering, speed, progress, degraded)

@@ -7,7 +7,7 @@ from pathlib import Path
 
 import pytest
 
-from tests.conftest import OLD_TOWN_NET, SCENARIOS, TINY_NET
+from tests.conftest import NETWORKS, OLD_TOWN_NET, SCENARIOS, TINY_NET
 
 
 def cosim(*args: str, cwd: Path | None = None) -> subprocess.CompletedProcess[str]:
@@ -161,3 +161,44 @@ def test_run_prints_a_summary_table(tmp_path: Path) -> None:
     assert "t seed 5: 30 s simulated" in done.stdout
     assert "path RMS/max m" in done.stdout
     assert "pose RMS/max m" in done.stdout
+
+
+def test_a_stalled_cybercar_says_where_and_why_and_never_looks_like_driving(tmp_path: Path
+                                                                            ) -> None:
+    """A cybercar whose traction cannot move it (1 mm/s^2) while nothing holds it back."""
+    body = ("cybercars:\n  - id: a\n    route: {edges: [w2c, c2e]}\n"
+            "    localisation: {mode: ground_truth}\n    vehicle: {max_accel_mps2: 0.001}\n"
+            "    guidance: {stall_timeout_s: 8}\n")
+    out = tmp_path / "r"
+    done = cosim("run", str(scenario(tmp_path, body)), "--out", str(out))
+    assert done.returncode == 0, done.stderr
+    car = json.loads((out / "summary.json").read_text())["cybercars"]["a"]
+    assert car["completed"] is False
+    assert car["stop_reason"] == "stalled"
+    stall = car["stall"]
+    assert stall["t"] == pytest.approx(8.0, abs=0.2)  # 8 s without 0.5 m of headway
+    assert stall["path_m"] < 0.1
+    events = [json.loads(line) for line in (out / "events.jsonl").read_text().splitlines()]
+    degraded = [e for e in events if e["type"] == "degraded"]
+    assert [(e["reason"], e["speed_limit_mps"]) for e in degraded] == [("stalled", 0.0)]
+    assert degraded[0]["x"] == pytest.approx(stall["x"])
+    row = next(line for line in done.stdout.splitlines() if line.strip().startswith("a "))
+    assert "stalled" in row
+    assert "a stalled at t = 8." in done.stdout
+
+
+def test_validate_refuses_a_route_that_needs_a_turnaround_the_vehicle_cannot_make(
+        tmp_path: Path) -> None:
+    """Kotka's edge 4732994#4 ends at a dead end: the only way on is SUMO's turnaround
+    there, a half circle of 1.1 m radius in a 6.4 m street."""
+    network = NETWORKS / "kotka" / "kotka.net.xml"
+    body = 'cybercars:\n  - id: a\n    route: {from_edge: "4732994#4", to_edge: "-364417482#1"}\n'
+    line = one_error_line(cosim("validate", str(scenario(tmp_path, body, network))))
+    assert line.startswith(f"error: {tmp_path / 's.yaml'}: cybercars[0].route: this vehicle "
+                           "cannot drive the route: the turnaround from edge '4732994#4' into "
+                           "'-4732994#4' at junction '277446341' turns at a radius of 1.1 m")
+    assert line.endswith("no other route avoids it")
+    by_edges = ('cybercars:\n  - id: a\n    route: {edges: ["4732994#4", "-4732994#4"]}\n')
+    line = one_error_line(cosim("validate", str(scenario(tmp_path, by_edges, network))))
+    assert "the turnaround from edge '4732994#4' into '-4732994#4' at junction " in line
+    assert "no other route" not in line

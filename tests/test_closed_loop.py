@@ -9,9 +9,9 @@ from cosim.agent import EMPTY_ROAD, onboard_config
 from cosim.clock import Clock
 from cosim.geometry import PolylineCursor, polyline_lengths, wrap_angles
 from cosim.messages import PathMessage
-from cosim.onboard.cybercar import OnboardComputer
+from cosim.onboard.cybercar import STALLED, OnboardComputer
 from cosim.scenario import CybercarSpec
-from cosim.track import step_response
+from cosim.track import follow, step_response
 from cosim.world.physics import VehicleState
 from cosim.world.sensors.ladar import TruePoles, build_scene
 from cosim.world.vehicle import CybercarBody
@@ -148,3 +148,38 @@ def test_no_limit_cycle_even_where_the_steering_cannot_avoid_overshooting() -> N
         response = step_response(spec, offset, math.radians(-45.0), moving=True)
         assert response.overshoot_m(offset, -1.0) < 1.7
         assert response.swing_m(after_s=15.0) < 0.05
+
+
+def hairpin_path(radius: float, leg: float = 30.0) -> PathMessage:
+    """Out along a straight, back round a half circle of `radius`, sent as it is (central
+    management would refuse it: the vehicle turns no tighter than 2.36 m)."""
+    a = np.arange(0.0, leg, 0.5)
+    arc = np.linspace(-math.pi / 2, math.pi / 2, 9)[1:-1]
+    x = np.concatenate([a, leg + radius * np.cos(arc), a[::-1]])
+    y = np.concatenate([np.zeros_like(a), radius * (1 + np.sin(arc)), np.full(len(a),
+                                                                               2 * radius)])
+    s = polyline_lengths(x, y)
+    heading = np.unwrap(np.arctan2(np.gradient(y), np.gradient(x)))
+    curvature = np.gradient(heading, s)
+    limit = np.minimum(4.0, np.sqrt(1.0 / np.maximum(np.abs(curvature), 1e-6)))
+    limit[-1] = 0.0
+    for i in range(len(limit) - 2, -1, -1):
+        limit[i] = min(limit[i], math.sqrt(limit[i + 1] ** 2 + 2 * 1.0 * (s[i + 1] - s[i])))
+    return PathMessage(0.0, s, x, y, wrap_angles(heading), curvature, limit, False)
+
+
+def test_on_a_path_it_cannot_follow_it_stops_and_says_it_has_stalled() -> None:
+    spec = CybercarSpec.model_validate({"id": "cc", "route": {"edges": ["x"]},
+                                        "localisation": {"mode": "ground_truth"},
+                                        "anticollision": {"enabled": False},
+                                        "guidance": {"stall_timeout_s": 10.0}})
+    run = follow(spec, hairpin_path(0.6), 60.0)
+    stalled = [t for t, why in zip(run.t_s, run.degraded, strict=True) if why == STALLED]
+    assert stalled, "never reported a stall"
+    at = stalled[0]
+    stuck_from = run.t_s[np.argmax(run.progress_m >= run.progress_m.max() - 0.5)]
+    assert 10.0 <= at - stuck_from <= 10.5  # the timeout after its last headway
+    assert len(stalled) == len(run.t_s) - int(np.searchsorted(run.t_s, at))  # for good
+    assert run.speed_mps[run.t_s > at + 3.0].max() == 0.0  # standing
+    assert np.abs(run.offset_m).max() < 0.2  # it stopped rather than swing round
+    assert run.progress_m.max() < 31.0  # at the tip of the hairpin

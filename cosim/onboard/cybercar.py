@@ -52,9 +52,13 @@ from cosim.onboard.obstacles import (
 )
 from cosim.onboard.odometry import Odometry, OdometryCalibration, OdometryIncrement
 from cosim.onboard.perception import PoleDetection, pole_detections
+from cosim.onboard.progress import ProgressConfig, ProgressWatch
 from cosim.onboard.rtos import Mailbox, PeriodicTask, Scheduler
 from cosim.onboard.tracking import Controller, ControllerConfig
 from poles_gis.database import PoleDatabase
+
+STALLED = "stalled"
+"""The degraded-mode reason of a vehicle that made no progress while free to move."""
 
 Message = (EncoderReading | SteeringReading | GyroReading | GpsFix | LadarScan | PoseFix
            | ProximityReading | PathMessage)
@@ -74,6 +78,8 @@ class OnboardConfig:
     """Obstacle tracking (None when anticollision is off)."""
     planning_divider: int = 3
     """Perception and target planning run every `planning_divider` ticks (10 Hz at 30 Hz)."""
+    progress: ProgressConfig | None = None
+    """The progress watchdog (None: off)."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -117,7 +123,8 @@ class OnboardComputer:
         """Time of the latest scan perception received (None: none yet)."""
         self.degraded: str | None = None
         """Why the vehicle is in degraded mode (slowing down or stopping on its path), None
-        when it is not."""
+        when it is not; `STALLED` once it has stalled."""
+        self.progress = ProgressWatch(config.progress) if config.progress else None
         self.degraded_limit_mps: float | None = None
         """The speed degraded mode allows (0: stopping), None when not degraded."""
         self._degraded_from = (0.0, 0.0)
@@ -215,9 +222,14 @@ class OnboardComputer:
                                               mount.mount_y_m)
                 self.obstacles = tracker.update(scan.t_s, clusters(self.points), self.pose)
         speed = self.increment.speed_mps if self.increment else 0.0
-        target = self.planner.plan(t_s, self.pose, speed, self.obstacles, self.points,
-                                   self.proximity_box.latest)
+        planner = self.planner
+        target = planner.plan(t_s, self.pose, speed, self.obstacles, self.points,
+                              self.proximity_box.latest)
         reason, limit = self._watchdog(t_s)
+        if self.progress is not None:
+            free = target.speed_mps if t_s >= self.hold_until_s else 0.0
+            if self.progress.update(t_s, planner.distance_m, min(free, limit)):
+                reason, limit = STALLED, 0.0
         if reason is None:
             self.degraded = None
             self.degraded_limit_mps = None

@@ -94,6 +94,8 @@ class TargetPlanner:
         self._cursor = PolylineCursor(path.x_m, path.y_m, path.s_m, path.loop)
         self._heading = np.unwrap(path.heading_rad)
         self._blocked_s = -math.inf
+        self.distance_m = 0.0
+        """Distance along the path of the last foot point, counting laps [m]."""
         # plain floats: one interpolation per planning cycle does not pay numpy's overhead
         self._s: list[float] = path.s_m.tolist()
         self._x: list[float] = path.x_m.tolist()
@@ -122,6 +124,7 @@ class TargetPlanner:
         cfg = self.config
         path = self.path
         s, _ = self._cursor.locate(pose.x_m, pose.y_m)
+        self.distance_m = s + self._cursor.laps * path.length_m if path.loop else s
         lookahead = max(cfg.lookahead_min_m, cfg.lookahead_time_s * speed_mps)
         x, y, heading = self._pose_at(s + lookahead + cfg.lead_time_s * speed_mps)
         finished = False

@@ -42,9 +42,11 @@ additions keep the law the nominal one near the path and make it converge from f
 - *Speed from the curvature commanded*: v_c = min(v_max cos e_psi, sqrt(a_lat / |kappa_c|)),
   the lateral-acceleration bound of the path's speed profile applied to the curvature the
   law actually asks for, so that a vehicle far from its path slows down while it returns.
-  With a heading error beyond 90 degrees eq. 11 would command v_c = 0 and the vehicle would
-  stand at full lock for ever; it creeps on instead (at most `TURNING_CREEP_MPS`), turning
-  back towards its path.
+
+With a heading error of 90 degrees or more eq. 11 commands v_c = 0: a vehicle facing away
+from its path stops rather than swing round on its turning circle into whatever is beside
+the road. That happens only on a path it cannot follow, and the progress watchdog
+(`progress`) then reports the stall.
 """
 
 from __future__ import annotations
@@ -66,8 +68,6 @@ from cosim.onboard.pi import PI
 
 CREEP_MPS = 0.5
 """Below this speed the end of a stop is braked at the planned rate, never as an emergency."""
-TURNING_CREEP_MPS = 0.5
-"""Speed kept while turning back towards a path the vehicle faces away from [m/s]."""
 _MIN_EX_FRACTION = 0.25
 """e_x is floored at this fraction of the lookahead, for a target that fell beside or behind."""
 
@@ -128,7 +128,7 @@ def tracking_law(pose: PoseEstimate, target: Target, k_xy: float, k_psi: float,
     speed = target.speed_mps * math.cos(e_psi)
     if curvature != 0.0:
         speed = min(speed, math.sqrt(lateral_accel_max_mps2 / abs(curvature)))
-    return TrackingCommand(steering, max(speed, min(target.speed_mps, TURNING_CREEP_MPS)))
+    return TrackingCommand(steering, max(speed, 0.0))
 
 
 def predicted_pose(pose: PoseEstimate, steering_rad: float, speed_mps: float,

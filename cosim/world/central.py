@@ -6,6 +6,13 @@ the cruise speed, the lane's speed limit and the curvature limit, made feasible 
 planning acceleration and deceleration (so that the cybercar slows down *before* a bend and
 stops at the end of its path).
 
+Only paths the vehicle can drive are sent. Where the lanes bend more sharply than the
+vehicle turns (junction internal lanes of real networks, turnarounds), the corner is
+rebuilt within the lanes and the junction area (`drivable`). A corner that cannot be
+rebuilt there makes the route undrivable: a route given from one edge to another is then
+planned again without that turn (round the block), as many times as it takes; a route
+given edge by edge, or one with no other way, is refused in one line naming the junction.
+
 On the world side the planned path also remembers which SUMO edge and lane each pose lies on,
 so that the SUMO bridge can keep the vehicle's SUMO route equal to its remaining path and
 give SUMO lane hints when it maps the vehicle.
@@ -24,10 +31,19 @@ import numpy as np
 from numpy.typing import NDArray
 
 from cosim.errors import InputError
-from cosim.geometry import FloatArray, PolylineCursor, polyline_lengths, wrap_angles
+from cosim.geometry import FloatArray, PolylineCursor, polyline_lengths
 from cosim.messages import PathMessage
 from cosim.scenario import CybercarSpec, RouteSpec
-from cosim.world.network import CYBERCAR_VCLASS, RoadNetwork
+from cosim.world.drivable import (
+    UndrivableError,
+    bound_curvature,
+    corridor_of,
+    curvature_of,
+    headings_along,
+    radius_m,
+    turn_bound_1pm,
+)
+from cosim.world.network import CYBERCAR_VCLASS, Connection, RoadNetwork
 
 PATH_SPACING_M = 0.5
 """Distance between consecutive path poses [m]."""
@@ -37,6 +53,8 @@ _END_MARGIN_M = 1.0
 """Gap left between the front bumper and the end of the last lane at the end of the path [m]."""
 _LANE_CHANGE_LENGTH_M = 20.0
 """Length over which the path shifts to an adjacent lane when the route needs it [m]."""
+MAX_REROUTES = 20
+"""UndrivableError turns a route from one edge to another may be planned round [count]."""
 
 
 @dataclass(frozen=True)
@@ -76,8 +94,9 @@ class PlannedPath:
 
 
 def route_edges(route: RouteSpec, network: RoadNetwork, *, source: Path | None,
-                field: str) -> list[str]:
-    """The edge ids of a route spec, checked against the network.
+                field: str, avoid: frozenset[Connection] = frozenset()) -> list[str]:
+    """The edge ids of a route spec, checked against the network (a route from one edge to
+    another does not take the turns in `avoid`).
 
     Raises:
         InputError: bad edge, broken chain, unreachable destination.
@@ -87,7 +106,8 @@ def route_edges(route: RouteSpec, network: RoadNetwork, *, source: Path | None,
         return list(route.edges)
     assert route.from_edge is not None
     assert route.to_edge is not None
-    edges = network.shortest_route(route.from_edge, route.to_edge, source=source, field=field)
+    edges = network.shortest_route(route.from_edge, route.to_edge, source=source, field=field,
+                                   avoid=avoid)
     if route.loop:
         network.check_chain(edges, loop=True, source=source, field=field)
     return edges
@@ -219,15 +239,61 @@ def _speed_profile(limit: FloatArray, ds: float, decel: float, loop: bool) -> Fl
     return v
 
 
+class _SharpTurnError(Exception):
+    """A corner of a route's path that its vehicle cannot drive within the lanes."""
+
+    def __init__(self, turn: Connection | None, where: str, radius_m: float) -> None:
+        super().__init__(where)
+        self.turn = turn
+        """The turn (from edge, to edge) the corner belongs to; None inside an edge."""
+        self.where = where
+        """Where it is, for a user."""
+        self.radius_m = radius_m
+        """The radius the lanes turn at there [m]."""
+
+
 def plan_path(spec: CybercarSpec, network: RoadNetwork, *, t_s: float = 0.0,
               source: Path | None = None, field: str = "cybercar") -> PlannedPath:
-    """Plan the path of one cybercar along its route.
+    """Plan the path of one cybercar along its route (see the module doc).
 
     Raises:
-        InputError: bad route, or a route too short to drive.
+        InputError: bad route, a route too short to drive, or one with a turn the vehicle
+            cannot make (naming the junction).
+    """
+    avoid: set[Connection] = set()
+    bound = turn_bound_1pm(spec.vehicle.to_params().min_turn_radius_m,
+                           spec.guidance.turn_radius_margin)
+    route = spec.route
+    while True:
+        edges = route_edges(route, network, source=source, field=f"{field}.route",
+                            avoid=frozenset(avoid))
+        try:
+            return _plan_along(spec, network, edges, bound, t_s, source, field)
+        except _SharpTurnError as sharp:
+            if (route.from_edge is not None and route.to_edge is not None
+                    and sharp.turn is not None and len(avoid) < MAX_REROUTES
+                    and network.route_avoiding(route.from_edge, route.to_edge,
+                                               frozenset(avoid | {sharp.turn})) is not None):
+                avoid.add(sharp.turn)
+                continue
+            others = "; no other route avoids it" if route.edges is None else ""
+            raise InputError(
+                f"this vehicle cannot drive the route: {sharp.where} turns at a radius of "
+                f"{sharp.radius_m:.1f} m, tighter than the {1.0 / bound:.2f} m it needs "
+                f"(its turning radius with guidance.turn_radius_margin), and its lanes "
+                f"leave no room to turn wider{others}", source=source,
+                field=f"{field}.route") from None
+
+
+def _plan_along(spec: CybercarSpec, network: RoadNetwork, edges: list[str], bound: float,
+                t_s: float, source: Path | None, field: str) -> PlannedPath:
+    """The path along `edges`.
+
+    Raises:
+        _SharpTurnError: a corner the vehicle cannot drive within its lanes.
+        InputError: a route too short to drive.
     """
     loop = spec.route.loop
-    edges = route_edges(spec.route, network, source=source, field=f"{field}.route")
     pieces = _pieces(network, edges, loop)
     xs: list[FloatArray] = []
     ys: list[FloatArray] = []
@@ -274,9 +340,21 @@ def plan_path(spec: CybercarSpec, network: RoadNetwork, *, t_s: float = 0.0,
         px, py = np.concatenate([sx, sx[:1]]), np.concatenate([sy, sy[:1]])
     else:
         px, py = _gaussian_smooth(px, sigma, False), _gaussian_smooth(py, sigma, False)
+    edge_index = np.concatenate(edge_of_pt)[nearest]
+    lane_index = np.concatenate(lane_of_pt)[nearest]
     s_m = polyline_lengths(px, py)
-    heading = _headings(px, py, loop)
-    curvature = _curvature(heading, s_m, loop)
+    heading = headings_along(px, py, loop)
+    curvature = curvature_of(heading, s_m, loop)
+    if np.abs(curvature).max() > bound:
+        try:
+            px, py = bound_curvature(px, py, bound, _corridor(network, edges, lane_ids),
+                                     0.5 * params.width_m, PATH_SPACING_M, loop)
+        except UndrivableError as corner:
+            raise _sharp_turn(network, edges, loop, lane_ids[lane_index[corner.index]],
+                              int(edge_index[corner.index]), corner.curvature_1pm) from None
+        s_m = polyline_lengths(px, py)
+        heading = headings_along(px, py, loop)
+        curvature = curvature_of(heading, s_m, loop)
     spec_g = spec.guidance
     limit = np.minimum(np.concatenate(speed_of_pt)[nearest], spec.cruise_speed_mps)
     limit = np.minimum(limit, np.sqrt(spec_g.lateral_accel_max_mps2
@@ -286,31 +364,46 @@ def plan_path(spec: CybercarSpec, network: RoadNetwork, *, t_s: float = 0.0,
     ds = float(np.mean(np.diff(s_m)))
     speed = _speed_profile(limit, ds, spec_g.decel_comfort_mps2, loop)
     message = PathMessage(t_s, s_m, px, py, heading, curvature, speed, loop)
-    edge_index = np.concatenate(edge_of_pt)[nearest]
-    lane_index = np.concatenate(lane_of_pt)[nearest]
     return PlannedPath(message, tuple(edges), edge_index.astype(np.int64), lane_ids,
                        lane_index.astype(np.int64))
 
 
-def _headings(x: FloatArray, y: FloatArray, loop: bool) -> FloatArray:
-    if loop:
-        dx = np.roll(x[:-1], -1) - np.roll(x[:-1], 1)
-        dy = np.roll(y[:-1], -1) - np.roll(y[:-1], 1)
-        h = np.arctan2(dy, dx)
-        return np.concatenate([h, h[:1]])
-    return np.arctan2(np.gradient(y), np.gradient(x))
+def _corridor(network: RoadNetwork, edges: Sequence[str], lane_ids: Sequence[str]) -> Any:
+    """Where the vehicle may be along its route: the lanes of its edges that it may use,
+    the internal lanes it crosses and their junctions' areas."""
+    net = network.net
+    lanes = [lane for e in dict.fromkeys(edges) for lane in net.getEdge(e).getLanes()
+             if lane.allows(CYBERCAR_VCLASS)]
+    junctions = []
+    for lane_id in lane_ids:
+        if lane_id.startswith(":"):
+            lanes.append(net.getLane(lane_id))
+            junction = _junction_of(lane_id)
+            if net.hasNode(junction):
+                junctions.append(np.asarray(net.getNode(junction).getShape(), dtype=np.float64))
+    shapes = [(*_shape(lane), float(lane.getWidth())) for lane in lanes]
+    return corridor_of(shapes, [j for j in junctions if j.ndim == 2 and len(j) >= 3])
 
 
-def _curvature(heading: FloatArray, s: FloatArray, loop: bool) -> FloatArray:
-    if loop:
-        h = heading[:-1]
-        ds = np.diff(s)
-        dh = wrap_angles(np.roll(h, -1) - np.roll(h, 1))
-        span = ds + np.roll(ds, 1)
-        k = dh / span
-        return np.concatenate([k, k[:1]])
-    unwrapped = np.unwrap(heading)
-    return np.gradient(unwrapped, s)
+def _junction_of(internal_lane_id: str) -> str:
+    """The junction of an internal lane (':J_3_0' -> 'J')."""
+    return internal_lane_id[1:].rsplit("_", 2)[0]
+
+
+def _sharp_turn(network: RoadNetwork, edges: Sequence[str], loop: bool, lane_id: str,
+                edge_index: int, curvature: float) -> _SharpTurnError:
+    """What to tell about a corner of the path that cannot be driven, and which turn to
+    avoid."""
+    radius = radius_m(curvature)
+    if not lane_id.startswith(":"):
+        return _SharpTurnError(None, f"edge {edges[edge_index]!r}", radius)
+    after = edge_index + 1
+    if after >= len(edges):
+        after = 0 if loop else edge_index
+    turn = (edges[edge_index], edges[after])
+    kind = "turnaround" if network.is_turnaround(*turn) else "turn"
+    return _SharpTurnError(turn, f"the {kind} from edge {turn[0]!r} into {turn[1]!r} at junction "
+                      f"{_junction_of(lane_id)!r}", radius)
 
 
 class PathFollower:

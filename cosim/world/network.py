@@ -9,7 +9,9 @@ from __future__ import annotations
 
 import difflib
 import functools
+import heapq
 import itertools
+import math
 import xml.sax
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -24,6 +26,9 @@ from poles_gis.network import check_geometry
 
 CYBERCAR_VCLASS = "custom1"
 """SUMO vehicle class of the cybercars: allowed on ordinary roads and in pedestrian zones."""
+
+Connection = tuple[str, str]
+"""A turn from one normal edge into the next: (from edge id, to edge id)."""
 
 
 @dataclass(frozen=True)
@@ -60,21 +65,67 @@ class RoadNetwork:
         return edge
 
     def shortest_route(self, from_id: str, to_id: str, *, vclass: str = CYBERCAR_VCLASS,
-                       source: Path | None = None, field: str | None = None) -> list[str]:
-        """Edge ids of the shortest route from one edge to another for `vclass`.
+                       source: Path | None = None, field: str | None = None,
+                       avoid: frozenset[Connection] = frozenset()) -> list[str]:
+        """Edge ids of the shortest route from one edge to another for `vclass`, not taking
+        the turns in `avoid`.
 
         Raises:
             InputError: if an edge is bad or the destination cannot be reached.
         """
         start = self.edge(from_id, source=source, field=f"{field}.from_edge", vclass=vclass)
         end = self.edge(to_id, source=source, field=f"{field}.to_edge", vclass=vclass)
-        edges, _ = self.net.getShortestPath(start, end, vClass=vclass)
-        if edges is None:
+        if avoid:
+            route = self.route_avoiding(from_id, to_id, avoid, vclass=vclass)
+        else:
+            edges, _ = self.net.getShortestPath(start, end, vClass=vclass)
+            route = None if edges is None else [e.getID() for e in edges]
+        if route is None:
             raise InputError(
                 f"no route for class {vclass!r} from edge {from_id!r} to edge {to_id!r}",
                 source=source, field=field,
             )
-        return [e.getID() for e in edges]
+        return route
+
+    def route_avoiding(self, from_id: str, to_id: str, avoid: frozenset[Connection], *,
+                       vclass: str = CYBERCAR_VCLASS) -> list[str] | None:
+        """The shortest route (by edge length, as SUMO's router counts it) from one edge to
+        another for `vclass` that takes none of the turns in `avoid`; None if there is
+        none. Ties are broken by edge id, so the answer does not depend on the order the
+        network lists its edges in."""
+        net = self.net
+        best: dict[str, float] = {from_id: 0.0}
+        previous: dict[str, str] = {}
+        queue: list[tuple[float, str]] = [(0.0, from_id)]
+        while queue:
+            cost, edge_id = heapq.heappop(queue)
+            if edge_id == to_id:
+                route = [edge_id]
+                while route[-1] != from_id:
+                    route.append(previous[route[-1]])
+                return route[::-1]
+            if cost > best[edge_id]:
+                continue
+            edge = net.getEdge(edge_id)
+            for nxt, conns in edge.getOutgoing().items():
+                nxt_id = nxt.getID()
+                if ((edge_id, nxt_id) in avoid or nxt.getFunction() != ""
+                        or not nxt.allows(vclass)
+                        or not any(c.allows(vclass) and c.getFromLane().allows(vclass)
+                                   and c.getToLane().allows(vclass) for c in conns)):
+                    continue
+                step = cost + float(nxt.getLength())
+                if step < best.get(nxt_id, math.inf):
+                    best[nxt_id] = step
+                    previous[nxt_id] = edge_id
+                    heapq.heappush(queue, (step, nxt_id))
+        return None
+
+    def is_turnaround(self, from_id: str, to_id: str) -> bool:
+        """True when the turn from one edge into the other goes back the way it came (the
+        reverse edge, between the same two junctions)."""
+        a, b = self.net.getEdge(from_id), self.net.getEdge(to_id)
+        return bool(a.getFromNode() == b.getToNode() and a.getToNode() == b.getFromNode())
 
     def check_chain(self, edge_ids: Sequence[str], *, loop: bool = False,
                     vclass: str = CYBERCAR_VCLASS, source: Path | None = None,

@@ -3,7 +3,7 @@
 name: bad_hersfeld
 network: bad_hersfeld.net.xml
 poles: poles.geojson
-duration_s: 600
+duration_s: 420
 seed: 1
 demand:
   pedestrians_per_hour: 600
@@ -11,8 +11,8 @@ demand:
   bicycles_per_hour: 30
 cybercars:
   - id: cc0
-    route: {from_edge: "-23696275#0", to_edge: "-26013133#2"}
+    route: {from_edge: "30610470#4", to_edge: "35151579#1"}
     depart_s: 10
-    cruise_speed_mps: 4.0
+    cruise_speed_mps: 4
     localisation: {mode: ekf}
     anticollision: {enabled: true}

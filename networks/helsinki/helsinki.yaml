@@ -3,7 +3,7 @@
 name: helsinki
 network: helsinki.net.xml
 poles: poles.geojson
-duration_s: 600
+duration_s: 540
 seed: 1
 demand:
   pedestrians_per_hour: 600
@@ -11,8 +11,8 @@ demand:
   bicycles_per_hour: 30
 cybercars:
   - id: cc0
-    route: {from_edge: "117164342#1", to_edge: "-34905748#0"}
+    route: {from_edge: "122869893#0", to_edge: "127807455#1"}
     depart_s: 10
-    cruise_speed_mps: 4.0
+    cruise_speed_mps: 4
     localisation: {mode: ekf}
     anticollision: {enabled: true}

@@ -3,7 +3,7 @@
 name: kotka
 network: kotka.net.xml
 poles: poles.geojson
-duration_s: 600
+duration_s: 720
 seed: 1
 demand:
   pedestrians_per_hour: 600
@@ -11,8 +11,8 @@ demand:
   bicycles_per_hour: 30
 cybercars:
   - id: cc0
-    route: {from_edge: "4732994#4", to_edge: "-364417482#1"}
+    route: {from_edge: "60273405#0", to_edge: "-83247381#3"}
     depart_s: 10
-    cruise_speed_mps: 4.0
+    cruise_speed_mps: 4
     localisation: {mode: ekf}
     anticollision: {enabled: true}

@@ -6,7 +6,7 @@ import pytest
 
 from cosim.onboard.guidance import Target
 from cosim.onboard.localisation import PoseEstimate
-from cosim.onboard.tracking import TURNING_CREEP_MPS, tracking_law
+from cosim.onboard.tracking import tracking_law
 
 K_XY, K_PSI, WHEELBASE = 1.6, 0.2, 1.65
 
@@ -57,15 +57,3 @@ def test_far_off_the_path_the_speed_is_bounded_by_the_curvature_commanded() -> N
                        math.radians(35), lateral_accel_max_mps2=1.0)
     # D = hypot(3, 1.5) = 3.354; kappa_c = 1.6 * -1.5 / 3 / 3.354 = -0.2385 1/m
     assert law.speed_mps == pytest.approx(math.sqrt(1.0 / 0.23851), rel=1e-3)
-
-
-def test_facing_away_from_the_target_it_creeps_round_instead_of_standing_at_full_lock() -> None:
-    target = Target(0.0, 3.0, 0.0, 0.0, 4.0, 3.0, 0.0, False)
-    law = tracking_law(PoseEstimate(0.0, 0.0, 0.0, math.radians(120)), target, K_XY, K_PSI,
-                       WHEELBASE, math.radians(35))
-    assert law.speed_mps == TURNING_CREEP_MPS
-    assert law.steering_rad == pytest.approx(-math.radians(35))
-    stopping = tracking_law(PoseEstimate(0.0, 0.0, 0.0, math.radians(120)),
-                            Target(0.0, 3.0, 0.0, 0.0, 0.2, 3.0, 0.0, False), K_XY, K_PSI,
-                            WHEELBASE, math.radians(35))
-    assert stopping.speed_mps == 0.2  # never faster than the target allows
