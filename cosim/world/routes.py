@@ -52,7 +52,7 @@ def draw_routes(network: RoadNetwork, template: CybercarSpec, rng: np.random.Gen
     """
     edges = cybercar_edges(network)
     draw = RouteDraw()
-    for a, b in _pairs(edges, rng, max_tries):
+    for a, b in _pairs(network, edges, rng, max_tries, min_m, max_m):
         if len(draw.routes) >= count:
             break
         draw.tried += 1
@@ -77,7 +77,16 @@ def draw_routes(network: RoadNetwork, template: CybercarSpec, rng: np.random.Gen
     return draw
 
 
-def _pairs(edges: list[str], rng: np.random.Generator, tries: int) -> Iterator[tuple[str, str]]:
+def _pairs(network: RoadNetwork, edges: list[str], rng: np.random.Generator, tries: int,
+           min_m: float, max_m: float) -> Iterator[tuple[str, str]]:
+    """Pairs of edges whose middles lie between half of `min_m` and `max_m` apart as the
+    crow flies (a route between them may then have a length in range)."""
+    net = network.net
+    middle = np.array([net.getEdge(e).getShape()[len(net.getEdge(e).getShape()) // 2]
+                       for e in edges], dtype=np.float64)
     for _ in range(tries):
-        i, j = rng.choice(len(edges), size=2, replace=False)
-        yield edges[int(i)], edges[int(j)]
+        i = int(rng.integers(len(edges)))
+        gap = np.hypot(*(middle - middle[i]).T)
+        near = np.flatnonzero((gap >= 0.5 * min_m) & (gap <= max_m))
+        if len(near):
+            yield edges[i], edges[int(near[rng.integers(len(near))])]
