@@ -242,10 +242,12 @@ def _speed_profile(limit: FloatArray, ds: float, decel: float, loop: bool) -> Fl
 class _SharpTurnError(Exception):
     """A corner of a route's path that its vehicle cannot drive within the lanes."""
 
-    def __init__(self, turn: Connection | None, where: str, radius_m: float) -> None:
+    def __init__(self, avoid: frozenset[Connection], where: str, radius_m: float) -> None:
         super().__init__(where)
-        self.turn = turn
-        """The turn (from edge, to edge) the corner belongs to; None inside an edge."""
+        self.avoid = avoid
+        """The turns a route round the corner must not take: the turn at a junction, or
+        every turn into an edge with a sharp bend of its own (none: it cannot be avoided,
+        the bend is on the route's first or last edge)."""
         self.where = where
         """Where it is, for a user."""
         self.radius_m = radius_m
@@ -270,13 +272,19 @@ def plan_path(spec: CybercarSpec, network: RoadNetwork, *, t_s: float = 0.0,
         try:
             return _plan_along(spec, network, edges, bound, t_s, source, field)
         except _SharpTurnError as sharp:
+            detour = frozenset(avoid | sharp.avoid)
             if (route.from_edge is not None and route.to_edge is not None
-                    and sharp.turn is not None and len(avoid) < MAX_REROUTES
+                    and sharp.avoid and len(avoid) < MAX_REROUTES
                     and network.route_avoiding(route.from_edge, route.to_edge,
-                                               frozenset(avoid | {sharp.turn})) is not None):
-                avoid.add(sharp.turn)
+                                               detour) is not None):
+                avoid.update(sharp.avoid)
                 continue
-            others = "; no other route avoids it" if route.edges is None else ""
+            if route.edges is not None:
+                others = ""
+            elif sharp.avoid:
+                others = "; no other route avoids it"
+            else:
+                others = "; it is where the route starts or ends"
             raise InputError(
                 f"this vehicle cannot drive the route: {sharp.where} turns at a radius of "
                 f"{sharp.radius_m:.1f} m, tighter than the {1.0 / bound:.2f} m it needs "
@@ -350,8 +358,8 @@ def _plan_along(spec: CybercarSpec, network: RoadNetwork, edges: list[str], boun
             px, py = bound_curvature(px, py, bound, _corridor(network, edges, lane_ids),
                                      0.5 * params.width_m, PATH_SPACING_M, loop)
         except UndrivableError as corner:
-            raise _sharp_turn(network, edges, loop, lane_ids[lane_index[corner.index]],
-                              int(edge_index[corner.index]), corner.curvature_1pm) from None
+            raise _sharp_turn(network, edges, loop, lane_ids, lane_index, edge_index,
+                              corner.index, corner.curvature_1pm) from None
         s_m = polyline_lengths(px, py)
         heading = headings_along(px, py, loop)
         curvature = curvature_of(heading, s_m, loop)
@@ -390,20 +398,36 @@ def _junction_of(internal_lane_id: str) -> str:
     return internal_lane_id[1:].rsplit("_", 2)[0]
 
 
-def _sharp_turn(network: RoadNetwork, edges: Sequence[str], loop: bool, lane_id: str,
-                edge_index: int, curvature: float) -> _SharpTurnError:
-    """What to tell about a corner of the path that cannot be driven, and which turn to
-    avoid."""
+_CORNER_REACH = 4
+"""Poses either side of the sharpest point of a corner in which a junction makes it the
+corner of a turn (SUMO's lanes end short of the junction) [count]."""
+
+
+def _sharp_turn(network: RoadNetwork, edges: Sequence[str], loop: bool,
+                lane_ids: Sequence[str], lane_index: NDArray[np.int64],
+                edge_index: NDArray[np.int64], at: int, curvature: float) -> _SharpTurnError:
+    """What to tell about the corner at pose `at` that cannot be driven, and which turns a
+    route round it must not take: the turn at a junction when the corner lies on or next
+    to one, else every turn into the edge whose own geometry bends."""
     radius = radius_m(curvature)
-    if not lane_id.startswith(":"):
-        return _SharpTurnError(None, f"edge {edges[edge_index]!r}", radius)
-    after = edge_index + 1
-    if after >= len(edges):
-        after = 0 if loop else edge_index
-    turn = (edges[edge_index], edges[after])
-    kind = "turnaround" if network.is_turnaround(*turn) else "turn"
-    return _SharpTurnError(turn, f"the {kind} from edge {turn[0]!r} into {turn[1]!r} at junction "
-                      f"{_junction_of(lane_id)!r}", radius)
+    near = range(max(at - _CORNER_REACH, 0), min(at + _CORNER_REACH + 1, len(lane_index)))
+    internal = [k for k in near if lane_ids[lane_index[k]].startswith(":")]
+    crossing = [k for k in near if edge_index[k] != edge_index[at]]
+    if internal or crossing:
+        k = min(internal, key=lambda j: abs(j - at)) if internal else crossing[0]
+        before = int(edge_index[k]) if internal else int(min(edge_index[k], edge_index[at]))
+        after = before + 1 if before + 1 < len(edges) else (0 if loop else before)
+        turn = (edges[before], edges[after])
+        kind = "turnaround" if network.is_turnaround(*turn) else "turn"
+        junction = (f" at junction {_junction_of(lane_ids[lane_index[k]])!r}" if internal
+                    else "")
+        return _SharpTurnError(frozenset({turn}), f"the {kind} from edge {turn[0]!r} into "
+                               f"{turn[1]!r}{junction}", radius)
+    i = int(edge_index[at])
+    edge = edges[i]
+    into = (frozenset((e.getID(), edge) for e in network.net.getEdge(edge).getIncoming())
+            if loop or 0 < i < len(edges) - 1 else frozenset())
+    return _SharpTurnError(into, f"edge {edge!r}", radius)
 
 
 class PathFollower:
