@@ -51,7 +51,7 @@ from cosim.onboard.cybercar import STALLED
 from cosim.results.plots import plot_localisation, plot_safety
 from cosim.results.writer import ColumnWriter, JsonlWriter, read_jsonl, write_json
 from cosim.scenario import Scenario, file_sha256, input_files
-from cosim.world.actors import Actor, ActorState, actors_of, with_truth
+from cosim.world.actors import Actor, ActorState, actors_of, speed_plan, time_to_reach, with_truth
 from cosim.world.central import PlannedPath, plan_path
 from cosim.world.demand import generate_demand
 from cosim.world.faults import poles_in_the_world, sensor_faults
@@ -372,16 +372,24 @@ class Simulation:
             self._actor_states[actor.id] = state
 
     def _time_to_arrival(self, actor: Actor) -> float:
-        """Time for the actor's cybercar's front to reach the actor's trigger point [s]."""
-        car = next(c for c in self.cars if c.id == actor.cybercar)
-        if car.status is not Status.DRIVING or car.body is None:
+        """Time for the actor's cybercar's front to reach the actor's trigger point [s],
+        driving its planned speed profile from its true speed (`time_to_reach`); inf for an
+        actor without a time-to-arrival trigger or already started, and while its cybercar
+        is not driving or is standing."""
+        if actor.trigger_tta_s is None or actor.started_s is not None:
             return math.inf
-        speed = car.body.state.speed_mps
-        path = car.planned.message
-        gap = actor.trigger_path_m - car.follower.s_m - car.body.params.rear_axle_to_front_m
-        if path.loop:
-            gap %= path.length_m
-        return gap / speed if speed > 0.1 and gap > 0.0 else math.inf
+        car = next(c for c in self.cars if c.id == actor.cybercar)
+        body = car.body
+        if car.status is not Status.DRIVING or body is None:
+            return math.inf
+        if actor.arrival_plan is None:
+            encoder = car.spec.sensors.encoder
+            actor.arrival_plan = speed_plan(
+                car.planned.message,
+                min(car.spec.guidance.accel_comfort_mps2, body.params.max_accel_mps2),
+                encoder.wheel_radius_true_m / encoder.wheel_radius_m)
+        return time_to_reach(actor.arrival_plan, car.follower.s_m, body.state.speed_mps,
+                             actor.trigger_path_m - body.params.rear_axle_to_front_m)
 
     def _move_actors(self, t_next: float, events: JsonlWriter) -> None:
         for actor in self.actors:

@@ -9,7 +9,7 @@ from cosim.errors import InputError
 from cosim.geometry import polyline_lengths
 from cosim.messages import PathMessage
 from cosim.scenario import Scenario
-from cosim.world.actors import actors_of, with_truth
+from cosim.world.actors import actors_of, speed_plan, time_to_reach, with_truth
 from tests.world.sensors.test_ladar import users
 
 WIDTH = 1.2
@@ -64,6 +64,26 @@ def test_the_trigger_waits_for_the_time_to_arrival() -> None:
     assert ped.state(2.0).speed_mps == 0.0
     ped.update(2.0, 2.9)
     assert ped.started_s == 2.0
+
+
+def test_the_planned_time_to_arrival_starts_the_walker_to_meet_an_accelerating_cybercar(
+        ) -> None:
+    # a cybercar setting off at 1 m/s towards a crossing 12 m ahead, accelerating at
+    # 0.8 m/s^2 to its 4 m/s profile: it gets there after 3.75 s + 2.625 m / 4 m/s
+    (ped,) = place({"type": "pedestrian_crossing", "at_path_distance_m": 12.0,
+                    "trigger": {"time_to_arrival_s": 4.0}})
+    plan = speed_plan(east(), 0.8)
+    arrival = 3.75 + 2.625 / 4.0
+    for step in range(100):
+        t = 0.1 * step
+        speed = min(1.0 + 0.8 * t, 4.0)
+        s = (speed * speed - 1.0) / 1.6 + 4.0 * max(t - 3.75, 0.0)
+        ped.update(t, time_to_reach(plan, s, speed, ped.trigger_path_m))
+    assert ped.started_s is not None
+    # on its first 0.1 s step with at most 4 s to go: at the impact point within a step
+    assert ped.started_s + 4.0 - arrival == pytest.approx(0.05, abs=0.05)
+    # the estimate at the current speed (12 m / 1 m/s at the start) would have waited until
+    # 1.7 s, and walked into the cybercar's path 1.3 s after it had passed
 
 
 def test_an_occluded_child_starts_just_behind_two_parked_cars() -> None:
