@@ -316,19 +316,23 @@ STARTER_CANDIDATES = 20
 def _starter_route(network: RoadNetwork, poles: Sequence[Pole], seed: int) -> DrawnRoute:
     """A route the starter cybercar can drive, 600-1500 m long if the map has one (else
     200-5000 m): of `STARTER_CANDIDATES` such routes drawn with the import's seed, the one
-    with the shortest stretch without a pole in the scanner's view (12 m, 180 degrees),
+    with the shortest stretches without a pole in the scanner's view (12 m, 180 degrees),
     since the cybercar localises on the poles."""
     from cosim.scenario import CybercarSpec
     from cosim.world.routes import cybercar_edges, draw_routes
     from poles_gis.coverage import visible_from
 
-    def longest_blind_m(route: DrawnRoute) -> float:
+    def blindness_m(route: DrawnRoute) -> float:
+        """The longest stretch without a pole in view, where the stretch before the first
+        pole counts three times: until then the heading is known to 1 deg only, and the
+        integrity monitor stops the cybercar after about 20 m."""
         m = route.planned.message
         seen = (visible_from(np.column_stack([m.x_m, m.y_m]), m.heading_rad, poles)
                 if poles else np.zeros(len(m.x_m), dtype=bool))
         blind = np.diff(np.concatenate([[0], (~seen).astype(np.int8), [0]]))
         runs = np.flatnonzero(blind == -1) - np.flatnonzero(blind == 1)
-        return float(runs.max(initial=0)) * PATH_SPACING_M
+        first = int(np.argmax(seen)) if seen.any() else len(seen)
+        return float(max(runs.max(initial=0), 3 * first)) * PATH_SPACING_M
 
     edges = cybercar_edges(network)
     if not edges:
@@ -340,7 +344,7 @@ def _starter_route(network: RoadNetwork, poles: Sequence[Pole], seed: int) -> Dr
         draw = draw_routes(network, template, np.random.default_rng(seed),
                            count=STARTER_CANDIDATES, min_m=low, max_m=high, max_tries=400)
         if draw.routes:
-            return min(draw.routes, key=longest_blind_m)
+            return min(draw.routes, key=blindness_m)
     raise InputError("no two streets of this map are joined by a route a cybercar can drive",
                      source=network.path)
 

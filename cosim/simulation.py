@@ -130,14 +130,41 @@ def check_route_files(scenario: Scenario, source: Path | None) -> None:
 
 def check_events(scenario: Scenario, planned: list[PlannedPath],
                  source: Path | None) -> list[Actor]:
-    """The actors of the scenario's events, placed on the planned paths.
+    """The actors of the scenario's events, placed on the planned paths (and the faults'
+    zones checked against the paths, see `check_fault_zones`).
 
     Raises:
-        InputError: an event that does not fit its cybercar's path.
+        InputError: an event that does not fit its cybercar's path, a fault zone off them.
     """
+    check_fault_zones(scenario, planned, source)
     return actors_of(scenario.events,
                      {c.id: p.message for c, p in zip(scenario.cybercars, planned, strict=True)},
                      {c.id: c.vehicle.width_m for c in scenario.cybercars}, source=source)
+
+
+def check_fault_zones(scenario: Scenario, planned: list[PlannedPath],
+                      source: Path | None) -> None:
+    """Each fault zone lies on the path of a cybercar it concerns: a zone that none drives
+    through (a zone written for another network, say) would change nothing, silently.
+
+    Raises:
+        InputError: naming the fault's zone field.
+    """
+    paths = {car.id: p.message for car, p in zip(scenario.cybercars, planned, strict=True)}
+    for i, fault in enumerate(scenario.faults):
+        zone = getattr(fault, "zone", None)
+        if zone is None:
+            continue
+        who = getattr(fault, "cybercar", None)
+        concerned = [paths[who]] if who in paths else list(paths.values())
+        near = min((float(np.hypot(m.x_m - zone.x_m, m.y_m - zone.y_m).min() - zone.radius_m)
+                    for m in concerned), default=math.inf)
+        if near > 0.0:
+            whose = f"the path of cybercar {who!r}" if who in paths else "any cybercar's path"
+            raise InputError(f"the zone at ({zone.x_m:g}, {zone.y_m:g}) of radius "
+                             f"{zone.radius_m:g} m does not reach {whose} (its edge is "
+                             f"{near:.0f} m from it)", source=source,
+                             field=f"faults[{i}].zone")
 
 
 def true_poles(poles: list[Pole]) -> TruePoles:

@@ -29,7 +29,7 @@ def test_the_real_extract_imports(kotka: Path, capsys: pytest.CaptureFixture[str
     assert 'osm-files value="kotka.osm.gz"' in (kotka / "kotka.netccfg").read_text()
     assert cli.main(["validate", str(kotka / "kotka.yaml")]) == 0
     out = capsys.readouterr().out
-    assert "1 cybercar(s): cc0 1306 m; 1253 poles" in out
+    assert "1 cybercar(s): cc0 1392 m; 1253 poles" in out
     # the starter route is drawn with the seed: the same as the committed one
     assert (kotka / "kotka.yaml").read_bytes() == (NETWORKS / "kotka" / "kotka.yaml").read_bytes()
 

@@ -164,15 +164,22 @@ class RoadNetwork:
                          source=self.path)
 
 
-@functools.lru_cache(maxsize=4)
 def load_network(path: Path) -> RoadNetwork:
-    """Read a SUMO network with its internal lanes (cached per path).
+    """Read a SUMO network with its internal lanes (cached per file: a file written again
+    since, as by a new import into the same directory, is read again).
 
     Raises:
         InputError: if the file cannot be read or is not a SUMO network.
     """
     if not path.is_file():
         raise InputError("network file not found", source=path)
+    stat = path.stat()
+    return _read_network(path, stat.st_mtime_ns, stat.st_size)
+
+
+@functools.lru_cache(maxsize=4)
+def _read_network(path: Path, _mtime_ns: int, _size: int) -> RoadNetwork:
+    """The network at `path` as it was at that modification time and size."""
     try:
         net = sumolib.net.readNet(str(path), withInternal=True, withPedestrianConnections=True)
     except (xml.sax.SAXException, OSError, ValueError, KeyError, IndexError) as exc:

@@ -3,7 +3,7 @@
 name: bad_hersfeld
 network: bad_hersfeld.net.xml
 poles: poles.geojson
-duration_s: 420
+duration_s: 720
 seed: 1
 demand:
   pedestrians_per_hour: 600
@@ -11,7 +11,7 @@ demand:
   bicycles_per_hour: 30
 cybercars:
   - id: cc0
-    route: {from_edge: "30610470#4", to_edge: "35151579#1"}
+    route: {from_edge: "541887709#1", to_edge: "104852905#5"}
     depart_s: 10
     cruise_speed_mps: 4
     localisation: {mode: ekf}

@@ -3,7 +3,7 @@
 name: helsinki
 network: helsinki.net.xml
 poles: poles.geojson
-duration_s: 540
+duration_s: 420
 seed: 1
 demand:
   pedestrians_per_hour: 600
@@ -11,7 +11,7 @@ demand:
   bicycles_per_hour: 30
 cybercars:
   - id: cc0
-    route: {from_edge: "122869893#0", to_edge: "127807455#1"}
+    route: {from_edge: "-427775608#0", to_edge: "199025031"}
     depart_s: 10
     cruise_speed_mps: 4
     localisation: {mode: ekf}

@@ -11,7 +11,7 @@ demand:
   bicycles_per_hour: 30
 cybercars:
   - id: cc0
-    route: {from_edge: "60273405#0", to_edge: "-83247381#3"}
+    route: {from_edge: "5184590#0", to_edge: "60273406#2"}
     depart_s: 10
     cruise_speed_mps: 4
     localisation: {mode: ekf}
