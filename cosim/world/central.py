@@ -311,15 +311,16 @@ def _plan_along(spec: CybercarSpec, network: RoadNetwork, edges: list[str], boun
     lane_ids = tuple(dict.fromkeys(p.lane_id for p in pieces))
     lane_number = {lane: k for k, lane in enumerate(lane_ids)}
     for p in pieces:
-        keep = np.ones(len(p.x), dtype=bool)
-        if xs:
-            keep[0] = math.hypot(p.x[0] - xs[-1][-1], p.y[0] - ys[-1][-1]) > 1e-3
-        xs.append(p.x[keep])
-        ys.append(p.y[keep])
-        count = int(keep.sum())
-        lane_of_pt.append(np.full(count, lane_number[p.lane_id]))
-        edge_of_pt.append(np.full(count, p.edge_index))
-        speed_of_pt.append(np.full(count, p.speed_limit_mps))
+        if xs and len(xs[-1]) and math.hypot(p.x[0] - xs[-1][-1], p.y[0] - ys[-1][-1]) <= 1e-3:
+            # The point two lanes share begins the next one: a stretch of path takes the
+            # lane (speed limit, edge) of the point it starts from.
+            xs[-1], ys[-1], speed_of_pt[-1] = xs[-1][:-1], ys[-1][:-1], speed_of_pt[-1][:-1]
+            lane_of_pt[-1], edge_of_pt[-1] = lane_of_pt[-1][:-1], edge_of_pt[-1][:-1]
+        xs.append(p.x)
+        ys.append(p.y)
+        lane_of_pt.append(np.full(len(p.x), lane_number[p.lane_id]))
+        edge_of_pt.append(np.full(len(p.x), p.edge_index))
+        speed_of_pt.append(np.full(len(p.x), p.speed_limit_mps))
     x, y = np.concatenate(xs), np.concatenate(ys)
     s_raw = polyline_lengths(x, y)
     length = float(s_raw[-1])
