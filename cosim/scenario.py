@@ -505,11 +505,13 @@ class CybercarSpec(StrictModel):
 
 
 class TimeToArrivalTrigger(StrictModel):
-    """Start when the cybercar's front is this many seconds from the event point, at its
-    current speed."""
+    """Start when the cybercar's front is this many seconds from the event point, driving
+    its planned speed profile (a standing cybercar never starts it)."""
 
     time_to_arrival_s: float = Field(gt=0.0, le=120.0)
-    """Time to arrival [s]."""
+    """Time the cybercar's front needs to reach the crossing point, driving its planned
+    speed profile from its present speed [s] (on a straight at cruise speed: distance /
+    speed, as Euro NCAP's)."""
 
 
 class TimeTrigger(StrictModel):
