@@ -7,7 +7,7 @@ recorded with ground-truth localisation (`cosim.track.step_response`). Prints th
 JSON, and draws the responses.
 
     python benchmarks/step_responses.py [--out benchmarks/step_responses.json]
-        [--plot docs/step_responses.png]
+        [--plot docs/step_responses.png] [--speeds 1 2 3 4 5]
 """
 
 from __future__ import annotations
@@ -25,13 +25,15 @@ PUSHES = ((2.0, 0.0), (2.0, 45.0), (2.0, -45.0), (0.0, 45.0), (1.0, 20.0), (0.3,
 """(lateral offset [m], heading error [deg], positive away from the path)."""
 
 
-def measure() -> tuple[list[dict[str, Any]], dict[tuple[float, float, float], Any]]:
+def measure(speeds: tuple[float, ...] = SPEEDS_MPS
+            ) -> tuple[list[dict[str, Any]], dict[tuple[float, float, float], Any]]:
+    """Overshoot and what is left after 15 s of every push at every speed [m]."""
     from cosim.scenario import CybercarSpec
     from cosim.track import step_response
 
     rows: list[dict[str, Any]] = []
     responses = {}
-    for speed in SPEEDS_MPS:
+    for speed in speeds:
         spec = CybercarSpec.model_validate({"id": "cc", "route": {"edges": ["x"]},
                                             "localisation": {"mode": "ground_truth"},
                                             "cruise_speed_mps": speed})
@@ -45,7 +47,9 @@ def measure() -> tuple[list[dict[str, Any]], dict[tuple[float, float, float], An
     return rows, responses
 
 
-def plot(responses: dict[tuple[float, float, float], Any], path: Path) -> None:
+def plot(responses: dict[tuple[float, float, float], Any], speeds: tuple[float, ...],
+         path: Path) -> None:
+    """The responses, a panel per push, a line per speed."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -53,9 +57,9 @@ def plot(responses: dict[tuple[float, float, float], Any], path: Path) -> None:
 
     fig, axes = plt.subplots(2, 3, figsize=(13, 6.5), sharex=True, constrained_layout=True)
     colours = plt.get_cmap("viridis")(
-        [k / (len(SPEEDS_MPS) - 1) for k in range(len(SPEEDS_MPS))])
+        [k / max(len(speeds) - 1, 1) for k in range(len(speeds))])
     for ax, (offset, heading) in zip(axes.ravel(), PUSHES, strict=True):
-        for colour, speed in zip(colours, SPEEDS_MPS, strict=True):
+        for colour, speed in zip(colours, speeds, strict=True):
             r = responses[(speed, offset, heading)]
             ax.plot(r.t_s, r.offset_m, color=colour, label=f"{speed:g} m/s")
         ax.axhline(0.0, color="0.6", lw=0.8)
@@ -79,8 +83,11 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--out", type=Path, default=ROOT / "benchmarks" / "step_responses.json")
     parser.add_argument("--plot", type=Path, default=ROOT / "docs" / "step_responses.png")
+    parser.add_argument("--speeds", type=float, nargs="+", default=list(SPEEDS_MPS),
+                        help="cruise speeds [m/s] (default 1 2 3 4 5)")
     args = parser.parse_args(argv)
-    rows, responses = measure()
+    speeds = tuple(args.speeds)
+    rows, responses = measure(speeds)
     for r in rows:
         print(f"{r['cruise_mps']:3.0f} m/s, pushed {r['offset_m']:3.1f} m {r['heading_deg']:+4.0f}"
               f" deg: overshoot {r['overshoot_m']:.3f} m, left after 15 s "
@@ -88,7 +95,7 @@ def main(argv: list[str] | None = None) -> int:
     tmp = args.out.with_name(args.out.name + ".tmp")
     tmp.write_text(json.dumps({"rows": rows}, indent=1) + "\n", encoding="utf-8")
     tmp.replace(args.out)
-    plot(responses, args.plot)
+    plot(responses, speeds, args.plot)
     print(f"{args.out}, {args.plot}")
     return 0
 

@@ -1,9 +1,14 @@
-"""Smoke runs of the benchmark scripts (short; the real runs are not part of the suite)."""
+"""Smoke runs of the benchmark scripts (short; the real runs are not part of the suite).
+
+The ones that start several SUMO processes are marked slow: `.ci/run` runs them after the
+default suite."""
 
 import json
 import subprocess
 import sys
 from pathlib import Path
+
+import pytest
 
 from tests.conftest import ROOT
 
@@ -27,6 +32,7 @@ def _bench(script: str, *args: str) -> subprocess.CompletedProcess[str]:
                           capture_output=True, text=True, check=False, timeout=600)
 
 
+@pytest.mark.slow
 def test_overhead_benchmark_smoke(tmp_path: Path) -> None:
     out = tmp_path / "overhead.json"
     done = _bench("overhead.py", "--scenario", str(ROOT / "scenarios" / "demo.yaml"),
@@ -55,6 +61,7 @@ def test_overhead_benchmark_refuses_a_bad_variant(tmp_path: Path) -> None:
     assert not (tmp_path / "o.json").exists()
 
 
+@pytest.mark.slow
 def test_scaling_benchmark_smoke(tmp_path: Path) -> None:
     out = tmp_path / "scaling.json"
     done = _bench("scaling.py", "--scenario", str(ROOT / "scenarios" / "demo.yaml"),
@@ -82,3 +89,27 @@ def test_kernels_benchmark_smoke(tmp_path: Path) -> None:
     assert figures["ladar_beams"] == 721 and figures["scene_objects"] == 30
     assert figures["ray_cast_s"] < figures["ladar_scan_s"]
     assert "a SUMO step costs" in done.stdout
+
+
+@pytest.mark.slow
+def test_real_routes_benchmark_smoke(tmp_path: Path) -> None:
+    out = tmp_path / "real_routes.json"
+    done = _bench("real_routes.py", "--networks", "kotka", "--routes", "2", "--workers", "1",
+                  "--out", str(out))
+    assert done.returncode == 0, done.stdout + done.stderr
+    result = json.loads(out.read_text())
+    assert result["total"]["routes"] == result["total"]["passed"] == 2
+    assert all(300.0 <= r["length_m"] <= 900.0 for r in result["rows"])
+    assert result["total"]["lateral_error_max_m"] <= result["lateral_limit_m"]
+    assert "total: 2/2 passed, 0 stalled" in done.stdout
+
+
+@pytest.mark.slow
+def test_step_responses_benchmark_smoke(tmp_path: Path) -> None:
+    out, plot = tmp_path / "steps.json", tmp_path / "steps.png"
+    done = _bench("step_responses.py", "--speeds", "5", "--out", str(out), "--plot", str(plot))
+    assert done.returncode == 0, done.stdout + done.stderr
+    rows = json.loads(out.read_text())["rows"]
+    assert len(rows) == 6 and {r["cruise_mps"] for r in rows} == {5.0}
+    assert max(r["left_after_15s_m"] for r in rows) < 0.05  # no limit cycle
+    assert plot.stat().st_size > 10_000
