@@ -95,10 +95,10 @@ def plot(rows: dict[str, list[dict[str, Any]]], out: Path) -> None:
     right.grid(alpha=0.3)
     fig.tight_layout()
     out.parent.mkdir(parents=True, exist_ok=True)
-    tmp = out.with_name(out.stem + ".tmp.png")
-    fig.savefig(tmp, dpi=110)
+    from cosim.results.plots import save_png
+
+    save_png(fig, out)
     plt.close(fig)
-    tmp.replace(out)
 
 
 def main(argv: list[str] | None = None) -> int:

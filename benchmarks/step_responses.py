@@ -73,10 +73,10 @@ def plot(responses: dict[tuple[float, float, float], Any], speeds: tuple[float, 
         ax.set_ylabel("distance from the path [m]")
     axes[0, 0].legend(title="cruise", fontsize=8)
     fig.suptitle("Return to the path after a push while cruising (shaded: 0.2 m overshoot)")
-    tmp = path.with_name(path.stem + ".tmp.png")
-    fig.savefig(tmp, dpi=110)
+    from cosim.results.plots import save_png
+
+    save_png(fig, path)
     plt.close(fig)
-    tmp.replace(path)
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -17,7 +17,8 @@ from cosim.metrics.tracking import cybercar_rows
 from cosim.world.central import PlannedPath
 
 
-def _save(figure: Figure, path: Path) -> None:
+def save_png(figure: Figure, path: Path) -> None:
+    """Write `figure` as a PNG under its final name only once it is complete."""
     tmp = path.with_name(path.name + ".tmp")
     figure.savefig(tmp, format="png", dpi=110, bbox_inches="tight")
     os.replace(tmp, path)
@@ -45,7 +46,7 @@ def plot_localisation(table: pa.Table, run_dir: Path, paths: Sequence[PlannedPat
     ax.set_ylabel("y (m)")
     ax.set_title("paths (grey: planned), true and estimated trajectories, poles")
     ax.legend(loc="best", fontsize="small")
-    _save(figure, run_dir / "map.png")
+    save_png(figure, run_dir / "map.png")
 
     figure = Figure(figsize=(10, 3.2 * max(len(ids), 1)))
     FigureCanvasAgg(figure)
@@ -72,7 +73,7 @@ def plot_localisation(table: pa.Table, run_dir: Path, paths: Sequence[PlannedPat
         ax_pos.set_xlabel("t (s)")
         ax_head.set_xlabel("t (s)")
     figure.tight_layout()
-    _save(figure, run_dir / "localisation.png")
+    save_png(figure, run_dir / "localisation.png")
 
 
 def plot_safety(table: pa.Table, neighbours: pa.Table, run_dir: Path, ids: Sequence[str]
@@ -103,7 +104,7 @@ def plot_safety(table: pa.Table, neighbours: pa.Table, run_dir: Path, ids: Seque
         ax.legend(lines[0] + others[0], lines[1] + others[1], loc="upper right",
                   fontsize="small")
     figure.tight_layout()
-    _save(figure, run_dir / "safety.png")
+    save_png(figure, run_dir / "safety.png")
 
 
 def nearest_gaps(rows: pa.Table, neighbours: pa.Table, car: str

@@ -54,7 +54,7 @@ _END_MARGIN_M = 1.0
 _LANE_CHANGE_LENGTH_M = 20.0
 """Length over which the path shifts to an adjacent lane when the route needs it [m]."""
 MAX_REROUTES = 20
-"""UndrivableError turns a route from one edge to another may be planned round [count]."""
+"""Undrivable turns a route from one edge to another may be planned round [count]."""
 
 
 @dataclass(frozen=True)
@@ -262,35 +262,42 @@ def plan_path(spec: CybercarSpec, network: RoadNetwork, *, t_s: float = 0.0,
         InputError: bad route, a route too short to drive, or one with a turn the vehicle
             cannot make (naming the junction).
     """
-    avoid: set[Connection] = set()
+    avoid: frozenset[Connection] = frozenset()
     bound = turn_bound_1pm(spec.vehicle.to_params().min_turn_radius_m,
                            spec.guidance.turn_radius_margin)
     route = spec.route
-    while True:
-        edges = route_edges(route, network, source=source, field=f"{field}.route",
-                            avoid=frozenset(avoid))
+    edges = route_edges(route, network, source=source, field=f"{field}.route")
+    for _ in range(MAX_REROUTES + 1):
         try:
             return _plan_along(spec, network, edges, bound, t_s, source, field)
         except _SharpTurnError as sharp:
-            detour = frozenset(avoid | sharp.avoid)
-            if (route.from_edge is not None and route.to_edge is not None
-                    and sharp.avoid and len(avoid) < MAX_REROUTES
-                    and network.route_avoiding(route.from_edge, route.to_edge,
-                                               detour) is not None):
-                avoid.update(sharp.avoid)
-                continue
-            if route.edges is not None:
-                others = ""
-            elif sharp.avoid:
-                others = "; no other route avoids it"
-            else:
-                others = "; it is where the route starts or ends"
-            raise InputError(
-                f"this vehicle cannot drive the route: {sharp.where} turns at a radius of "
-                f"{sharp.radius_m:.1f} m, tighter than the {1.0 / bound:.2f} m it needs "
-                f"(its turning radius with guidance.turn_radius_margin), and its lanes "
-                f"leave no room to turn wider{others}", source=source,
-                field=f"{field}.route") from None
+            refusal = _refusal(sharp, route, bound, source, field)
+            if route.from_edge is None or route.to_edge is None or not sharp.avoid:
+                raise refusal from None
+            avoid |= sharp.avoid
+            detour = network.route_avoiding(route.from_edge, route.to_edge, avoid)
+            if detour is None:
+                raise refusal from None
+            if route.loop:
+                network.check_chain(detour, loop=True, source=source, field=f"{field}.route")
+            edges = detour
+    raise refusal
+
+
+def _refusal(sharp: _SharpTurnError, route: RouteSpec, bound: float, source: Path | None,
+             field: str) -> InputError:
+    """The one-line refusal of a route with a turn its vehicle cannot make."""
+    if route.edges is not None:
+        others = ""
+    elif sharp.avoid:
+        others = "; no other route avoids it"
+    else:
+        others = "; it is where the route starts or ends"
+    return InputError(
+        f"this vehicle cannot drive the route: {sharp.where} turns at a radius of "
+        f"{sharp.radius_m:.1f} m, tighter than the {1.0 / bound:.2f} m it needs (its turning "
+        f"radius with guidance.turn_radius_margin), and its lanes leave no room to turn "
+        f"wider{others}", source=source, field=f"{field}.route")
 
 
 def _plan_along(spec: CybercarSpec, network: RoadNetwork, edges: list[str], bound: float,
