@@ -52,6 +52,7 @@ import numpy as np
 from rich.console import Console
 
 from cosim.errors import InputError
+from cosim.paths import is_sumo_safe
 from cosim.world.central import PATH_SPACING_M
 from cosim.world.network import RoadNetwork, load_network
 from cosim.world.routes import DrawnRoute
@@ -204,6 +205,10 @@ def import_osm(osm: Path, out_dir: Path, *, spacing_m: float = 50.0,
     with _timed(phases, "netconvert"):
         check_osm(osm)
         name = out_dir.name
+        if not is_sumo_safe(name):
+            raise InputError(f"the directory's name {name!r} names the network's files, and "
+                             "SUMO splits its file lists at commas: use letters, digits and "
+                             "_ . + - = @ % ~ only", source=out_dir, field="--out")
         try:
             out_dir.mkdir(parents=True, exist_ok=True)
         except OSError as exc:

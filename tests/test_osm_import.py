@@ -95,6 +95,17 @@ def test_what_is_not_an_osm_file_is_refused_in_one_line(
         assert len(err) == 1 and expected in err[0] and path.name in err[0]
 
 
+def test_a_network_name_sumo_would_split_is_refused_and_a_parent_folder_may_have_one(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    assert cli.main(["network", "import-osm", str(OSM), "--out", str(tmp_path / "a,b")]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "--out: the directory's name 'a,b'" in err[0]
+    assert not (tmp_path / "a,b").exists()
+    out = tmp_path / "maps, 2026" / "town"
+    assert cli.main(["network", "import-osm", str(OSM), "--out", str(out)]) == 0
+    assert (out / "town.net.xml").stat().st_size > 0
+
+
 def test_a_map_without_streets_for_cybercars_is_refused(
         tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     paths_only = tmp_path / "paths.osm"
