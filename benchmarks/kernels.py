@@ -91,7 +91,7 @@ def onboard_kernels(repeats: int) -> dict[str, float]:
     from cosim.world.raycast import cast_fan
     from cosim.world.sensors.ladar import build_scene
     from poles_gis.database import PoleDatabase
-    from poles_gis.layout import Pole
+    from poles_gis.pole import Pole
 
     scenario = load_scenario(DEFAULT_SCENARIO)
     spec = scenario.cybercars[0]

@@ -56,7 +56,7 @@ from cosim.paths import is_sumo_safe
 from cosim.world.central import PATH_SPACING_M
 from cosim.world.network import RoadNetwork, load_network
 from cosim.world.routes import DrawnRoute
-from poles_gis.layout import Pole
+from poles_gis.pole import Pole
 
 NETCONVERT_OPTIONS = {
     "sidewalks.guess": "true",

@@ -24,8 +24,9 @@ from cosim.errors import InputError
 from poles_gis.coverage import CoverageReport, coverage, plot_coverage, visible_from
 from poles_gis.errors import PoleInputError
 from poles_gis.formats import read_poles, write_geojson, write_poi_file
-from poles_gis.layout import Pole, generate_layout
+from poles_gis.layout import generate_layout
 from poles_gis.network import DEFAULT_VCLASS, Network, read_network
+from poles_gis.pole import Pole
 
 _OPTIONS = {"vclass": "--vclass", "spacing_m": "--spacing", "offset_m": "--offset",
             "jitter_m": "--jitter", "range_m": "--range", "fov_deg": "--fov"}

@@ -61,7 +61,7 @@ from cosim.world.poles import load_layout
 from cosim.world.sensors.ladar import TruePoles
 from cosim.world.sumo_bridge import GuiLaunch, SumoBridge, SumoError, sumo_version
 from poles_gis.database import PoleDatabase
-from poles_gis.layout import Pole
+from poles_gis.pole import Pole
 
 SENSING_RADIUS_M = 30.0
 """Radius of the context subscriptions around each cybercar [m]."""

@@ -36,16 +36,9 @@ from numpy.typing import NDArray
 
 from poles_gis.database import PoleDatabase
 from poles_gis.errors import PoleInputError
-from poles_gis.layout import Pole
-from poles_gis.network import (
-    DEFAULT_VCLASS,
-    Lane,
-    Network,
-    as_points,
-    check_vclass,
-    lane_shape,
-    query_points,
-)
+from poles_gis.network import DEFAULT_VCLASS, Lane, Network, check_vclass, lane_shape
+from poles_gis.points import as_points, query_points
+from poles_gis.pole import Pole
 
 Stretch = tuple[float, float]
 """(start, end) along a lane, in metres from its start."""

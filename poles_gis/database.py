@@ -2,22 +2,23 @@
 
 Frames and units: net coordinates in metres (see `poles_gis.network`). Distances are Euclidean,
 computed as ``numpy.hypot(dx, dy)``; results are sorted by distance, ties by pole index.
+
+A cybercar's onboard software queries it, so it loads neither sumolib nor pyproj: a pole file
+is read with `poles_gis.formats.read_poles` and handed over with `PoleDatabase.from_poles`.
 """
 
 from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from pathlib import Path
 
 import numpy as np
 import shapely
 from numpy.typing import ArrayLike, NDArray
 
 from poles_gis.errors import PoleInputError
-from poles_gis.formats import read_poles
-from poles_gis.layout import Pole
-from poles_gis.network import Network, as_points
+from poles_gis.points import as_points
+from poles_gis.pole import Pole
 
 
 class PoleDatabase:
@@ -64,11 +65,6 @@ class PoleDatabase:
             np.array([(p.x, p.y) for p in poles], dtype=np.float64).reshape(-1, 2),
             np.array([p.diameter_m for p in poles], dtype=np.float64),
         )
-
-    @classmethod
-    def load(cls, path: Path | str, net: Network | None = None) -> PoleDatabase:
-        """Read a GeoJSON or CSV pole file (see `poles_gis.formats.read_poles`)."""
-        return cls.from_poles(read_poles(path, net))
 
     def __len__(self) -> int:
         return len(self._ids)

@@ -46,8 +46,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 from poles_gis.errors import PoleInputError
-from poles_gis.layout import Pole, Side
 from poles_gis.network import Network
+from poles_gis.pole import Pole, Side
 
 CRS_NOTE = "net coordinates (metres), not WGS84: the network has no projection"
 """Value of the top-level ``crs_note`` of a GeoJSON written for a network without projection."""

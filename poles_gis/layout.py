@@ -74,10 +74,10 @@ from poles_gis.network import (
     is_vehicle_lane,
     lane_lines,
     lane_shape,
-    query_points,
 )
+from poles_gis.points import query_points
+from poles_gis.pole import Pole, Side
 
-Side = Literal["right", "left"]
 Sides = Literal["right", "left", "both"]
 
 REVERSE_TOLERANCE_M = 1.0
@@ -88,29 +88,6 @@ HEADING_WINDOW_M = 10.0
 """Length over which the heading at the end of an edge is measured."""
 CLEARANCE_TOLERANCE_M = 1e-4
 """Rounding allowance on the ``offset_m`` clearance from vehicle lanes."""
-
-
-@dataclass(frozen=True)
-class Pole:
-    """A reflective pole.
-
-    Attributes:
-        id: stable, readable id (``P0001``, ...).
-        x: position east in net coordinates (m).
-        y: position north in net coordinates (m).
-        edge: the edge it was planted beside, if known.
-        side: the side of that edge, relative to its direction of travel, if known.
-        offset_m: distance from the outer edge of the edge's outermost vehicle lane (m), if known.
-        diameter_m: pole diameter (m).
-    """
-
-    id: str
-    x: float
-    y: float
-    edge: str | None = None
-    side: Side | None = None
-    offset_m: float | None = None
-    diameter_m: float = 0.05
 
 
 @dataclass(frozen=True)

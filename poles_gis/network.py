@@ -8,8 +8,8 @@ as written in the .net.xml, i.e. the projected coordinates plus the network's ``
 length (two identical shape points), shapes with repeated points, walking areas that touch
 themselves and kerbs too tight to offset. Every lane or edge shape that poles_gis turns into
 geometry is read through `clean_shape` (repeated points merged, at least two points kept, a
-non-finite coordinate refused), and point queries go through `query_points`, which never hands
-GEOS a non-finite point (GEOS raises on them).
+non-finite coordinate refused), and point queries go through `poles_gis.points.query_points`,
+which never hands GEOS a non-finite point (GEOS raises on them).
 """
 
 from __future__ import annotations
@@ -62,34 +62,6 @@ def check_vclass(vclass: str) -> str:
 def is_vehicle_lane(lane: Lane) -> bool:
     """True if some class other than pedestrians (and wheelchairs) may use `lane`."""
     return bool(set(lane.getPermissions()) - FOOT_CLASSES)
-
-
-def as_points(xy: NDArray[np.float64]) -> NDArray[np.object_]:
-    """Shapely Points of the rows of an N x 2 array (net coordinates)."""
-    return np.asarray(shapely.points(np.asarray(xy, dtype=np.float64).reshape(-1, 2)),
-                      dtype=object).reshape(-1)
-
-
-def query_points(
-    tree: shapely.STRtree, xy: NDArray[np.float64], *, within_m: float | None = None
-) -> tuple[NDArray[np.intp], NDArray[np.intp]]:
-    """The tree geometries that the points of an N x 2 array (net coordinates) intersect, or
-    that lie within `within_m` metres of them; rows with a non-finite coordinate are left out
-    (they match nothing; GEOS would raise on them).
-
-    Returns:
-        (row indices into `xy`, indices of the tree geometries they match), pair by pair.
-    """
-    xy = np.asarray(xy, dtype=np.float64).reshape(-1, 2)
-    finite = np.flatnonzero(np.isfinite(xy).all(axis=1))
-    if len(finite) == 0:
-        return np.empty(0, dtype=np.intp), np.empty(0, dtype=np.intp)
-    points = as_points(xy[finite])
-    if within_m is None:
-        rows, matches = tree.query(points, predicate="intersects")
-    else:
-        rows, matches = tree.query(points, predicate="dwithin", distance=within_m)
-    return np.asarray(finite[rows], dtype=np.intp), np.asarray(matches, dtype=np.intp)
 
 
 REPEATED_POINT_M = 1e-3

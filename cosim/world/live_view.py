@@ -28,7 +28,7 @@ import numpy as np
 from cosim.world.contacts import footprint
 from cosim.world.physics import VehicleState
 from cosim.world.sensors.ladar import TruePoles
-from poles_gis.layout import Pole
+from poles_gis.pole import Pole
 
 VIEW = "View #0"
 POLE_COLOUR = (255, 200, 0, 255)

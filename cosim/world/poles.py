@@ -8,8 +8,8 @@ from cosim.errors import InputError
 from cosim.world.network import RoadNetwork
 from poles_gis.errors import PoleInputError
 from poles_gis.formats import read_poles
-from poles_gis.layout import Pole
 from poles_gis.network import Network
+from poles_gis.pole import Pole
 
 
 def gis_network(network: RoadNetwork) -> Network:

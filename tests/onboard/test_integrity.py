@@ -18,7 +18,7 @@ from cosim.onboard.odometry import OdometryIncrement
 from cosim.onboard.perception import PoleDetection
 from cosim.scenario import CybercarSpec
 from poles_gis.database import PoleDatabase
-from poles_gis.layout import Pole
+from poles_gis.pole import Pole
 
 POLES = {"A": (12.0, 3.0), "B": (14.0, -3.0), "C": (40.0, 3.0), "D": (420.0, 3.0)}
 """Database poles around a vehicle standing at the origin, facing east (and one far

@@ -10,8 +10,9 @@ import pytest
 from poles_gis.coverage import coverage, plot_coverage
 from poles_gis.database import PoleDatabase
 from poles_gis.errors import PoleInputError
-from poles_gis.layout import Pole, generate_layout
+from poles_gis.layout import generate_layout
 from poles_gis.network import Network
+from poles_gis.pole import Pole
 
 # On the straight road, lane road_1 runs east along y = -1.6 from x = 0 to 500 and lane
 # road_r_1 runs west along y = +1.6. One pole at x = 250, 3 m right of road_1's centre line.

@@ -9,9 +9,10 @@ from hypothesis import strategies as st
 
 from poles_gis.database import PoleDatabase
 from poles_gis.errors import PoleInputError
-from poles_gis.formats import write_csv, write_geojson
-from poles_gis.layout import Pole, generate_layout
+from poles_gis.formats import read_poles, write_csv, write_geojson
+from poles_gis.layout import generate_layout
 from poles_gis.network import Network
+from poles_gis.pole import Pole
 
 coordinate = st.floats(-200.0, 200.0, allow_nan=False)
 points = st.lists(st.tuples(coordinate, coordinate), min_size=0, max_size=60)
@@ -103,8 +104,8 @@ def test_load(tmp_path: Path, old_town: Network) -> None:
     poles = generate_layout(old_town)[:20]
     write_geojson(tmp_path / "p.geojson", poles, old_town)
     write_csv(tmp_path / "p.csv", [Pole(p.id, p.x, p.y, diameter_m=0.06) for p in poles])
-    from_json = PoleDatabase.load(tmp_path / "p.geojson", old_town)
-    from_csv = PoleDatabase.load(tmp_path / "p.csv")
+    from_json = PoleDatabase.from_poles(read_poles(tmp_path / "p.geojson", old_town))
+    from_csv = PoleDatabase.from_poles(read_poles(tmp_path / "p.csv"))
     assert from_json.ids == from_csv.ids == tuple(p.id for p in poles)
     assert np.abs(from_json.xy - from_csv.xy).max() < 1e-3
     assert from_csv.diameter_m.tolist() == [0.06] * 20

@@ -12,8 +12,9 @@ import pytest
 
 from poles_gis.coverage import coverage
 from poles_gis.errors import PoleInputError
-from poles_gis.layout import Pole, generate_layout
+from poles_gis.layout import generate_layout
 from poles_gis.network import Network, clean_shape, is_vehicle_lane, read_network
+from poles_gis.pole import Pole
 from tests.poles_gis.conftest import OLD_TOWN, ROOT
 from tests.poles_gis.test_layout import assert_clear_of_roads
 

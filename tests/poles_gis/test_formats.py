@@ -18,8 +18,9 @@ from poles_gis.formats import (
     write_geojson,
     write_poi_file,
 )
-from poles_gis.layout import Pole, generate_layout
+from poles_gis.layout import generate_layout
 from poles_gis.network import Network
+from poles_gis.pole import Pole
 
 
 @pytest.fixture(scope="module")

@@ -11,8 +11,9 @@ import pytest
 
 from poles_gis.errors import PoleInputError
 from poles_gis.formats import AGREEMENT_M, read_csv, read_geojson, read_poles, write_geojson
-from poles_gis.layout import Pole, generate_layout
+from poles_gis.layout import generate_layout
 from poles_gis.network import Network, read_network
+from poles_gis.pole import Pole
 from tests.poles_gis.conftest import ROOT
 
 KOTKA = ROOT / "networks" / "kotka"

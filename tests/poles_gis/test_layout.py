@@ -5,8 +5,9 @@ import pytest
 import shapely
 
 from poles_gis.errors import PoleInputError
-from poles_gis.layout import Pole, find_streets, generate_layout
+from poles_gis.layout import find_streets, generate_layout
 from poles_gis.network import Network, is_vehicle_lane, lane_polygons
+from poles_gis.pole import Pole
 
 
 def xy(poles: list[Pole]) -> np.ndarray:
