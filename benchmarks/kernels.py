@@ -55,8 +55,8 @@ def per_call(fn: Callable[[], Any], repeats: int, min_batch_s: float = 0.05) -> 
 
 def crowd(x: float, y: float, heading: float, seed: int) -> tuple[Any, Any]:
     """10 poles, 15 pedestrians and 5 cars within 3-20 m of (x, y), mostly ahead."""
+    from cosim.world.road_users import RoadUsers
     from cosim.world.sensors.ladar import TruePoles
-    from cosim.world.sumo_bridge import RoadUsers
 
     rng = np.random.default_rng(seed)
 
@@ -70,10 +70,13 @@ def crowd(x: float, y: float, heading: float, seed: int) -> tuple[Any, Any]:
     qx, qy = around(15, 3.0, 20.0)
     vx, vy = around(5, 6.0, 20.0)
     z5, z15 = np.zeros(5), np.zeros(15)
-    users = RoadUsers(tuple(f"car{i}" for i in range(5)), vx, vy, rng.uniform(-3, 3, 5),
-                      np.full(5, 4.5), np.full(5, 1.8), z5, ("passenger",) * 5,
-                      tuple(f"ped{i}" for i in range(15)), qx, qy, z15, np.full(15, 0.3),
-                      np.full(15, 1.3))
+    users = RoadUsers(vehicle_ids=tuple(f"car{i}" for i in range(5)), vehicle_x_m=vx,
+                      vehicle_y_m=vy, vehicle_heading_rad=rng.uniform(-3, 3, 5),
+                      vehicle_length_m=np.full(5, 4.5), vehicle_width_m=np.full(5, 1.8),
+                      vehicle_speed_mps=z5, vehicle_class=("passenger",) * 5,
+                      person_ids=tuple(f"ped{i}" for i in range(15)), person_x_m=qx,
+                      person_y_m=qy, person_heading_rad=z15, person_radius_m=np.full(15, 0.3),
+                      person_speed_mps=np.full(15, 1.3))
     return poles, users
 
 

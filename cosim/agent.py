@@ -32,9 +32,9 @@ from cosim.scenario import CybercarSpec, LocalisationSpec
 from cosim.world.central import PathFollower, PlannedPath
 from cosim.world.contacts import ContactMonitor
 from cosim.world.faults import NO_FAULTS, SensorFaults
+from cosim.world.road_users import RoadUsers
 from cosim.world.sensors.ladar import ScanScene, TruePoles, build_scene
 from cosim.world.sensors.proximity import ring_layout
-from cosim.world.sumo_bridge import RoadUsers
 from cosim.world.vehicle import CybercarBody, placed_at_start
 from poles_gis.database import PoleDatabase
 
@@ -88,9 +88,7 @@ class); its footprint centre x, y [m], heading [rad], speed [m/s], length and wi
 (a pedestrian is a circle of diameter `width`).
 """
 
-EMPTY_ROAD = RoadUsers((), np.zeros(0), np.zeros(0), np.zeros(0), np.zeros(0), np.zeros(0),
-                       np.zeros(0), (), (), np.zeros(0), np.zeros(0), np.zeros(0),
-                       np.zeros(0), np.zeros(0))
+EMPTY_ROAD = RoadUsers.empty()
 """No road user around (a test track, or before SUMO has been read)."""
 
 

@@ -33,8 +33,8 @@ from cosim.world.faults import NO_FAULTS, SensorFaults, poles_in_the_world
 from cosim.world.network import load_network
 from cosim.world.physics import VehicleState
 from cosim.world.poles import load_layout
+from cosim.world.road_users import RoadUsers
 from cosim.world.sensors.ladar import TruePoles, build_scene
-from cosim.world.sumo_bridge import RoadUsers
 from cosim.world.vehicle import CybercarBody
 from poles_gis.database import PoleDatabase
 

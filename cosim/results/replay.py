@@ -37,8 +37,8 @@ from cosim.geometry import rectangle_corners
 from cosim.scenario import CybercarSpec
 from cosim.world.contacts import footprint
 from cosim.world.physics import VehicleState
+from cosim.world.road_users import RoadUsers
 from cosim.world.sensors.ladar import Ladar, TruePoles, build_scene
-from cosim.world.sumo_bridge import RoadUsers
 from cosim.world.vehicle import ladar_params
 
 FORMATS = (".gif", ".mp4")
@@ -138,9 +138,7 @@ def _users(neighbours: Any, car: str, t_s: float) -> RoadUsers:
         person_radius_m=0.5 * pick("width", person), person_speed_mps=pick("speed", person))
 
 
-_EMPTY = RoadUsers((), np.zeros(0), np.zeros(0), np.zeros(0), np.zeros(0), np.zeros(0),
-                   np.zeros(0), (), (), np.zeros(0), np.zeros(0), np.zeros(0), np.zeros(0),
-                   np.zeros(0))
+_EMPTY = RoadUsers.empty()
 
 
 def replay(run_dir: Path, out: Path, options: ReplayOptions = ReplayOptions(),

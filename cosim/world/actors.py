@@ -41,7 +41,7 @@ from cosim.scenario import (
     TimeToArrivalTrigger,
     TimeTrigger,
 )
-from cosim.world.sumo_bridge import RoadUsers
+from cosim.world.road_users import RoadUsers
 
 ADULT_DIAMETER_M = 0.48
 CHILD_DIAMETER_M = 0.35

@@ -23,7 +23,7 @@ from cosim.geometry import (
     rectangles_overlap,
 )
 from cosim.world.physics import VehicleParams, VehicleState
-from cosim.world.sumo_bridge import RoadUsers
+from cosim.world.road_users import RoadUsers
 
 _TOUCH_M = 1e-9
 """Rounding allowance of the person-footprint distance [m]: touching counts."""

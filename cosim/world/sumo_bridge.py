@@ -34,10 +34,10 @@ import libsumo
 import numpy as np
 from libsumo import constants as tc
 
-from cosim.geometry import FloatArray
 from cosim.paths import private_directory, sumo_safe_path
 from cosim.world.network import CYBERCAR_VCLASS
 from cosim.world.physics import VehicleParams
+from cosim.world.road_users import RoadUsers
 
 CYBERCAR_TYPE = "cybercar"
 """SUMO vType id of the cybercars."""
@@ -113,31 +113,6 @@ def sumo_binary(name: str) -> str:
     if found is None:
         raise SumoError(f"{name} not found (pip install eclipse-sumo)")
     return found
-
-
-@dataclass(frozen=True, slots=True, eq=False)
-class RoadUsers:
-    """Road users near a cybercar at one instant, as footprints in the net frame.
-
-    Vehicles are oriented rectangles; persons are circles. All arrays have one entry per
-    road user of that kind.
-    """
-
-    vehicle_ids: tuple[str, ...]
-    vehicle_x_m: FloatArray
-    """Footprint centre, east [m]."""
-    vehicle_y_m: FloatArray
-    vehicle_heading_rad: FloatArray
-    vehicle_length_m: FloatArray
-    vehicle_width_m: FloatArray
-    vehicle_speed_mps: FloatArray
-    vehicle_class: tuple[str, ...]
-    person_ids: tuple[str, ...]
-    person_x_m: FloatArray
-    person_y_m: FloatArray
-    person_heading_rad: FloatArray
-    person_radius_m: FloatArray
-    person_speed_mps: FloatArray
 
 
 @contextlib.contextmanager
@@ -569,9 +544,12 @@ class SumoBridge:
                               float(values[tc.VAR_SPEED])))
         v = np.array(vrows, dtype=np.float64).reshape(-1, 6)
         p = np.array(prows, dtype=np.float64).reshape(-1, 5)
-        return RoadUsers(tuple(vids), v[:, 0], v[:, 1], v[:, 2], v[:, 3], v[:, 4], v[:, 5],
-                         tuple(vclass), tuple(pids), p[:, 0], p[:, 1], p[:, 2], p[:, 3],
-                         p[:, 4])
+        return RoadUsers(vehicle_ids=tuple(vids), vehicle_x_m=v[:, 0], vehicle_y_m=v[:, 1],
+                         vehicle_heading_rad=v[:, 2], vehicle_length_m=v[:, 3],
+                         vehicle_width_m=v[:, 4], vehicle_speed_mps=v[:, 5],
+                         vehicle_class=tuple(vclass), person_ids=tuple(pids),
+                         person_x_m=p[:, 0], person_y_m=p[:, 1], person_heading_rad=p[:, 2],
+                         person_radius_m=p[:, 3], person_speed_mps=p[:, 4])
 
     def _radius_of_person_type(self, type_id: str) -> float:
         radius = self._person_radius.get(type_id)

@@ -1,6 +1,7 @@
 """The anticollision law: stopping-distance speed, corridor, moving obstacles, the stop."""
 
 import math
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -22,7 +23,7 @@ from cosim.scenario import CybercarSpec
 from cosim.track import drive
 from cosim.world.central import plan_path
 from cosim.world.network import load_network
-from cosim.world.sumo_bridge import RoadUsers
+from cosim.world.road_users import RoadUsers
 from tests.conftest import STRAIGHT_NET
 
 CONFIG = AnticollisionConfig(enabled=True, half_width_m=0.6, front_m=2.05, rear_m=0.35,
@@ -123,9 +124,10 @@ def test_the_cybercar_stops_min_distance_short_of_a_standing_obstacle(cruise: fl
     spec = CybercarSpec.model_validate({"id": "cc", "route": {"edges": ["road"]},
                                         "cruise_speed_mps": cruise})
     car_x, car_length = 80.0, 4.5  # the lane runs along y = -1.6
-    users = RoadUsers(("car",), np.array([car_x]), np.array([-1.6]), np.array([0.0]),
-                      np.array([car_length]), np.array([1.8]), np.array([0.0]), ("passenger",),
-                      (), np.zeros(0), np.zeros(0), np.zeros(0), np.zeros(0), np.zeros(0))
+    users = replace(RoadUsers.empty(), vehicle_ids=("car",), vehicle_x_m=np.array([car_x]),
+                    vehicle_y_m=np.array([-1.6]), vehicle_heading_rad=np.array([0.0]),
+                    vehicle_length_m=np.array([car_length]), vehicle_width_m=np.array([1.8]),
+                    vehicle_speed_mps=np.array([0.0]), vehicle_class=("passenger",))
     run = drive(spec, Path(STRAIGHT_NET), STRAIGHT_NET.parent / "poles.geojson", 70.0, 2,
                 road_users=users)
     table = run.trajectory.to_pandas()
@@ -186,10 +188,10 @@ def test_a_pedestrian_beside_the_standing_cybercar_keeps_it_standing(ring: bool)
     x0, y0 = float(start.x_m[0]), float(start.y_m[0])  # heading east, along the lane
     params = spec.vehicle.to_params()
     side = 0.5 * params.width_m + 0.3 + 0.25
-    users = RoadUsers((), np.zeros(0), np.zeros(0), np.zeros(0), np.zeros(0), np.zeros(0),
-                      np.zeros(0), (), ("walker",),
-                      np.array([x0 + params.rear_axle_to_centre_m]), np.array([y0 + side]),
-                      np.zeros(1), np.array([0.25]), np.zeros(1))
+    users = replace(RoadUsers.empty(), person_ids=("walker",),
+                    person_x_m=np.array([x0 + params.rear_axle_to_centre_m]),
+                    person_y_m=np.array([y0 + side]), person_heading_rad=np.zeros(1),
+                    person_radius_m=np.array([0.25]), person_speed_mps=np.zeros(1))
     run = drive(spec, Path(STRAIGHT_NET), STRAIGHT_NET.parent / "poles.geojson", 20.0, 3,
                 road_users=users)
     travelled = float(run.trajectory.column("odometer")[-1].as_py())

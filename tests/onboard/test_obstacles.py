@@ -14,8 +14,8 @@ from cosim.onboard.obstacles import (
     clusters,
     obstacle_points,
 )
+from cosim.world.road_users import RoadUsers
 from cosim.world.sensors.ladar import Ladar, LadarParams, TruePoles, build_scene
-from cosim.world.sumo_bridge import RoadUsers
 from tests.world.sensors.test_ladar import users
 
 PARAMS = LadarParams(mount_x_m=2.0)

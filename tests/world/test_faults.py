@@ -71,19 +71,16 @@ def test_a_stuck_gyro_repeats_its_last_reading_then_recovers() -> None:
 
 
 def test_a_ladar_dropout_delivers_no_scan_in_its_window() -> None:
+    from cosim.world.road_users import RoadUsers
     from cosim.world.sensors.ladar import ScanScene, build_scene
-    from cosim.world.sumo_bridge import RoadUsers
 
     spec = CybercarSpec.model_validate({"id": "cc", "route": {"edges": ["a"]}})
     body = CybercarBody(spec, VehicleState(0.0, 0.0, 0.0), 1, 1 / 30, 30,
                         sensor_faults(faults({"type": "ladar_dropout",
                                               "window": {"start_s": 1.0, "end_s": 2.0}}),
                                       "cc"))
-    empty = RoadUsers((), np.zeros(0), np.zeros(0), np.zeros(0), np.zeros(0), np.zeros(0),
-                      np.zeros(0), (), (), np.zeros(0), np.zeros(0), np.zeros(0),
-                      np.zeros(0), np.zeros(0))
     scene: ScanScene = build_scene(0.0, 0.0, 25.0, TruePoles(np.zeros(0), np.zeros(0),
-                                                               np.zeros(0)), empty)
+                                                               np.zeros(0)), RoadUsers.empty())
     scans = {}
     for tick in range(0, 90, 3):
         t = tick / 30

@@ -20,7 +20,7 @@ from numpy.typing import NDArray
 from cosim.geometry import FloatArray, rectangle_corners
 from cosim.messages import BoolArray, LadarScan
 from cosim.world.raycast import NO_HIT, Scene, cast_fan
-from cosim.world.sumo_bridge import RoadUsers
+from cosim.world.road_users import RoadUsers
 
 
 @dataclass(frozen=True, slots=True)

@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 
 from cosim.world.raycast import NO_HIT, Scene, cast
+from cosim.world.road_users import RoadUsers
 from cosim.world.sensors.ladar import Ladar, LadarParams, TruePoles, build_scene
-from cosim.world.sumo_bridge import RoadUsers
 
 EXACT = LadarParams(range_noise_m=0.0, range_resolution_m=0.0, mount_x_m=0.0)
 
@@ -16,10 +16,14 @@ def users(persons: list[tuple[float, float, float]] = (),
           vehicles: list[tuple[float, float, float, float, float]] = ()) -> RoadUsers:
     p = np.array(persons, dtype=float).reshape(-1, 3)
     v = np.array(vehicles, dtype=float).reshape(-1, 5)
-    return RoadUsers(tuple(f"v{i}" for i in range(len(v))), v[:, 0], v[:, 1], v[:, 2],
-                     v[:, 3], v[:, 4], np.zeros(len(v)), tuple("passenger" for _ in v),
-                     tuple(f"p{i}" for i in range(len(p))), p[:, 0], p[:, 1],
-                     np.zeros(len(p)), p[:, 2], np.zeros(len(p)))
+    return RoadUsers(vehicle_ids=tuple(f"v{i}" for i in range(len(v))), vehicle_x_m=v[:, 0],
+                     vehicle_y_m=v[:, 1], vehicle_heading_rad=v[:, 2],
+                     vehicle_length_m=v[:, 3], vehicle_width_m=v[:, 4],
+                     vehicle_speed_mps=np.zeros(len(v)),
+                     vehicle_class=tuple("passenger" for _ in v),
+                     person_ids=tuple(f"p{i}" for i in range(len(p))), person_x_m=p[:, 0],
+                     person_y_m=p[:, 1], person_heading_rad=np.zeros(len(p)),
+                     person_radius_m=p[:, 2], person_speed_mps=np.zeros(len(p)))
 
 
 def poles(*xy: tuple[float, float], radius: float = 0.025) -> TruePoles:
