@@ -172,6 +172,7 @@ def onboard_kernels(repeats: int) -> dict[str, float]:
 
 def sumo_kernels(warmup_s: float, repeats: int, steps: int) -> dict[str, float]:
     """One SUMO step of rush_hour after `warmup_s`, and one sync of a cybercar in it."""
+    from cosim.compile import vehicle_params
     from cosim.scenario import load_scenario
     from cosim.simulation import SENSING_RADIUS_M, plan_cybercars
     from cosim.world.demand import generate_demand
@@ -182,7 +183,7 @@ def sumo_kernels(warmup_s: float, repeats: int, steps: int) -> dict[str, float]:
                                                  "cybercars.*.depart_s": 0.0})
     network = load_network(scenario.network)
     plan = plan_cybercars(scenario, network, None)[0]
-    params = scenario.cybercars[0].vehicle.to_params()
+    params = vehicle_params(scenario.cybercars[0].vehicle)
     bridge = SumoBridge()
     with tempfile.TemporaryDirectory(prefix="cosim-kernels-") as work:
         routes = generate_demand(scenario.demand, scenario.network, scenario.duration_s,

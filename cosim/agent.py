@@ -18,23 +18,15 @@ import numpy as np
 import pyarrow as pa
 
 from cosim.clock import Clock
-from cosim.onboard.anticollision import AnticollisionConfig
-from cosim.onboard.cybercar import OnboardComputer, OnboardConfig
-from cosim.onboard.guidance import PlannerConfig
-from cosim.onboard.localisation import IntegrityConfig, LocalisationConfig, PoleObservation
-from cosim.onboard.obstacles import TrackerConfig
-from cosim.onboard.odometry import OdometryCalibration
-from cosim.onboard.pole_matching import SensorGeometry
-from cosim.onboard.pose_filter import FilterModel
-from cosim.onboard.progress import ProgressConfig
-from cosim.onboard.tracking import ControllerConfig
-from cosim.scenario import CybercarSpec, LocalisationSpec
+from cosim.compile import body_config, onboard_config
+from cosim.onboard.cybercar import OnboardComputer
+from cosim.onboard.localisation import PoleObservation
+from cosim.scenario import CybercarSpec
 from cosim.world.central import PathFollower, PlannedPath
 from cosim.world.contacts import ContactMonitor
 from cosim.world.faults import NO_FAULTS, SensorFaults
 from cosim.world.road_users import RoadUsers
 from cosim.world.sensors.ladar import ScanScene, TruePoles, build_scene
-from cosim.world.sensors.proximity import ring_layout
 from cosim.world.vehicle import CybercarBody, placed_at_start
 from poles_gis.database import PoleDatabase
 
@@ -100,92 +92,6 @@ class Status(Enum):
     DONE = "done"
 
 
-def onboard_config(spec: CybercarSpec, clock: Clock, pole_diameter_m: float = 0.05
-                   ) -> OnboardConfig:
-    """What the onboard software of a cybercar is configured with (nominal values only)."""
-    vehicle = spec.vehicle.to_params()
-    g = spec.guidance
-    loc = spec.localisation
-    m = loc.model
-    ladar = spec.sensors.ladar
-    steering_response_s = vehicle.steer_time_constant_s + 1.0 / g.steer_kp_per_s
-    model = FilterModel(
-        wheelbase_m=vehicle.wheelbase_m,
-        steering_noise_rad=math.radians(m.steering_noise_deg),
-        turn_noise_fraction=m.turn_noise_fraction,
-        position_noise_m_per_sqrt_m=m.position_noise_m_per_sqrt_m,
-        odometry_scale_std=m.odometry_scale_std,
-        gyro_noise_radps=math.radians(m.gyro_noise_degps),
-        gyro_bias_std_radps=math.radians(m.gyro_bias_std_degps),
-        gyro_bias_walk_radps_per_sqrt_s=math.radians(m.gyro_bias_walk_degps_per_sqrt_s),
-        gyro_scale_std=m.gyro_scale_std,
-        gps_bias_std_m=m.gps_bias_std_m,
-        gps_bias_time_constant_s=m.gps_bias_time_constant_s,
-        gps_noise_std_m=m.gps_noise_std_m,
-    )
-    sensor = SensorGeometry(ladar.mount_x_m, ladar.mount_y_m, m.pole_range_std_m,
-                            math.radians(m.pole_bearing_std_deg), ladar.max_range_m)
-    return OnboardConfig(
-        localisation=LocalisationConfig(
-            mode=loc.mode, model=model, sensor=sensor, pole_radius_m=0.5 * pole_diameter_m,
-            gate_probability=m.gate_probability,
-            relocalise_after_scans=m.relocalise_after_scans,
-            initial_position_std_m=loc.initial_position_std_m,
-            initial_heading_std_rad=math.radians(loc.initial_heading_std_deg),
-            integrity=integrity_config(loc)),
-        calibration_s=loc.calibration_s if loc.mode != "ground_truth" else 0.0,
-        odometry=OdometryCalibration(vehicle.wheelbase_m, spec.sensors.encoder.wheel_radius_m,
-                                     spec.sensors.encoder.counts_per_rev),
-        planner=PlannerConfig(g.lookahead_min_m, g.lookahead_time_s,
-                              lead_time_s=0.5 * steering_response_s,
-                              anticollision=anticollision_config(spec)),
-        tracker=(TrackerConfig(ladar.mount_x_m, ladar.mount_y_m)
-                 if spec.anticollision.enabled else None),
-        controller=ControllerConfig(
-            k_xy=g.k_xy, k_psi=g.k_psi, steer_kp_per_s=g.steer_kp_per_s,
-            steer_ki_per_s2=g.steer_ki_per_s2, speed_kp_per_s=g.speed_kp_per_s,
-            speed_ki_per_s2=g.speed_ki_per_s2, wheelbase_m=vehicle.wheelbase_m,
-            max_steer_rad=vehicle.max_steer_rad,
-            max_steer_rate_radps=vehicle.max_steer_rate_radps,
-            steering_response_s=steering_response_s,
-            lateral_accel_max_mps2=g.lateral_accel_max_mps2,
-            max_accel_mps2=min(vehicle.max_accel_mps2, g.accel_comfort_mps2),
-            max_brake_mps2=vehicle.max_brake_mps2, anticollision=anticollision_config(spec),
-            end_brake_mps2=0.8 * g.decel_comfort_mps2),
-        base_rate_hz=clock.base_rate_hz,
-        planning_divider=clock.base_rate_hz // 10,
-        progress=ProgressConfig(g.stall_timeout_s),
-    )
-
-
-def integrity_config(spec: LocalisationSpec) -> IntegrityConfig | None:
-    """Integrity monitoring of a cybercar's pose (None when it is off)."""
-    i = spec.integrity
-    enabled = i.enabled if i.enabled is not None else spec.mode == "ekf"
-    if not enabled or spec.mode == "ground_truth":
-        return None
-    return IntegrityConfig(i.caution_position_std_m, i.stop_position_std_m,
-                           i.caution_speed_mps, i.window, i.max_outside_gate)
-
-
-def anticollision_config(spec: CybercarSpec) -> AnticollisionConfig | None:
-    """The anticollision law of a cybercar (None when it is off)."""
-    a = spec.anticollision
-    if not a.enabled:
-        return None
-    vehicle = spec.vehicle.to_params()
-    return AnticollisionConfig(
-        enabled=True, half_width_m=0.5 * vehicle.width_m,
-        front_m=vehicle.rear_axle_to_front_m, rear_m=vehicle.rear_overhang_m,
-        margin_m=a.corridor_margin_m,
-        min_distance_m=a.min_distance_m, reaction_time_s=a.reaction_time_s,
-        braking_mps2=a.braking_mps2, range_m=a.range_m, prediction_s=a.prediction_s,
-        restart_delay_s=a.restart_delay_s, scan_timeout_s=a.scan_timeout_s,
-        proximity_groups=(tuple(t.group for t in ring_layout(vehicle))
-                          if spec.sensors.proximity.enabled else ()),
-        proximity_hold_m=a.proximity_hold_m, proximity_stop_m=a.proximity_stop_m)
-
-
 @dataclass
 class CybercarAgent:
     """One cybercar: world body, onboard computer and bookkeeping."""
@@ -224,10 +130,11 @@ class CybercarAgent:
     def depart(self, t_s: float) -> None:
         """Stand the body at the start of the path and send the path to the vehicle."""
         path = self.planned.message
-        start = placed_at_start(self.spec, float(path.x_m[0]), float(path.y_m[0]),
+        body = body_config(self.spec, self.faults)
+        start = placed_at_start(body, float(path.x_m[0]), float(path.y_m[0]),
                                 float(path.heading_rad[0]), self.seed)
-        self.body = CybercarBody(self.spec, start, self.seed, self.clock.dt_s,
-                                 self.clock.base_rate_hz, self.faults)
+        self.body = CybercarBody(body, start, self.seed, self.clock.dt_s,
+                                 self.clock.base_rate_hz)
         self.status = Status.DRIVING
         self.depart_time_s = t_s
         self.onboard.receive(replace(path, t_s=t_s))

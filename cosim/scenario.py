@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import difflib
 import hashlib
-import math
 import types
 import typing
 from collections.abc import Iterator, Mapping, Sequence
@@ -32,7 +31,6 @@ from pydantic import (
 
 from cosim.clock import BASE_RATE_HZ, ticks_per_step
 from cosim.errors import InputError
-from cosim.world.physics import VehicleParams
 
 # ----------------------------------------------------------------------------- paths
 
@@ -234,22 +232,6 @@ class VehicleSpec(StrictModel):
                 f"({self.rear_overhang_m} + {self.wheelbase_m} >= {self.length_m})"
             )
         return self
-
-    def to_params(self) -> VehicleParams:
-        """Physics parameters in SI units (radians)."""
-        return VehicleParams(
-            wheelbase_m=self.wheelbase_m,
-            length_m=self.length_m,
-            width_m=self.width_m,
-            rear_overhang_m=self.rear_overhang_m,
-            max_steer_rad=math.radians(self.max_steer_deg),
-            max_steer_rate_radps=math.radians(self.max_steer_rate_degps),
-            steer_time_constant_s=self.steer_time_constant_s,
-            max_accel_mps2=self.max_accel_mps2,
-            max_brake_mps2=self.max_brake_mps2,
-            accel_time_constant_s=self.accel_time_constant_s,
-            max_speed_mps=self.max_speed_mps,
-        )
 
 
 class EncoderSpec(StrictModel):

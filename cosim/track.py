@@ -20,8 +20,9 @@ from pathlib import Path
 import numpy as np
 import pyarrow as pa
 
-from cosim.agent import EMPTY_ROAD, TRAJECTORY_SCHEMA, CybercarAgent, Status, onboard_config
+from cosim.agent import EMPTY_ROAD, TRAJECTORY_SCHEMA, CybercarAgent, Status
 from cosim.clock import Clock
+from cosim.compile import body_config, onboard_config
 from cosim.geometry import FloatArray, PolylineCursor, polyline_lengths
 from cosim.messages import PathMessage
 from cosim.onboard.cybercar import OnboardComputer
@@ -174,7 +175,8 @@ def follow(spec: CybercarSpec, path: PathMessage, duration_s: float, *,
     true pose is moved `push[0]` to the left and turned `push[1]` [m, rad]."""
     clock = Clock.for_step(0.1)
     first = VehicleState(float(path.x_m[0]), float(path.y_m[0]), float(path.heading_rad[0]))
-    body = CybercarBody(spec, start or first, seed, clock.dt_s, clock.base_rate_hz)
+    body = CybercarBody(body_config(spec), start or first, seed, clock.dt_s,
+                        clock.base_rate_hz)
     onboard = OnboardComputer(onboard_config(spec, clock))
     onboard.receive(path)
     no_poles = TruePoles(np.zeros(0), np.zeros(0), np.zeros(0))

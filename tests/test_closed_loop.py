@@ -5,8 +5,9 @@ import math
 import numpy as np
 import pytest
 
-from cosim.agent import EMPTY_ROAD, onboard_config
+from cosim.agent import EMPTY_ROAD
 from cosim.clock import Clock
+from cosim.compile import body_config, onboard_config
 from cosim.geometry import PolylineCursor, polyline_lengths, wrap_angles
 from cosim.messages import PathMessage
 from cosim.onboard.cybercar import STALLED, OnboardComputer
@@ -44,7 +45,8 @@ def drive(path: PathMessage, seconds: float, start: VehicleState | None = None,
     spec = CybercarSpec.model_validate({"id": "cc", "route": {"edges": ["x"]},
                                         "localisation": {"mode": "ground_truth"},
                                         **spec_fields})
-    body = CybercarBody(spec, start or VehicleState(0.0, 0.0, 0.0), 7, CLOCK.dt_s, 30)
+    body = CybercarBody(body_config(spec), start or VehicleState(0.0, 0.0, 0.0), 7,
+                        CLOCK.dt_s, 30)
     onboard = OnboardComputer(onboard_config(spec, CLOCK))
 
     def scene() -> object:

@@ -6,6 +6,7 @@ from pathlib import Path
 
 import pytest
 
+from cosim.compile import vehicle_params
 from cosim.errors import InputError
 from cosim.scenario import Scenario, load_scenario, scenario_json_schema
 
@@ -53,7 +54,7 @@ def test_the_documented_shape_loads_with_defaults(scenario_dir: Path) -> None:
     car = scenario.cybercars[0]
     assert car.route.from_edge == "A" and not car.route.loop
     assert car.vehicle.wheelbase_m == 1.65
-    params = car.vehicle.to_params()
+    params = vehicle_params(car.vehicle)
     assert params.max_steer_rad == pytest.approx(math.radians(35))
     assert scenario.demand.pedestrians_per_hour == 1500
 

@@ -32,6 +32,7 @@ from matplotlib.collections import LineCollection, PatchCollection, PolyCollecti
 from matplotlib.figure import Figure
 from matplotlib.patches import Circle, Polygon, Wedge
 
+from cosim.compile import ladar_params, vehicle_params
 from cosim.errors import InputError
 from cosim.geometry import rectangle_corners
 from cosim.scenario import CybercarSpec
@@ -39,7 +40,6 @@ from cosim.world.contacts import footprint
 from cosim.world.physics import VehicleState
 from cosim.world.road_users import RoadUsers
 from cosim.world.sensors.ladar import Ladar, TruePoles, build_scene
-from cosim.world.vehicle import ladar_params
 
 FORMATS = (".gif", ".mp4")
 TRAIL_S = 20.0
@@ -77,7 +77,7 @@ class _Car:
 
     def footprint(self, x: float, y: float, heading: float) -> np.ndarray:
         return footprint(VehicleState(float(x), float(y), float(heading), 0.0),
-                         self.spec.vehicle.to_params())
+                         vehicle_params(self.spec.vehicle))
 
 
 def _read(run_dir: Path) -> tuple[dict[str, Any], list[_Car], Any, Any, Any]:

@@ -30,6 +30,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from cosim.compile import vehicle_params
 from cosim.errors import InputError
 from cosim.geometry import FloatArray, PolylineCursor, polyline_lengths
 from cosim.messages import PathMessage
@@ -263,7 +264,7 @@ def plan_path(spec: CybercarSpec, network: RoadNetwork, *, t_s: float = 0.0,
             cannot make (naming the junction).
     """
     avoid: frozenset[Connection] = frozenset()
-    bound = turn_bound_1pm(spec.vehicle.to_params().min_turn_radius_m,
+    bound = turn_bound_1pm(vehicle_params(spec.vehicle).min_turn_radius_m,
                            spec.guidance.turn_radius_margin)
     route = spec.route
     edges = route_edges(route, network, source=source, field=f"{field}.route")
@@ -331,7 +332,7 @@ def _plan_along(spec: CybercarSpec, network: RoadNetwork, edges: list[str], boun
     x, y = np.concatenate(xs), np.concatenate(ys)
     s_raw = polyline_lengths(x, y)
     length = float(s_raw[-1])
-    params = spec.vehicle.to_params()
+    params = vehicle_params(spec.vehicle)
     if loop:
         length += math.hypot(x[0] - x[-1], y[0] - y[-1])
         end = length

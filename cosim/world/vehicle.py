@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
+from dataclasses import dataclass
 
 from cosim.messages import (
     ActuatorCommand,
@@ -15,12 +16,11 @@ from cosim.messages import (
     ProximityReading,
     SteeringReading,
 )
-from cosim.scenario import CybercarSpec
 from cosim.world import physics
-from cosim.world.faults import NO_FAULTS, SensorFaults
+from cosim.world.faults import SensorFaults
 from cosim.world.physics import VehicleParams, VehicleState
 from cosim.world.sensors import sensor_rng
-from cosim.world.sensors.gps import Gps, GpsParams, OutageZone
+from cosim.world.sensors.gps import Gps, GpsParams
 from cosim.world.sensors.gyro import Gyro, GyroParams
 from cosim.world.sensors.ladar import Ladar, LadarParams, ScanScene
 from cosim.world.sensors.odometric import Encoder, SteeringPotentiometer
@@ -34,49 +34,49 @@ LADAR_DIVIDER = 3
 """The scanner and the proximity ring run every 3rd base tick (10 Hz)."""
 
 
-def gyro_params(spec: CybercarSpec, faults: SensorFaults = NO_FAULTS) -> GyroParams:
-    """The gyro's error model in SI units, and its faults."""
-    g = spec.sensors.gyro
-    return GyroParams(math.radians(g.turn_on_bias_std_degps),
-                      math.radians(g.bias_walk_degps_per_sqrt_s),
-                      math.radians(g.noise_std_degps), g.scale_error_std, faults.gyro_stuck_s)
+@dataclass(frozen=True)
+class BodyConfig:
+    """The true vehicle and its sensors, in SI units (built by `cosim.compile`).
+
+    Attributes:
+        id: the cybercar's id (names its sensors' random streams).
+        vehicle: true geometry and actuator limits.
+        counts_per_rev, wheel_radius_true_m: the encoder, and the true rolling radius [m].
+        steering_offset_rad, steering_noise_rad, steering_resolution_rad: the steering
+            potentiometer's errors [rad].
+        gyro, gps, ladar: the sensors' error models.
+        proximity: the proximity ring's, None without a ring.
+        pose_sensor: a perfect pose sensor (the `ground_truth` localisation mode).
+        placement_std_m, placement_heading_std_rad: how far from the first pose of its path
+            the vehicle truly stands at departure [m, rad].
+        faults: what the sensors suffer.
+    """
+
+    id: str
+    vehicle: VehicleParams
+    counts_per_rev: int
+    wheel_radius_true_m: float
+    steering_offset_rad: float
+    steering_noise_rad: float
+    steering_resolution_rad: float
+    gyro: GyroParams
+    gps: GpsParams
+    ladar: LadarParams
+    proximity: ProximityParams | None
+    pose_sensor: bool
+    placement_std_m: float
+    placement_heading_std_rad: float
+    faults: SensorFaults
 
 
-def gps_params(spec: CybercarSpec, faults: SensorFaults = NO_FAULTS) -> GpsParams:
-    """The GPS receiver's error model, its outages and its faults."""
-    g = spec.sensors.gps
-    return GpsParams(
-        bias_std_m=g.bias_std_m, bias_time_constant_s=g.bias_time_constant_s,
-        noise_std_m=g.noise_std_m, latency_s=g.latency_s,
-        course_min_distance_m=g.course_min_distance_m,
-        outages_s=tuple((w.start_s, w.end_s) for w in g.outages) + faults.gps_outages_s,
-        outage_zones=(tuple(OutageZone(z.x_m, z.y_m, z.radius_m) for z in g.outage_zones)
-                      + faults.gps_outage_zones),
-        jumps=faults.gps_jumps)
-
-
-def ladar_params(spec: CybercarSpec) -> LadarParams:
-    """The scanner's geometry and errors in SI units."""
-    s = spec.sensors.ladar
-    return LadarParams(math.radians(s.fov_deg), math.radians(s.step_deg), s.max_range_m,
-                       s.range_noise_m, s.range_resolution_m, s.mount_x_m, s.mount_y_m)
-
-
-def proximity_params(spec: CybercarSpec) -> ProximityParams:
-    """The proximity ring's cones and errors in SI units."""
-    p = spec.sensors.proximity
-    return ProximityParams(max_range_m=p.max_range_m,
-                           half_angle_rad=math.radians(p.half_angle_deg), noise_m=p.noise_m)
-
-
-def placed_at_start(spec: CybercarSpec, x_m: float, y_m: float, heading_rad: float,
+def placed_at_start(config: BodyConfig, x_m: float, y_m: float, heading_rad: float,
                     seed: int) -> VehicleState:
     """Where the vehicle truly stands when told it is at (x, y, heading): a small error."""
-    rng = sensor_rng(seed, spec.id, "placement")
-    v = spec.vehicle
+    rng = sensor_rng(seed, config.id, "placement")
     dx, dy, dh = rng.standard_normal(3)
-    return VehicleState(x_m + v.placement_std_m * float(dx), y_m + v.placement_std_m * float(dy),
-                        heading_rad + math.radians(v.placement_heading_std_deg) * float(dh))
+    return VehicleState(x_m + config.placement_std_m * float(dx),
+                        y_m + config.placement_std_m * float(dy),
+                        heading_rad + config.placement_heading_std_rad * float(dh))
 
 
 class CybercarBody:
@@ -89,30 +89,27 @@ class CybercarBody:
         yaw_rate_radps: true mean yaw rate over the last tick [rad/s].
     """
 
-    def __init__(self, spec: CybercarSpec, start: VehicleState, seed: int, dt_s: float,
-                 gps_divider: int, faults: SensorFaults = NO_FAULTS) -> None:
-        self.params: VehicleParams = spec.vehicle.to_params()
+    def __init__(self, config: BodyConfig, start: VehicleState, seed: int, dt_s: float,
+                 gps_divider: int) -> None:
+        self.params: VehicleParams = config.vehicle
         self.state = start
         self.odometer_m = 0.0
         self.yaw_rate_radps = 0.0
         self.dt_s = dt_s
         self.gps_divider = gps_divider
-        enc = spec.sensors.encoder
-        self.encoder = Encoder(enc.counts_per_rev, enc.wheel_radius_true_m)
-        pot = spec.sensors.steering
+        self.encoder = Encoder(config.counts_per_rev, config.wheel_radius_true_m)
         self.steering_sensor = SteeringPotentiometer(
-            math.radians(pot.offset_deg), math.radians(pot.noise_deg),
-            math.radians(pot.resolution_deg), sensor_rng(seed, spec.id, "steering"))
-        self.faults = faults
-        self.gyro = Gyro(gyro_params(spec, faults), dt_s, sensor_rng(seed, spec.id, "gyro"))
-        self.gps = Gps(gps_params(spec, faults), sensor_rng(seed, spec.id, "gps"))
-        self.ladar = Ladar(ladar_params(spec), sensor_rng(seed, spec.id, "ladar"))
+            config.steering_offset_rad, config.steering_noise_rad,
+            config.steering_resolution_rad, sensor_rng(seed, config.id, "steering"))
+        self.faults = config.faults
+        self.gyro = Gyro(config.gyro, dt_s, sensor_rng(seed, config.id, "gyro"))
+        self.gps = Gps(config.gps, sensor_rng(seed, config.id, "gps"))
+        self.ladar = Ladar(config.ladar, sensor_rng(seed, config.id, "ladar"))
         self.proximity = (
-            ProximityRing(ring_layout(self.params), proximity_params(spec),
-                          sensor_rng(seed, spec.id, "proximity"))
-            if spec.sensors.proximity.enabled else None)
-        self.pose_sensor = (PerfectPoseSensor() if spec.localisation.mode == "ground_truth"
-                            else None)
+            ProximityRing(ring_layout(self.params), config.proximity,
+                          sensor_rng(seed, config.id, "proximity"))
+            if config.proximity is not None else None)
+        self.pose_sensor = PerfectPoseSensor() if config.pose_sensor else None
 
     def sense(self, tick: int, t_s: float, scene: Callable[[], ScanScene]) -> list[Measurement]:
         """The measurements of the sensors due at this base tick.

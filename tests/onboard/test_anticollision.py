@@ -7,6 +7,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from cosim.compile import vehicle_params
 from cosim.geometry import polyline_lengths
 from cosim.messages import PathMessage, ProximityReading
 from cosim.onboard.anticollision import (
@@ -186,7 +187,7 @@ def test_a_pedestrian_beside_the_standing_cybercar_keeps_it_standing(ring: bool)
                                         "sensors": {"proximity": {"enabled": ring}}})
     start = plan_path(spec, load_network(STRAIGHT_NET)).message
     x0, y0 = float(start.x_m[0]), float(start.y_m[0])  # heading east, along the lane
-    params = spec.vehicle.to_params()
+    params = vehicle_params(spec.vehicle)
     side = 0.5 * params.width_m + 0.3 + 0.25
     users = replace(RoadUsers.empty(), person_ids=("walker",),
                     person_x_m=np.array([x0 + params.rear_axle_to_centre_m]),

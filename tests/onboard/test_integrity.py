@@ -5,8 +5,8 @@ import math
 
 import numpy as np
 
-from cosim.agent import onboard_config
 from cosim.clock import Clock
+from cosim.compile import onboard_config
 from cosim.onboard.localisation import (
     REACQUIRE_JUMP_M,
     REACQUIRE_POLES,

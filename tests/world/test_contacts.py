@@ -5,12 +5,13 @@ import math
 import numpy as np
 import pytest
 
+from cosim.compile import vehicle_params
 from cosim.scenario import VehicleSpec
 from cosim.world.contacts import ContactMonitor
 from cosim.world.physics import VehicleState
 from tests.world.sensors.test_ladar import users
 
-PARAMS = VehicleSpec().to_params()
+PARAMS = vehicle_params(VehicleSpec())
 MID = PARAMS.rear_axle_to_centre_m
 HALF = 0.5 * PARAMS.width_m
 

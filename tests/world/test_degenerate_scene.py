@@ -10,6 +10,7 @@ import math
 import numpy as np
 import pytest
 
+from cosim.compile import vehicle_params
 from cosim.scenario import VehicleSpec
 from cosim.world.contacts import ContactMonitor
 from cosim.world.physics import VehicleState
@@ -17,7 +18,7 @@ from cosim.world.raycast import NO_HIT, cast, cast_fan
 from cosim.world.sensors.ladar import LadarParams, build_scene
 from tests.world.sensors.test_ladar import poles, scan, users
 
-PARAMS = VehicleSpec().to_params()
+PARAMS = vehicle_params(VehicleSpec())
 EXACT = LadarParams(range_noise_m=0.0, range_resolution_m=0.0)
 
 DEGENERATE = users(

@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 from pydantic import TypeAdapter, ValidationError
 
+from cosim.compile import body_config
 from cosim.scenario import CybercarSpec, Fault
 from cosim.world.faults import NO_FAULTS, poles_in_the_world, sensor_faults
 from cosim.world.physics import VehicleState
@@ -75,10 +76,9 @@ def test_a_ladar_dropout_delivers_no_scan_in_its_window() -> None:
     from cosim.world.sensors.ladar import ScanScene, build_scene
 
     spec = CybercarSpec.model_validate({"id": "cc", "route": {"edges": ["a"]}})
-    body = CybercarBody(spec, VehicleState(0.0, 0.0, 0.0), 1, 1 / 30, 30,
-                        sensor_faults(faults({"type": "ladar_dropout",
-                                              "window": {"start_s": 1.0, "end_s": 2.0}}),
-                                      "cc"))
+    dropout = sensor_faults(faults({"type": "ladar_dropout",
+                                    "window": {"start_s": 1.0, "end_s": 2.0}}), "cc")
+    body = CybercarBody(body_config(spec, dropout), VehicleState(0.0, 0.0, 0.0), 1, 1 / 30, 30)
     scene: ScanScene = build_scene(0.0, 0.0, 25.0, TruePoles(np.zeros(0), np.zeros(0),
                                                                np.zeros(0)), RoadUsers.empty())
     scans = {}
@@ -130,7 +130,8 @@ def test_encoder_slip_adds_counts_only_on_the_wet_patch() -> None:
 
     counts = {}
     for name, f in (("dry", NO_FAULTS), ("wet", wet)):
-        body = CybercarBody(spec, VehicleState(-2.0, 0.0, 0.0, 2.0), 1, 1 / 30, 30, f)
+        body = CybercarBody(body_config(spec, f), VehicleState(-2.0, 0.0, 0.0, 2.0), 1,
+                            1 / 30, 30)
         for _ in range(30):  # 1 s at 2 m/s, all on the patch
             body.actuate(ActuatorCommand(0.0, 0.0, 0.0))
         counts[name] = body.encoder.read(1.0).count

@@ -9,6 +9,7 @@ import numpy as np
 import pyarrow.parquet as pq
 import pytest
 
+from cosim.compile import vehicle_params
 from cosim.geometry import polyline_lengths
 from cosim.messages import PathMessage
 from cosim.scenario import load_scenario
@@ -182,7 +183,7 @@ def test_a_pedestrian_crossing_after_a_bend_meets_the_cybercar(tmp_path: Path) -
     run = tmp_path / "run"
     run_scenario(scenario, run)
     (planned,) = plan_cybercars(scenario, load_network(scenario.network), source)
-    front = scenario.cybercars[0].vehicle.to_params().rear_axle_to_front_m
+    front = vehicle_params(scenario.cybercars[0].vehicle).rear_axle_to_front_m
     records = [json.loads(line) for line in (run / "events.jsonl").read_text().splitlines()]
     started = {e["actor"]: e["t"] for e in records if e["type"] == "actor_start"}
     for name, at in crossings.items():

@@ -5,12 +5,13 @@ import math
 import numpy as np
 import pytest
 
+from cosim.compile import vehicle_params
 from cosim.scenario import VehicleSpec
 from cosim.world.sensors.ladar import TruePoles, build_scene
 from cosim.world.sensors.proximity import GROUPS, ProximityParams, ProximityRing, ring_layout
 from tests.world.sensors.test_ladar import users
 
-PARAMS = VehicleSpec().to_params()
+PARAMS = vehicle_params(VehicleSpec())
 EXACT = ProximityParams(noise_m=0.0)
 NO_POLES = TruePoles(np.zeros(0), np.zeros(0), np.zeros(0))
 
