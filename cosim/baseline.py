@@ -20,7 +20,8 @@ from cosim.scenario import Scenario
 from cosim.simulation import plan_cybercars
 from cosim.world.demand import generate_demand
 from cosim.world.network import CYBERCAR_VCLASS, load_network
-from cosim.world.sumo_bridge import SumoBridge, SumoError
+from cosim.world.sumo_bridge import SumoBridge
+from cosim.world.sumo_tools import SumoError
 
 STAND_IN_TYPE = "cybercar_stand_in"
 """SUMO vType of the vehicles standing in for the cybercars."""

@@ -56,6 +56,7 @@ from cosim.paths import is_sumo_safe
 from cosim.world.central import PATH_SPACING_M
 from cosim.world.network import RoadNetwork, load_network
 from cosim.world.routes import DrawnRoute
+from cosim.world.sumo_tools import SumoError, sumo_binary
 from poles_gis.pole import Pole
 
 NETCONVERT_OPTIONS = {
@@ -113,8 +114,6 @@ class ImportResult:
 
 def find_tool(name: str) -> str:
     """A SUMO program (netconvert) of the installed eclipse-sumo, else on PATH."""
-    from cosim.world.sumo_bridge import SumoError, sumo_binary
-
     try:
         return sumo_binary(name)
     except SumoError as exc:

@@ -59,7 +59,8 @@ from cosim.world.live_view import GuiOptions, LiveView
 from cosim.world.network import RoadNetwork, load_network
 from cosim.world.poles import load_layout
 from cosim.world.sensors.ladar import TruePoles
-from cosim.world.sumo_bridge import GuiLaunch, SumoBridge, SumoError, sumo_version
+from cosim.world.sumo_bridge import GuiLaunch, SumoBridge, sumo_version
+from cosim.world.sumo_tools import SumoError
 from poles_gis.database import PoleDatabase
 from poles_gis.pole import Pole
 

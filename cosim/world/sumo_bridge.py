@@ -3,7 +3,8 @@ traci when the run is shown in sumo-gui, where `live_view.py` draws with the sam
 
 Frames. cosim works at the middle of the rear axle M, heading psi in radians
 counter-clockwise from east. SUMO places a vehicle by the centre of its *front bumper* and
-gives its angle in degrees clockwise from north. The conversions live here and nowhere else.
+gives its angle in degrees clockwise from north. The bridge converts every pose it writes or
+reads with `cosim.world.frames`, and nothing else talks to SUMO.
 
 One step of the co-simulation, as the simulation loop drives the bridge:
 
@@ -21,9 +22,7 @@ One step of the co-simulation, as the simulation loop drives the bridge:
 from __future__ import annotations
 
 import contextlib
-import math
 import os
-import shutil
 import sys
 from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
@@ -35,9 +34,18 @@ import numpy as np
 from libsumo import constants as tc
 
 from cosim.paths import private_directory, sumo_safe_path
+from cosim.world.frames import (
+    compass_deg,
+    footprint_centre,
+    front_bumper,
+    front_of_footprint,
+    heading_rad,
+    rear_axle,
+)
 from cosim.world.network import CYBERCAR_VCLASS
 from cosim.world.physics import VehicleParams
 from cosim.world.road_users import RoadUsers
+from cosim.world.sumo_tools import SumoError, sumo_binary
 
 CYBERCAR_TYPE = "cybercar"
 """SUMO vType id of the cybercars."""
@@ -55,37 +63,9 @@ _VEHICLE_VARS = (tc.VAR_POSITION, tc.VAR_ANGLE, tc.VAR_SPEED, tc.VAR_LENGTH, tc.
                  tc.VAR_VEHICLECLASS)
 
 
-class SumoError(RuntimeError):
-    """SUMO refused a command or failed; the message is SUMO's, on one line."""
-
-
 def sumo_version() -> str:
     """Version of the SUMO library in use, e.g. ``SUMO 1.28.0``."""
     return str(libsumo.__version__) if hasattr(libsumo, "__version__") else "unknown"
-
-
-def compass_deg(heading_rad: float) -> float:
-    """SUMO angle [deg, clockwise from north] of a heading [rad, counter-clockwise from east]."""
-    return (90.0 - math.degrees(heading_rad)) % 360.0
-
-
-def heading_rad(compass_angle_deg: float) -> float:
-    """Heading [rad, counter-clockwise from east, in [-pi, pi)] of a SUMO angle [deg]."""
-    return math.remainder(math.radians(90.0 - compass_angle_deg), 2.0 * math.pi)
-
-
-def front_bumper(x_m: float, y_m: float, heading: float, params: VehicleParams
-                 ) -> tuple[float, float]:
-    """SUMO's reference point (front bumper centre) of a vehicle whose M is at (x, y)."""
-    a = params.rear_axle_to_front_m
-    return x_m + a * math.cos(heading), y_m + a * math.sin(heading)
-
-
-def rear_axle(x_front_m: float, y_front_m: float, heading: float, params: VehicleParams
-              ) -> tuple[float, float]:
-    """M of a vehicle whose front bumper centre is at (x, y): the inverse of `front_bumper`."""
-    a = params.rear_axle_to_front_m
-    return x_front_m - a * math.cos(heading), y_front_m - a * math.sin(heading)
 
 
 @dataclass(frozen=True, slots=True)
@@ -96,23 +76,6 @@ class GuiLaunch:
     """sumo-gui's delay between steps [ms] (0: as fast as it can draw)."""
     window: tuple[int, int] = (1280, 900)
     """Window size [px]."""
-
-
-def sumo_binary(name: str) -> str:
-    """A SUMO program (sumo, sumo-gui) of the installed eclipse-sumo, else on PATH.
-
-    Raises:
-        SumoError: it is nowhere to be found.
-    """
-    import sumo
-
-    candidate = Path(sumo.__file__).parent / "bin" / name
-    if candidate.is_file():
-        return str(candidate)
-    found = shutil.which(name)
-    if found is None:
-        raise SumoError(f"{name} not found (pip install eclipse-sumo)")
-    return found
 
 
 @contextlib.contextmanager
@@ -493,8 +456,7 @@ class SumoBridge:
     def move_vehicle(self, vehicle_id: str, cx_m: float, cy_m: float, heading: float,
                      speed_mps: float, length_m: float) -> None:
         """Put a scripted vehicle with its footprint centre at (cx, cy), for the coming step."""
-        xf = cx_m + 0.5 * length_m * math.cos(heading)
-        yf = cy_m + 0.5 * length_m * math.sin(heading)
+        xf, yf = front_of_footprint(cx_m, cy_m, heading, length_m)
         try:
             _move_vehicle(self.api, vehicle_id, "", -1, xf, yf, compass_deg(heading))
             self.api.vehicle.setSpeed(vehicle_id, speed_mps)
@@ -506,7 +468,7 @@ class SumoBridge:
         xf, yf = self.api.vehicle.getPosition(vehicle_id)
         h = heading_rad(self.api.vehicle.getAngle(vehicle_id))
         length = float(self.api.vehicle.getLength(vehicle_id))
-        return (xf - 0.5 * length * math.cos(h), yf - 0.5 * length * math.sin(h), h,
+        return (*footprint_centre(xf, yf, h, length), h,
                 float(self.api.vehicle.getSpeed(vehicle_id)), length)
 
     def vehicle_ids(self) -> tuple[str, ...]:
@@ -531,7 +493,7 @@ class SumoBridge:
                 xf, yf = values[tc.VAR_POSITION]
                 h = heading_rad(values[tc.VAR_ANGLE])
                 length = float(values[tc.VAR_LENGTH])
-                cx, cy = xf - 0.5 * length * math.cos(h), yf - 0.5 * length * math.sin(h)
+                cx, cy = footprint_centre(xf, yf, h, length)
                 vids.append(oid)
                 vrows.append((cx, cy, h, length, float(values[tc.VAR_WIDTH]),
                               float(values[tc.VAR_SPEED])))

@@ -1,4 +1,5 @@
-"""The SUMO bridge: frames, and SUMO's traffic reacting to cybercars (SUMO-backed)."""
+"""The SUMO bridge: poses written and read back, and SUMO's traffic reacting to cybercars
+(SUMO-backed)."""
 
 import math
 from collections.abc import Iterator
@@ -12,7 +13,7 @@ from cosim.scenario import CybercarSpec
 from cosim.world.central import PathFollower, plan_path
 from cosim.world.network import load_network
 from cosim.world.physics import VehicleParams
-from cosim.world.sumo_bridge import SumoBridge, compass_deg, front_bumper, heading_rad
+from cosim.world.sumo_bridge import SumoBridge
 from tests.conftest import TINY_NET
 
 PARAMS = VehicleParams()
@@ -24,16 +25,6 @@ def bridge(tmp_path: Path) -> Iterator[SumoBridge]:
     sumo.start(TINY_NET, [], step_length_s=0.1, seed=1, log_file=tmp_path / "sumo.log")
     yield sumo
     sumo.close()
-
-
-def test_angle_conversions() -> None:
-    assert compass_deg(0.0) == pytest.approx(90.0)  # east
-    assert compass_deg(math.pi / 2) == pytest.approx(0.0)  # north
-    assert compass_deg(math.pi) == pytest.approx(270.0)  # west
-    assert compass_deg(-math.pi / 2) == pytest.approx(180.0)  # south
-    for h in np.linspace(-math.pi, math.pi, 37)[:-1]:
-        assert heading_rad(compass_deg(h)) == pytest.approx(h, abs=1e-12)
-    assert front_bumper(0.0, 0.0, math.pi / 2, PARAMS) == pytest.approx((0.0, 2.05))
 
 
 @pytest.mark.parametrize(("x", "y", "heading_deg"), [
