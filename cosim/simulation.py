@@ -55,7 +55,7 @@ from cosim.world.actors import Actor, ActorState, actors_of, speed_plan, time_to
 from cosim.world.central import PlannedPath, plan_path
 from cosim.world.demand import generate_demand
 from cosim.world.faults import poles_in_the_world, sensor_faults
-from cosim.world.live_view import GuiOptions, LiveView
+from cosim.world.live_view import CarBelief, GuiOptions, LiveView
 from cosim.world.network import RoadNetwork, load_network
 from cosim.world.poles import load_layout
 from cosim.world.sensors.ladar import TruePoles
@@ -359,7 +359,9 @@ class Simulation:
                 self._sync(car, t_next, events)
         self._move_actors(t_next, events)
         if self.view is not None:
-            self.view.update([c for c in self.cars if c.status is Status.DRIVING])
+            self.view.update([CarBelief.of(c.id, c.onboard.telemetry(), c.body.params)
+                              for c in self.cars
+                              if c.status is Status.DRIVING and c.body is not None])
         self.bridge.step()
         if self.view is not None:
             for car_id in self._to_follow:

@@ -19,6 +19,7 @@ that the filter learns the gyro bias before the wheels turn.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass, replace
 
 from cosim.clock import Rate
@@ -84,13 +85,15 @@ class OnboardConfig:
 
 @dataclass(frozen=True, slots=True)
 class Telemetry:
-    """What the onboard software believes and intends, for the recorder."""
+    """What the onboard software believes and intends, for the recorder and the live view."""
 
     pose: PoseEstimate | None
     target: Target | None
     steering_cmd_rad: float
     speed_cmd_mps: float
     emergency: bool
+    obstacles: Sequence[Obstacle]
+    """The obstacles it tracks (net frame), as of its latest scan."""
 
 
 class OnboardComputer:
@@ -175,7 +178,7 @@ class OnboardComputer:
         law = self.controller.last
         return Telemetry(self.pose, self.target_box.latest,
                          law.steering_rad if law else 0.0, law.speed_mps if law else 0.0,
-                         self.controller.emergency)
+                         self.controller.emergency, self.obstacles)
 
     def drain_observations(self) -> list[PoleObservation]:
         """Pole observations made since the last call (for the records)."""

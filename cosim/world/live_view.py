@@ -12,7 +12,8 @@ bridge (`SumoBridge.api`):
   while they coast unseen);
 - the view follows one cybercar (the first by default).
 
-Display only: nothing drawn here feeds back into the simulation.
+What it draws of a cybercar comes from the cybercar's telemetry (`CarBelief`), never from the
+cybercar itself. Display only: nothing drawn here feeds back into the simulation.
 """
 
 from __future__ import annotations
@@ -25,8 +26,11 @@ from typing import Any
 
 import numpy as np
 
+from cosim.onboard.cybercar import Telemetry
+from cosim.onboard.localisation import PoseEstimate
+from cosim.onboard.obstacles import Obstacle
 from cosim.world.contacts import footprint
-from cosim.world.physics import VehicleState
+from cosim.world.physics import VehicleParams, VehicleState
 from cosim.world.sensors.ladar import TruePoles
 from poles_gis.pole import Pole
 
@@ -70,6 +74,25 @@ class GuiOptions:
     """A picture of the view at the last step, if given."""
 
 
+@dataclass(frozen=True, slots=True)
+class CarBelief:
+    """One driving cybercar as the live view draws it: what its onboard software believes,
+    on the footprint of its body."""
+
+    car_id: str
+    pose: PoseEstimate | None
+    """Estimated pose and covariance (None: no estimate yet; nothing is drawn)."""
+    obstacles: Sequence[Obstacle]
+    """The obstacles it tracks (net frame)."""
+    params: VehicleParams
+    """The body's dimensions, for the estimated footprint."""
+
+    @classmethod
+    def of(cls, car_id: str, telemetry: Telemetry, params: VehicleParams) -> CarBelief:
+        """The belief in a cybercar's `telemetry`, on a body of `params`."""
+        return cls(car_id, telemetry.pose, telemetry.obstacles, params)
+
+
 class LiveView:
     """Drawings on sumo-gui, kept up to date step by step."""
 
@@ -102,22 +125,21 @@ class LiveView:
             extent = max(xmax - xmin, ymax - ymin, 1.0)
             self.api.gui.setZoom(VIEW, 100.0 * extent / VIEW_WIDTH_M)
 
-    def update(self, cars: Sequence[Any]) -> None:
+    def update(self, cars: Sequence[CarBelief]) -> None:
         """Beliefs, covariance ellipses and tracked obstacles of the driving cybercars."""
         for car in cars:
-            onboard = car.onboard
-            pose = onboard.pose
-            if pose is None or car.body is None:
+            pose = car.pose
+            if pose is None:
                 continue
             believed = footprint(VehicleState(pose.x_m, pose.y_m, pose.heading_rad, 0.0),
-                                 car.body.params)
+                                 car.params)
             body = [(float(x), float(y)) for x, y in believed]
-            self._shape(f"{car.id} belief", body, BELIEF_COLOUR, fill=False)
+            self._shape(f"{car.car_id} belief", body, BELIEF_COLOUR, fill=False)
             ellipse = covariance_ellipse(pose.x_m, pose.y_m, pose.covariance[:2, :2])
-            self._shape(f"{car.id} 3 sigma", ellipse, ELLIPSE_COLOUR, fill=False)
-            self._draw_obstacles(car.id, onboard.obstacles)
+            self._shape(f"{car.car_id} 3 sigma", ellipse, ELLIPSE_COLOUR, fill=False)
+            self._draw_obstacles(car.car_id, car.obstacles)
 
-    def _draw_obstacles(self, car_id: str, obstacles: Sequence[Any]) -> None:
+    def _draw_obstacles(self, car_id: str, obstacles: Sequence[Obstacle]) -> None:
         before = self._obstacles.get(car_id, 0)
         for k, o in enumerate(obstacles):
             shape = _circle(o.x_m, o.y_m, max(o.radius_m, 0.3))

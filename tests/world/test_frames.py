@@ -5,6 +5,8 @@ import math
 import numpy as np
 import pytest
 
+from cosim.compile import vehicle_params
+from cosim.scenario import VehicleSpec
 from cosim.world.frames import (
     compass_deg,
     footprint_centre,
@@ -13,9 +15,8 @@ from cosim.world.frames import (
     heading_rad,
     rear_axle,
 )
-from cosim.world.physics import VehicleParams
 
-PARAMS = VehicleParams()
+PARAMS = vehicle_params(VehicleSpec())
 """2.4 m long, 0.35 m rear overhang: the front bumper is 2.05 m ahead of M."""
 
 
