@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from cosim import cli
-from cosim.results.replay import ReplayOptions, _read, _Scene, replay
+from cosim.results.replay import ReplayOptions, Scene, read_run, replay
 from cosim.scenario import load_scenario
 from cosim.simulation import run_scenario
 from tests.conftest import CROSSING, LOOP, write_tiny_scenario
@@ -52,8 +52,8 @@ def test_an_mp4_is_encoded_with_the_bundled_ffmpeg(run_dir: Path) -> None:
 
 
 def test_frames_show_the_bodies_the_beliefs_and_the_scanner(run_dir: Path) -> None:
-    summary, cars, neighbours, paths, poles = _read(run_dir)
-    scene = _Scene(summary, cars, cars[0], neighbours, paths, poles, ReplayOptions())
+    summary, cars, neighbours, paths, poles = read_run(run_dir)
+    scene = Scene(summary, cars, cars[0], neighbours, paths, poles, ReplayOptions())
     reflective = people = 0
     for t in np.arange(5.0, 30.0, 0.5):
         scene.draw(float(t))

@@ -123,14 +123,14 @@ def test_headless_chromium_renders_the_page(run_dir: Path, page: str, tmp_path: 
 
 
 def test_degraded_stretches_are_read_from_the_events() -> None:
-    from cosim.results.report import _degraded_spans
+    from cosim.results.report import degraded_spans
 
     events = [{"t": 10.0, "type": "degraded", "cybercar": "a", "speed_limit_mps": 1.0},
               {"t": 12.0, "type": "degraded", "cybercar": "a", "speed_limit_mps": 0.0},
               {"t": 12.5, "type": "degraded", "cybercar": "b", "speed_limit_mps": 0.0},
               {"t": 15.0, "type": "recovered", "cybercar": "a"},
               {"t": 30.0, "type": "degraded", "cybercar": "a", "speed_limit_mps": 0.0}]
-    assert _degraded_spans(events, "a") == [(10.0, 12.0, 1.0), (12.0, 15.0, 0.0),
-                                            (30.0, float("inf"), 0.0)]
-    assert _degraded_spans(events, "b") == [(12.5, float("inf"), 0.0)]
-    assert _degraded_spans(events, "c") == []
+    assert degraded_spans(events, "a") == [(10.0, 12.0, 1.0), (12.0, 15.0, 0.0),
+                                           (30.0, float("inf"), 0.0)]
+    assert degraded_spans(events, "b") == [(12.5, float("inf"), 0.0)]
+    assert degraded_spans(events, "c") == []

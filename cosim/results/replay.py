@@ -62,7 +62,10 @@ class ReplayOptions:
 
 
 @dataclass
-class _Car:
+class RecordedCar:
+    """One cybercar of a run, as its records have it: true and estimated poses over time
+    (net coordinates [m], heading [rad], speed [m/s]) and its scenario spec."""
+
     id: str
     t: np.ndarray
     x: np.ndarray
@@ -73,14 +76,22 @@ class _Car:
     spec: CybercarSpec
 
     def at(self, t_s: float) -> int:
+        """Index of the last sample not after `t_s` (the first before the records start)."""
         return int(np.clip(np.searchsorted(self.t, t_s, side="right") - 1, 0, len(self.t) - 1))
 
     def footprint(self, x: float, y: float, heading: float) -> np.ndarray:
+        """Corners of the body at rear-axle pose (x, y, heading) [m, m, rad]."""
         return footprint(VehicleState(float(x), float(y), float(heading), 0.0),
                          vehicle_params(self.spec.vehicle))
 
 
-def _read(run_dir: Path) -> tuple[dict[str, Any], list[_Car], Any, Any, Any]:
+def read_run(run_dir: Path) -> tuple[dict[str, Any], list[RecordedCar], Any, Any, Any]:
+    """What an animation of `run_dir` draws: (summary.json, the cybercars that recorded
+    rows, neighbours, planned paths or None, poles or None; the last three as Arrow tables).
+
+    Raises:
+        InputError: not a run directory, or no cybercar recorded.
+    """
     for name in ("trajectories.parquet", "neighbours.parquet", "summary.json"):
         if not (run_dir / name).is_file():
             raise InputError(f"not a run directory: it has no {name}", source=run_dir)
@@ -100,8 +111,9 @@ def _read(run_dir: Path) -> tuple[dict[str, Any], list[_Car], Any, Any, Any]:
                                                 "est_y", "est_heading")}
         spec = specs.get(car) or CybercarSpec.model_validate(
             {"id": car, "route": {"edges": ["unknown"]}})
-        cars.append(_Car(car, col["t"], col["x"], col["y"], col["heading"], col["speed"],
-                         (col["est_x"], col["est_y"], col["est_heading"]), spec))
+        cars.append(RecordedCar(car, col["t"], col["x"], col["y"], col["heading"],
+                                col["speed"], (col["est_x"], col["est_y"], col["est_heading"]),
+                                spec))
     if not cars:
         raise InputError("the run recorded no cybercar to animate", source=run_dir)
     neighbours = pq.read_table(run_dir / "neighbours.parquet")
@@ -152,7 +164,7 @@ def replay(run_dir: Path, out: Path, options: ReplayOptions = ReplayOptions(),
     if out.suffix.lower() not in FORMATS:
         raise InputError(f"cannot write {out.suffix or 'a file without extension'}: "
                          "expected .gif or .mp4", field="--out")
-    summary, cars, neighbours, paths, poles = _read(run_dir)
+    summary, cars, neighbours, paths, poles = read_run(run_dir)
     ids = [c.id for c in cars]
     if options.cybercar is not None and options.cybercar not in ids:
         raise InputError(f"no cybercar {options.cybercar!r} in this run (it has "
@@ -165,7 +177,7 @@ def replay(run_dir: Path, out: Path, options: ReplayOptions = ReplayOptions(),
     if not len(times) or end <= start:
         raise InputError(f"nothing to animate between {start:g} s and {end:g} s",
                          field="--start/--end")
-    scene = _Scene(summary, cars, followed, neighbours, paths, poles, options)
+    scene = Scene(summary, cars, followed, neighbours, paths, poles, options)
     writer: animation.AbstractMovieWriter
     if out.suffix.lower() == ".gif":
         writer = animation.PillowWriter(fps=options.fps)
@@ -191,11 +203,12 @@ def replay(run_dir: Path, out: Path, options: ReplayOptions = ReplayOptions(),
     return out
 
 
-class _Scene:
-    """The figure and its artists, updated frame by frame."""
+class Scene:
+    """The figure and its artists, updated frame by frame (`draw`)."""
 
-    def __init__(self, summary: dict[str, Any], cars: list[_Car], followed: _Car,
-                 neighbours: Any, paths: Any, poles: Any, options: ReplayOptions) -> None:
+    def __init__(self, summary: dict[str, Any], cars: list[RecordedCar],
+                 followed: RecordedCar, neighbours: Any, paths: Any, poles: Any,
+                 options: ReplayOptions) -> None:
         self.cars, self.followed, self.neighbours = cars, followed, neighbours
         self.options = options
         self.title = f"{summary.get('scenario')} seed {summary.get('seed')}"

@@ -159,7 +159,7 @@ def run_page(run_dir: Path) -> str:
             continue
         parts += [f"<h2>{_esc(car)}</h2>",
                   _image(_error_figure(rows, car), f"{car} localisation errors"),
-                  _image(_safety_figure(rows, neighbours, car, _degraded_spans(events, car)),
+                  _image(_safety_figure(rows, neighbours, car, degraded_spans(events, car)),
                          f"{car} safety")]
     parts += ["<h2>Events</h2>", _events_table(events)]
     return _page(f"cosim run: {summary.get('scenario')} seed {summary.get('seed')}",
@@ -315,8 +315,8 @@ def _error_figure(rows: pa.Table, car: str) -> Figure:
     return figure
 
 
-def _degraded_spans(events: list[dict[str, Any]], car: str
-                    ) -> list[tuple[float, float, float]]:
+def degraded_spans(events: list[dict[str, Any]], car: str
+                   ) -> list[tuple[float, float, float]]:
     """(start, end, speed allowed) of each stretch of degraded mode of a cybercar [s, s,
     m/s]; a stretch still open at the end of the records ends at infinity."""
     spans: list[tuple[float, float, float]] = []
