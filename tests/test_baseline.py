@@ -60,9 +60,10 @@ def test_sumo_alone_runs_the_demand_with_the_stand_ins(tiny: Path, tmp_path: Pat
     scenario = load_scenario(tiny)
     run = run_sumo_alone(scenario, tmp_path / "alone")
     assert run.steps == 600
-    assert len(run.step_end_wall_s) == 600
-    assert run.step_end_wall_s == sorted(run.step_end_wall_s)
-    assert run.wall_s == run.step_end_wall_s[-1] > 0.0
+    ends_s = run.step_end_wall_s  # when each step ended, from the start of the run
+    assert len(ends_s) == 600 and ends_s == sorted(ends_s)
+    total_s = run.wall_s
+    assert total_s == ends_s[-1] > 0.0  # the run's time is that of its last step
     assert run.max_persons > 0
     assert run.stand_ins_departed == ("early", "late")
     assert run.max_vehicles >= 2

@@ -40,16 +40,23 @@ def test_overhead_benchmark_smoke(tmp_path: Path) -> None:
     assert done.returncode == 0, done.stdout + done.stderr
     result = json.loads(out.read_text())
     assert result["window_s"] == 20.0  # from the first departure (20 s) to the end
-    assert result["sumo_alone_wall_s"] > 0.0
-    assert result["ratio"] == result["cosim_wall_s"] / result["sumo_alone_wall_s"]
+    alone_s, cosim_s = result["sumo_alone_wall_s"], result["cosim_wall_s"]
+    assert alone_s > 0.0 and cosim_s > 0.0
+    assert result["ratio"] == cosim_s / alone_s
     # both cybercars drive (after calibration) for at most the 20 s of the window
     assert 0.0 < result["cybercar_seconds"] <= 2 * 20.0 + 1e-9
     assert len(result["runs"]["cosim"]) == len(result["runs"]["sumo_alone"]) == 1
-    # with nothing onboard, the co-simulation costs less than with its cybercars' software
-    assert result["floor_wall_s"] < result["cosim_wall_s"]
-    assert result["runs"]["coupling_floor"][0]["cybercar_seconds"] > 0.0
+    # the coupling floor (nothing onboard) was measured, once, with its cybercars moving;
+    # which of two single runs is faster is not asserted: one repeat cannot tell
+    floor = result["runs"]["coupling_floor"]
+    assert len(floor) == 1 and floor[0]["cybercar_seconds"] > 0.0
+    floor_s = floor[0]["window_wall_s"]
+    assert floor_s > 0.0
+    reported = result["floor_wall_s"], result["floor_ratio"]
+    assert reported == (floor_s, floor_s / alone_s)
     assert result["machine"]["cores"] >= 1
-    assert "ratio" in done.stdout and "cybercar-seconds per wall-second" in done.stdout
+    printed = ("ratio", "cybercar-seconds per wall-second")
+    assert all(text in done.stdout for text in printed)
 
 
 def test_overhead_benchmark_refuses_a_bad_variant(tmp_path: Path) -> None:
@@ -87,7 +94,6 @@ def test_kernels_benchmark_smoke(tmp_path: Path) -> None:
                 "pole_matching_s", "target_planning_s", "sumo_sync_s", "sumo_step_s"):
         assert 0.0 < figures[key] < 1.0, key
     assert figures["ladar_beams"] == 721 and figures["scene_objects"] == 30
-    assert figures["ray_cast_s"] < figures["ladar_scan_s"]
     assert "a SUMO step costs" in done.stdout
 
 

@@ -15,6 +15,7 @@ import pytest
 from cosim import cli
 from cosim.world.live_view import BELIEF_COLOUR, covariance_ellipse
 from tests.conftest import CROSSING, LOOP, write_tiny_scenario
+from tests.stepping import start_run, wait_until_stepping
 
 XVFB = shutil.which("Xvfb")
 
@@ -96,43 +97,40 @@ def test_the_covariance_ellipse_has_the_3_sigma_axes() -> None:
     assert r.min() == pytest.approx(3.0 * np.sqrt(0.01), abs=0.01)
 
 
-def test_closing_sumo_gui_stops_the_run_like_ctrl_c(
-        display: str, tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+def sumo_gui(directory: Path) -> list[int]:
+    """The sumo-gui processes whose command line names `directory`."""
+    pids = []
+    for entry in Path("/proc").iterdir():
+        try:
+            command = (entry / "cmdline").read_bytes().split(b"\0")
+        except OSError:
+            continue
+        if command and command[0].endswith(b"sumo-gui") and str(directory).encode() in (
+                b" ".join(command)):
+            pids.append(int(entry.name))
+    return pids
+
+
+def test_closing_sumo_gui_stops_the_run_like_ctrl_c(display: str, tmp_path: Path) -> None:
     import json
     import signal
-    import threading
-    import time
 
-    monkeypatch.setenv("DISPLAY", display)
     path = scenario(tmp_path)
     path.write_text(path.read_text().replace("duration_s: 20", "duration_s: 600"))
-
-    def sumo_gui() -> list[int]:
-        pids = []
-        for entry in Path("/proc").iterdir():
-            try:
-                command = (entry / "cmdline").read_bytes().split(b"\0")
-            except OSError:
-                continue
-            if command and command[0].endswith(b"sumo-gui") and str(tmp_path).encode() in (
-                    b" ".join(command)):
-                pids.append(int(entry.name))
-        return pids
-
-    def close_the_window() -> None:  # as the window manager would: the process ends
-        for _ in range(300):
-            time.sleep(0.1)
-            if sumo_gui():
-                time.sleep(2.0)
-                for pid in sumo_gui():
-                    os.kill(pid, signal.SIGTERM)
-                return
-
-    closer = threading.Thread(target=close_the_window)
-    closer.start()
-    code = cli.main(["run", str(path), "--out", str(tmp_path / "run"), "--quiet", "--gui"])
-    closer.join()
-    assert code == 130
+    process = start_run(path, "--out", str(tmp_path / "run"), "--gui",
+                        env={"DISPLAY": display})
+    try:
+        wait_until_stepping(process)
+        windows = sumo_gui(tmp_path)
+        assert windows, "no sumo-gui of this run"
+        for pid in windows:  # closed as the window manager would: the process ends
+            os.kill(pid, signal.SIGTERM)
+        _, err = process.communicate(timeout=120)
+    finally:
+        if process.poll() is None:
+            process.kill()
+            process.communicate()
+    assert process.returncode == 130, err
     summary = json.loads((tmp_path / "run" / "summary.json").read_text())
     assert summary["complete"] is False
     assert summary["reason"].startswith("interrupted by closing the sumo-gui window at t = ")

@@ -2,15 +2,13 @@
 
 import json
 import signal
-import subprocess
-import sys
-import time
 from pathlib import Path
 
 import pyarrow.parquet as pq
 import pytest
 
 from tests.conftest import TINY_NET
+from tests.stepping import start_run, wait_until_stepping
 
 
 def _scenario(tmp_path: Path) -> Path:
@@ -34,13 +32,13 @@ cybercars:
 def test_a_signal_stops_the_run_and_keeps_what_was_recorded(tmp_path: Path,
                                                             sig: signal.Signals) -> None:
     run_dir = tmp_path / "run"
-    process = subprocess.Popen(
-        [sys.executable, "-m", "cosim.cli", "run", str(_scenario(tmp_path)), "--out",
-         str(run_dir), "--quiet"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    deadline = time.monotonic() + 60
-    while not (run_dir / "sumo.log").exists() and time.monotonic() < deadline:
-        time.sleep(0.1)
-    time.sleep(2.0)  # well into the stepping loop
+    process = start_run(_scenario(tmp_path), "--out", str(run_dir))
+    try:
+        stepped_s = wait_until_stepping(process, past_s=5.0)  # the cybercar left at 1 s
+    except AssertionError:
+        process.kill()
+        process.communicate()
+        raise
     process.send_signal(sig)
     _, err = process.communicate(timeout=120)
     assert process.returncode == 130, err
@@ -49,7 +47,7 @@ def test_a_signal_stops_the_run_and_keeps_what_was_recorded(tmp_path: Path,
     summary = json.loads((run_dir / "summary.json").read_text())
     assert summary["complete"] is False
     assert summary["reason"].startswith(f"interrupted by {sig.name} at t = ")
-    assert 0.0 < summary["sim_time_s"] < 3000.0
+    assert stepped_s <= summary["sim_time_s"] < 3000.0
     # every output was written out whole, under its final name
     assert not list(run_dir.glob("*.tmp"))
     rows = pq.read_table(run_dir / "trajectories.parquet")

@@ -1,0 +1,59 @@
+"""`cosim run` in a child process, and a wait until it is stepping (not a fixed sleep).
+
+The child draws its progress bar as on a terminal (rich's ``TTY_COMPATIBLE``), so that its
+standard output says how far the run is: a simulated time above zero means the stepping
+loop has begun, where Ctrl-C, SIGTERM or a closed sumo-gui window stop the run at the end
+of a step.
+"""
+
+from __future__ import annotations
+
+import os
+import re
+import select
+import subprocess
+import sys
+import time
+from collections.abc import Mapping
+from pathlib import Path
+
+PROGRESS = re.compile(rb"(\d+\.\d)/\d+ s")
+"""The progress bar's ``simulated/end s`` column."""
+
+
+def start_run(scenario: Path, *args: str, env: Mapping[str, str] | None = None
+              ) -> subprocess.Popen[str]:
+    """``cosim run SCENARIO ARGS`` in a child process that shows its progress bar on its
+    standard output (a pipe: read it with `wait_until_stepping`, then `communicate`)."""
+    child_env = {**os.environ, "TTY_COMPATIBLE": "1", "TERM": "xterm", "COLUMNS": "120",
+                 **(env or {})}
+    return subprocess.Popen([sys.executable, "-m", "cosim.cli", "run", str(scenario), *args],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            env=child_env)
+
+
+def wait_until_stepping(process: subprocess.Popen[str], past_s: float = 0.0,
+                        timeout_s: float = 120.0) -> float:
+    """Read the child's progress until its simulated time is above `past_s` [s]; returns
+    that time [s].
+
+    Raises:
+        AssertionError: the child ended, or `timeout_s` [s] went by, before that.
+    """
+    assert process.stdout is not None
+    fd = process.stdout.fileno()
+    seen = b""
+    deadline = time.monotonic() + timeout_s
+    while (left := deadline - time.monotonic()) > 0.0:
+        readable, _, _ = select.select([fd], [], [], left)
+        if not readable:
+            break
+        chunk = os.read(fd, 65536)
+        if not chunk:
+            raise AssertionError(f"the run ended before it stepped: {seen[-500:]!r}")
+        seen = seen[-200:] + chunk
+        times = [float(m.group(1)) for m in PROGRESS.finditer(seen)]
+        if times and max(times) > past_s:
+            return max(times)
+    raise AssertionError(f"the run did not pass {past_s:g} s within {timeout_s:g} s: "
+                         f"{seen[-500:]!r}")
