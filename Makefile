@@ -33,9 +33,11 @@ networks: $(INSTALLED)
 clean:
 	rm -rf $(VENV) runs .pytest_cache .mypy_cache .ruff_cache
 
-## make docs: regenerate the scenario reference in the README from the schema
+## make docs: regenerate the scenario reference page from the schema, then build the
+## documentation site into site/ (warnings, broken links and anchors are errors)
 docs: $(INSTALLED)
-	$(BIN)/python -c "from pathlib import Path; from cosim.schema_doc import update_readme; update_readme(Path('README.md'))"
+	$(BIN)/python -c "from pathlib import Path; from cosim.schema_doc import update_page; update_page(Path('docs/reference/scenario.md'))"
+	NO_MKDOCS_2_WARNING=1 $(BIN)/mkdocs build --strict --site-dir site
 
 ## make poles: regenerate the shipped pole layout of old_town and its coverage map
 poles: $(INSTALLED)

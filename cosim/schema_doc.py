@@ -1,7 +1,8 @@
 """The scenario field reference, generated from the schema so that it cannot drift.
 
-`cosim schema --markdown` prints it; the README embeds it between two marker comments and
-a test checks that the README's copy is current.
+`cosim schema --markdown` prints it; the documentation page `docs/reference/scenario.md`
+embeds it between two marker comments, `make docs` rewrites that copy, and a test checks
+that the committed copy is current.
 """
 
 from __future__ import annotations
@@ -35,7 +36,7 @@ def _type_name(annotation: object) -> str:
     if origin is list:
         return f"list of {_type_name(args[0])}"
     if isinstance(annotation, type) and issubclass(annotation, BaseModel):
-        return f"[{_section_title(annotation)}](#{_anchor(annotation)})"
+        return f"[{_section_title(annotation)}](#{anchor(annotation)})"
     if annotation is Path:
         return "path"
     return getattr(annotation, "__name__", str(annotation))
@@ -45,13 +46,18 @@ def _section_title(model: type[BaseModel]) -> str:
     return model.__name__.removesuffix("Spec").lower() if model is not Scenario else "scenario"
 
 
-def _anchor(model: type[BaseModel]) -> str:
+def anchor(model: type[BaseModel]) -> str:
+    """The HTML id of a model's section in the reference."""
     return f"scenario-{_section_title(model)}"
+
+
+def _count(n: int, text: bool) -> str:
+    unit = "character" if text else "item"
+    return f"{n} {unit}" if n == 1 else f"{n} {unit}s"
 
 
 def _bounds(field: FieldInfo) -> str:
     text = field.annotation is str or typing.get_origin(field.annotation) is typing.Annotated
-    unit = "characters" if text else "items"
     parts = []
     for item in field.metadata:
         match item:
@@ -64,9 +70,9 @@ def _bounds(field: FieldInfo) -> str:
             case Le(le=v):
                 parts.append(f"<= {v}")
             case MinLen(min_length=v) if v:
-                parts.append(f"at least {v} {unit}")
+                parts.append(f"at least {_count(v, text)}")
             case MaxLen(max_length=v):
-                parts.append(f"at most {v} {unit}")
+                parts.append(f"at most {_count(v, text)}")
             case _ if getattr(item, "pattern", None):
                 parts.append(f"matches `{item.pattern}`")
     return ", ".join(parts)
@@ -104,38 +110,58 @@ def _sections(model: type[BaseModel], seen: set[type[BaseModel]]) -> Iterator[ty
             yield from _sections(inner, seen)
 
 
+def _meaning(field: FieldInfo) -> str:
+    """The field's docstring; a discriminator (a field of one literal value, as the `type`
+    of an event or a fault) says which kind it selects."""
+    text = " ".join((field.description or "").split())
+    if text:
+        return text
+    if typing.get_origin(field.annotation) is typing.Literal:
+        values = typing.get_args(field.annotation)
+        if len(values) == 1:
+            return f"Selects this kind of entry: write `{values[0]}`."
+    return ""
+
+
 def _table(model: type[BaseModel]) -> list[str]:
     doc = " ".join((model.__doc__ or "").split())
-    lines = [f'<a id="{_anchor(model)}"></a>', f"#### `{_section_title(model)}`", "", doc, "",
+    lines = [f'<a id="{anchor(model)}"></a>', f"## `{_section_title(model)}`", "", doc, "",
              "| field | type | default | allowed | meaning |", "|---|---|---|---|---|"]
     for name, field in model.model_fields.items():
-        meaning = " ".join((field.description or "").split()).replace("|", "\\|")
+        meaning = _meaning(field).replace("|", "\\|")
         lines.append(f"| `{name}` | {_type_name(field.annotation)} | {_default(field)} | "
                      f"{_bounds(field)} | {meaning} |")
     return [*lines, ""]
 
 
+def sections() -> list[type[BaseModel]]:
+    """The models the reference documents, in its order: the scenario, then each section it
+    reaches, depth first."""
+    return list(_sections(Scenario, set()))
+
+
 def scenario_reference_markdown() -> str:
     """Markdown tables of every scenario section and field."""
     lines: list[str] = []
-    for model in _sections(Scenario, set()):
+    for model in sections():
         lines += _table(model)
     return "\n".join(lines).rstrip() + "\n"
 
 
-def embed(readme: str) -> str:
-    """The README text with its scenario reference replaced by the current one."""
-    head, sep, rest = readme.partition(BEGIN)
+def embed(page: str) -> str:
+    """The page's text with its scenario reference replaced by the current one."""
+    head, sep, rest = page.partition(BEGIN)
     if not sep:
-        raise ValueError("the README has no scenario-reference marker")
+        raise ValueError("the page has no scenario-reference marker")
     _, sep, tail = rest.partition(END)
     if not sep:
-        raise ValueError("the README's scenario reference has no end marker")
+        raise ValueError("the page's scenario reference has no end marker")
     return f"{head}{BEGIN}\n{scenario_reference_markdown()}{END}{tail}"
 
 
-def update_readme(path: Path) -> bool:
-    """Rewrite the README's scenario reference in place; True if it changed."""
+def update_page(path: Path) -> bool:
+    """Rewrite the scenario reference embedded in the page at `path` in place; True if it
+    changed."""
     text = path.read_text(encoding="utf-8")
     new = embed(text)
     if new != text:
