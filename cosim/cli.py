@@ -44,7 +44,9 @@ class _Parser(argparse.ArgumentParser):
         raise InputError(f"{message} (see '{self.prog} --help')")
 
 
-def _build_parser() -> _Parser:
+def build_parser() -> argparse.ArgumentParser:
+    """The parser of the `cosim` command line, every subcommand registered; a usage error
+    raises `InputError` (one line), and each subcommand sets its ``handler``."""
     parser = _Parser(prog="cosim", description="Co-simulation of cybercars with SUMO.")
     parser.add_argument("--version", action="version", version=f"cosim {__version__}")
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
@@ -310,7 +312,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         console = Console(highlight=False, width=160)
     errors = Console(stderr=True, highlight=False, soft_wrap=True)
     try:
-        args = _build_parser().parse_args(argv)
+        args = build_parser().parse_args(argv)
         handler: Callable[[argparse.Namespace, Console], int] = args.handler
         return handler(args, console)
     except InputError as exc:

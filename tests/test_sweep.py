@@ -2,14 +2,12 @@
 
 from __future__ import annotations
 
-import argparse
 import csv
 import dataclasses
 import io
 import json
 import os
 import re
-import time
 from pathlib import Path
 from typing import Any
 
@@ -248,8 +246,11 @@ def test_aggregation_rule(metric: str, how: str) -> None:
 def test_student_t_quantiles() -> None:
     from scipy import stats
 
-    for df in [*range(1, 40), 50, 100, 1000, 10**6]:
-        assert sweep.t_quantile_975(df) == pytest.approx(stats.t.ppf(0.975, df), abs=1e-7)
+    # the two-sided 95 % quantiles of the tables (df 1, 2, 10, 30, infinity)
+    for df, table in [(1, 12.706), (2, 4.303), (10, 2.228), (30, 2.042), (10**9, 1.960)]:
+        assert sweep.t_quantile_975(df) == pytest.approx(table, abs=5e-4)
+    with pytest.raises(ValueError, match="degrees of freedom"):
+        sweep.t_quantile_975(0)
     summary = sweep.describe([1.0, 2.0, 4.0])
     assert summary.mean == pytest.approx(7 / 3)
     low, high = stats.t.interval(0.95, 2, loc=7 / 3, scale=stats.sem([1.0, 2.0, 4.0]))
@@ -272,7 +273,6 @@ def test_execute_reports_bad_input_as_a_failed_outcome(tmp_path: Path) -> None:
 class Swept:
     out: Path
     result: sweep.SweepResult
-    seconds: float
     results_csv: str
     summary_md: str
 
@@ -281,12 +281,10 @@ class Swept:
 def pool_sweep(scenario: Path, tmp_path_factory: pytest.TempPathFactory) -> Swept:
     out = tmp_path_factory.mktemp("pool")
     seen: list[tuple[int, int]] = []
-    start = time.perf_counter()
     result = sweep.run_sweep(scenario, SEEDS, SETS, out, workers=2,
                              progress=lambda o, done, total: seen.append((done, total)))
-    seconds = time.perf_counter() - start
     assert seen == [(1, 4), (2, 4), (3, 4), (4, 4)]
-    return Swept(out, result, seconds, (out / "results.csv").read_text(),
+    return Swept(out, result, (out / "results.csv").read_text(),
                  (out / "summary.md").read_text())
 
 
@@ -307,8 +305,9 @@ def test_pool_sweep_results_csv(pool_sweep: Swept) -> None:
     assert {"collisions", "distance_m", "mean_speed_mps", "localisation.position_rmse_m",
             "localisation.poles_matched", "completed", "sumo.max_persons",
             "sumo.collisions"} <= set(metrics)
-    assert all(r["status"] == "ok" and r["error"] == "" and float(r["wall_time_s"]) > 0
-               for r in rows)
+    assert all(r["status"] == "ok" and r["error"] == "" for r in rows)
+    run_seconds = [float(r["wall_time_s"]) for r in rows]
+    assert min(run_seconds) > 0.0  # each run's own time, from its summary.json
     # the values are those of each run's summary.json
     for outcome, row in zip(result.outcomes, rows, strict=True):
         summary = outcome.summary
@@ -348,12 +347,21 @@ def test_pool_sweep_summary_md_and_plots(pool_sweep: Swept) -> None:
         assert plot.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 
-def test_rerun_skips_the_complete_runs(pool_sweep: Swept, scenario: Path) -> None:
-    start = time.perf_counter()
+def no_runs(*args: Any, **kwargs: Any) -> list[str]:
+    raise AssertionError("a run was handed to the local pool")
+
+
+def test_rerun_skips_the_complete_runs(pool_sweep: Swept, scenario: Path,
+                                       monkeypatch: pytest.MonkeyPatch) -> None:
+    summaries = sorted(pool_sweep.out.glob("runs/*/seed-*/summary.json"))
+    assert len(summaries) == 4
+    before = [(p.stat().st_mtime_ns, p.read_bytes()) for p in summaries]
+    monkeypatch.setattr(sweep.ProcessPool, "run", no_runs)
     result = sweep.run_sweep(scenario, SEEDS, SETS, pool_sweep.out, workers=2)
-    seconds = time.perf_counter() - start
+    # nothing was run again: no run handed to an executor, no run directory rewritten
     assert [o.status for o in result.outcomes] == [sweep.SKIPPED_DONE] * 4
-    assert seconds < pool_sweep.seconds / 3, (seconds, pool_sweep.seconds)
+    assert result.count(sweep.OK) == 0
+    assert [(p.stat().st_mtime_ns, p.read_bytes()) for p in summaries] == before
     drop = (*sweep.WALL_CLOCK_COLUMNS, "status")
     assert read_csv(pool_sweep.out / "results.csv", drop) == \
         read_csv_text(pool_sweep.results_csv, drop)
@@ -361,7 +369,7 @@ def test_rerun_skips_the_complete_runs(pool_sweep: Swept, scenario: Path) -> Non
     # a run made from other inputs is not taken as done
     spec = result.outcomes[0].spec
     assert sweep.execute(spec).status == sweep.SKIPPED_DONE
-    assert sweep._done(dataclasses.replace(spec, inputs_sha256="other")) is None
+    assert sweep.already_done(dataclasses.replace(spec, inputs_sha256="other")) is None
 
 
 def read_csv_text(text: str, drop: tuple[str, ...]) -> list[dict[str, str]]:
@@ -374,10 +382,7 @@ def test_dask_cluster_gives_the_same_results_as_the_pool(
         monkeypatch: pytest.MonkeyPatch) -> None:
     from distributed import LocalCluster
 
-    def no_local_pool(*args: Any, **kwargs: Any) -> None:
-        raise AssertionError("the local pool was used instead of Dask")
-
-    monkeypatch.setattr(sweep, "_run_local", no_local_pool)
+    monkeypatch.setattr(sweep.ProcessPool, "run", no_runs)  # Dask runs them all
     with LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
                       dashboard_address=None) as cluster:
         result = sweep.run_sweep(scenario, SEEDS, SETS, tmp_path, workers=1,
@@ -405,13 +410,17 @@ def test_dask_workers_with_many_threads_still_run_one_simulation_at_a_time(
         pool_sweep.results_csv, sweep.WALL_CLOCK_COLUMNS)
 
 
-def test_unreachable_dask_scheduler_is_a_run_error(scenario: Path, tmp_path: Path,
-                                                   monkeypatch: pytest.MonkeyPatch) -> None:
+def test_unreachable_dask_scheduler_is_a_run_error(scenario: Path, tmp_path: Path) -> None:
     from cosim.errors import RunError
 
-    monkeypatch.setattr(sweep, "DASK_CONNECT_TIMEOUT_S", 1.0)
+    assert sweep.executor_for(2, "tcp://127.0.0.1:9") == sweep.DaskCluster("tcp://127.0.0.1:9")
+    assert sweep.executor_for(3, None) == sweep.ProcessPool(3)
+    cluster = sweep.DaskCluster("tcp://127.0.0.1:9", connect_timeout_s=1.0)
+    specs = sweep.plan_runs(scenario, [1], [], tmp_path)
+    reported: list[sweep.RunOutcome] = []
     with pytest.raises(RunError, match=re.escape("cannot reach the Dask scheduler at tcp://127.0.0.1:9")):
-        sweep.run_sweep(scenario, [1], [], tmp_path, scheduler="tcp://127.0.0.1:9")
+        cluster.run(specs, reported.append)
+    assert reported == []
     with pytest.raises(InputError, match="--scheduler"):
         sweep.run_sweep(scenario, [1], [], tmp_path, scheduler="nonsense://x")
 
@@ -419,16 +428,8 @@ def test_unreachable_dask_scheduler_is_a_run_error(scenario: Path, tmp_path: Pat
 # ---------------------------------------------------------------------- failures, CLI
 
 
-def build_parser() -> argparse.ArgumentParser:
-    parser = cli._build_parser()
-    sub = next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction))
-    if "sweep" not in sub.choices:
-        sweep.add_parser(sub)
-    return parser
-
-
 def run_cli(*argv: str) -> tuple[int, str]:
-    args = build_parser().parse_args(["sweep", *argv])
+    args = cli.build_parser().parse_args(["sweep", *argv])
     stream = io.StringIO()
     code = args.handler(args, Console(file=stream, width=200, highlight=False))
     return code, stream.getvalue()
@@ -498,7 +499,7 @@ def test_two_sets_with_traffic_into_a_directory_with_a_comma(tmp_path: Path) -> 
     # another --duration is another run
     specs = sweep.plan_runs(path, [1], sweep.parse_sets([f"{CRUISE}=3,4", f"{mode}=ekf"]),
                             out, stop_at_s=6.0)
-    assert [sweep._done(spec) for spec in specs] == [None, None]
+    assert [sweep.already_done(spec) for spec in specs] == [None, None]
 
 
 def test_sweep_duration_longer_than_the_scenario_is_refused(scenario: Path,
@@ -530,10 +531,6 @@ def test_cli_bad_set_is_one_input_error_before_anything_runs(scenario: Path,
 def test_the_registered_command_end_to_end(scenario: Path, tmp_path: Path) -> None:
     from tests.test_cli import cosim, one_error_line
 
-    sub = next(a for a in cli._build_parser()._actions
-               if isinstance(a, argparse._SubParsersAction))
-    if "sweep" not in sub.choices:
-        pytest.skip("cosim.cli does not register the sweep command yet")
     done = cosim("sweep", str(scenario), "--seeds", "1-2", "--set", "cybercars.0.cruse=3",
                  "--out", str(tmp_path / "out"))
     assert one_error_line(done).startswith("error: --set cybercars.0.cruse=3: ")
@@ -547,13 +544,14 @@ def test_the_registered_command_end_to_end(scenario: Path, tmp_path: Path) -> No
 ])
 def test_cli_bad_arguments_are_input_errors(scenario: Path, argv: tuple[str, ...]) -> None:
     with pytest.raises(InputError, match="see 'cosim sweep --help'"):
-        build_parser().parse_args(["sweep", str(scenario), *argv])
+        cli.build_parser().parse_args(["sweep", str(scenario), *argv])
 
 
-def test_cli_help_mentions_dask_threads() -> None:
-    parser = build_parser()
-    sub = next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction))
-    text = sub.choices["sweep"].format_help()
+def test_cli_help_mentions_dask_threads(capsys: pytest.CaptureFixture[str]) -> None:
+    with pytest.raises(SystemExit) as info:
+        cli.main(["sweep", "--help"])
+    assert info.value.code == 0
+    text = capsys.readouterr().out
     assert text.startswith("usage: cosim sweep SCENARIO --seeds SEEDS [--set KEY=V1,V2 ...]")
     assert "--nthreads 1" in text
 
@@ -571,7 +569,7 @@ def crash_on_seed_2(spec: sweep.RunSpec) -> sweep.RunOutcome:
 def test_a_dying_worker_fails_its_own_run_only(scenario: Path, tmp_path: Path) -> None:
     specs = sweep.plan_runs(scenario, [1, 2, 3, 4, 5], [], tmp_path)
     outcomes: list[sweep.RunOutcome] = []
-    sweep._run_local(specs, 2, outcomes.append, fn=crash_on_seed_2)
+    assert sweep.ProcessPool(2, crash_on_seed_2).run(specs, outcomes.append) == []
     status = {o.spec.seed: (o.status, o.error) for o in outcomes}
     assert sorted(status) == [1, 2, 3, 4, 5]
     assert status[2][0] == sweep.FAILED

@@ -1,0 +1,208 @@
+"""Where the runs of a sweep happen: a local process pool or a Dask cluster.
+
+libsumo allows one simulation per process, so every run happens in a worker process, one
+after the other in each worker:
+
+- by default a local pool of ``--workers`` processes (`ProcessPool`; ``spawn`` start
+  method; each worker is replaced after `MAX_TASKS_PER_CHILD` runs to bound what a long
+  sweep could leak);
+- with ``--scheduler tcp://HOST:PORT``, a Dask distributed cluster, one task per run
+  (`DaskCluster`). Start its workers with one thread each (``dask worker tcp://HOST:PORT
+  --nthreads 1``): a worker with more threads still runs one simulation at a time (a
+  process-wide lock serialises them) and so wastes its other threads. The workers must
+  import this version of cosim and see the scenario's files and ``OUT`` at the same paths
+  (a shared filesystem); without a shared ``OUT`` the run directories stay on the workers,
+  results.csv is still complete.
+
+A run that fails is reported failed and the others go on, a worker process that dies
+included.
+"""
+
+from __future__ import annotations
+
+import multiprocessing
+from collections.abc import Callable, Sequence
+from concurrent.futures import Future, ProcessPoolExecutor, as_completed
+from concurrent.futures.process import BrokenProcessPool
+from dataclasses import dataclass
+from typing import Any, Protocol
+
+from cosim.errors import InputError, RunError
+from cosim.sweep.plan import RunSpec
+from cosim.sweep.worker import RunOutcome, execute, failed, one_line
+
+MAX_TASKS_PER_CHILD = 25
+"""Runs a local worker process does before it is replaced by a fresh one."""
+DASK_CONNECT_TIMEOUT_S = 20.0
+"""How long to try to reach the Dask scheduler [s]."""
+DASK_WORKER_WAIT_S = 60.0
+"""How long to wait for a first Dask worker to join the scheduler [s]."""
+DEATHS_BEFORE_GIVING_UP = 3
+"""Worker processes dying in a row, without finishing a run, that end a local sweep."""
+
+Report = Callable[[RunOutcome], None]
+"""Called with the outcome of each run as it finishes."""
+
+
+class Executor(Protocol):
+    """Runs the runs of a sweep and reports each outcome once, in any order."""
+
+    def run(self, specs: Sequence[RunSpec], report: Report) -> list[str]:
+        """Run `specs`, calling `report` once per run; returns notes for the user.
+
+        Raises:
+            InputError: the executor cannot be used as configured (nothing has run).
+            RunError: the executor failed as a whole (e.g. the cluster is unreachable).
+        """
+        ...
+
+
+@dataclass(frozen=True)
+class ProcessPool:
+    """A local pool of worker processes (``spawn``), replaced after `MAX_TASKS_PER_CHILD`.
+
+    A worker that dies (a crash in SUMO) breaks the pool and every run in it: those runs are
+    then run again in a one-process pool, where the first to break it again is the culprit,
+    reported failed; the others go back to the full pool.
+    """
+
+    workers: int = 2
+    """Processes of the pool."""
+    fn: Callable[[RunSpec], RunOutcome] = execute
+    """What runs one run (picklable: a module-level function)."""
+
+    def run(self, specs: Sequence[RunSpec], report: Report) -> list[str]:
+        """Run `specs` in the pool (see `Executor.run`); no notes."""
+        order = {spec: i for i, spec in enumerate(specs)}
+        remaining = list(specs)
+        isolate = False
+        deaths_in_a_row = 0
+        while remaining:
+            broken, finished = self._round(remaining, 1 if isolate else self.workers, report)
+            broken.sort(key=order.__getitem__)
+            if finished:
+                deaths_in_a_row = 0
+            if broken and isolate:
+                deaths_in_a_row += 1
+                report(failed(broken[0], "the worker process running it died "
+                                         "(a crash in SUMO or out of memory?)"))
+                broken = broken[1:]
+                if deaths_in_a_row >= DEATHS_BEFORE_GIVING_UP:
+                    for spec in broken:
+                        report(failed(spec, f"not run: {deaths_in_a_row} worker processes "
+                                            "died in a row without finishing a run"))
+                    return []
+            isolate = bool(broken) and not isolate
+            remaining = broken
+        return []
+
+    def _round(self, specs: Sequence[RunSpec], workers: int, report: Report
+               ) -> tuple[list[RunSpec], int]:
+        """Run `specs` in one pool of `workers` processes: (the runs a dying worker broke,
+        the number of runs reported)."""
+        pool = ProcessPoolExecutor(max_workers=max(1, min(workers, len(specs))),
+                                   mp_context=multiprocessing.get_context("spawn"),
+                                   max_tasks_per_child=MAX_TASKS_PER_CHILD)
+        broken: list[RunSpec] = []
+        finished = 0
+        try:
+            futures: dict[Future[RunOutcome], RunSpec] = {
+                pool.submit(self.fn, spec): spec for spec in specs}
+            for future in as_completed(futures):
+                spec = futures[future]
+                try:
+                    outcome = future.result()
+                except BrokenProcessPool:
+                    broken.append(spec)
+                    continue
+                except Exception as exc:
+                    outcome = failed(spec, f"{type(exc).__name__}: {exc}")
+                finished += 1
+                report(outcome)
+        except BaseException:
+            _stop(pool)
+            raise
+        pool.shutdown(wait=True)
+        return broken, finished
+
+
+def _stop(pool: ProcessPoolExecutor) -> None:
+    """Cancel what has not started and end the worker processes (interrupted sweep).
+
+    A run cut short has no summary.json (it is written last), so the next sweep redoes it.
+    """
+    pool.shutdown(wait=False, cancel_futures=True)
+    processes: dict[int, Any] = getattr(pool, "_processes", None) or {}
+    for process in list(processes.values()):
+        if process.is_alive():
+            process.terminate()
+
+
+@dataclass(frozen=True)
+class DaskCluster:
+    """A Dask distributed cluster, one task per run (workers with one thread each)."""
+
+    address: str
+    """The scheduler's address, ``tcp://HOST:PORT``."""
+    connect_timeout_s: float = DASK_CONNECT_TIMEOUT_S
+    """How long to try to reach the scheduler [s]."""
+    worker_wait_s: float = DASK_WORKER_WAIT_S
+    """How long to wait for a first worker to join the scheduler [s]."""
+
+    def run(self, specs: Sequence[RunSpec], report: Report) -> list[str]:
+        """Run `specs` on the cluster (see `Executor.run`); notes on multi-threaded workers.
+
+        Raises:
+            InputError: a bad scheduler address (``--scheduler``).
+            RunError: the scheduler is unreachable, or no worker joined it in time.
+        """
+        import distributed
+
+        dist: Any = distributed  # untyped
+        address = self.address
+        try:
+            client = dist.Client(address, timeout=f"{self.connect_timeout_s}s",
+                                 set_as_default=False)
+        except (ValueError, TypeError) as exc:
+            raise InputError(f"bad scheduler address {address!r}: {one_line(str(exc))}",
+                             field="--scheduler") from None
+        except (OSError, TimeoutError) as exc:
+            raise RunError(f"cannot reach the Dask scheduler at {address}: "
+                           f"{one_line(str(exc))}") from None
+        futures: list[Any] = []
+        try:
+            try:
+                client.wait_for_workers(1, timeout=self.worker_wait_s)
+            except TimeoutError:
+                raise RunError(f"no Dask worker joined the scheduler at {address} within "
+                               f"{self.worker_wait_s:.0f} s") from None
+            notes = []
+            many = sorted(w for w, n in client.nthreads().items() if n > 1)
+            if many:
+                notes.append(f"{len(many)} Dask worker(s) have more than one thread (e.g. "
+                             f"{many[0]}): their runs are serialised; start workers with "
+                             "'dask worker --nthreads 1'")
+            futures = [client.submit(execute, spec, pure=False) for spec in specs]
+            by_key = {future.key: spec for future, spec in zip(futures, specs, strict=True)}
+            for future in dist.as_completed(futures, loop=client.loop):
+                spec = by_key[future.key]
+                try:
+                    outcome = future.result()
+                except Exception as exc:
+                    outcome = failed(spec, f"on the Dask cluster: {type(exc).__name__}: {exc}")
+                report(outcome)
+                future.release()
+            return notes
+        except BaseException:
+            if futures:
+                client.cancel(futures)
+            raise
+        finally:
+            client.close()
+
+
+def executor_for(workers: int, scheduler: str | None) -> Executor:
+    """The Dask cluster at `scheduler`, or without one a local pool of `workers` processes."""
+    if scheduler is not None:
+        return DaskCluster(scheduler)
+    return ProcessPool(workers)

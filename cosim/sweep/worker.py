@@ -1,0 +1,115 @@
+"""One run of a sweep, in the process that runs it (a local worker or a Dask worker).
+
+libsumo allows one simulation per process: `execute` holds a process-wide lock, so that a
+Dask worker with several threads still runs one simulation at a time.
+"""
+
+from __future__ import annotations
+
+import json
+import threading
+import time
+from collections.abc import Mapping
+from dataclasses import dataclass
+from typing import Any
+
+from cosim.errors import InputError, RunError
+from cosim.sweep.checks import inputs_digest
+from cosim.sweep.plan import RunSpec
+
+OK, SKIPPED_DONE, FAILED = "ok", "skipped-done", "failed"
+"""Statuses of a run: made now, found complete from an earlier sweep, failed."""
+
+_PROCESS_LOCK = threading.Lock()
+"""One simulation at a time in a process (libsumo), even in a multi-threaded Dask worker."""
+
+
+@dataclass(frozen=True)
+class RunOutcome:
+    """What became of a run (picklable).
+
+    Attributes:
+        spec: the run.
+        status: `OK`, `SKIPPED_DONE` or `FAILED`.
+        error: the one-line error of a failed run.
+        wall_time_s: the run's own wall time (from its summary.json), or the time the failed
+            attempt took.
+        summary: the run's summary.json, as read back from the file (None if it failed).
+    """
+
+    spec: RunSpec
+    status: str
+    error: str | None = None
+    wall_time_s: float | None = None
+    summary: dict[str, Any] | None = None
+
+
+def one_line(text: str) -> str:
+    """`text` with every run of white space (new lines included) made one space."""
+    return " ".join(text.split())
+
+
+def failed(spec: RunSpec, error: str) -> RunOutcome:
+    """The `FAILED` outcome of `spec`, its error on one line."""
+    return RunOutcome(spec, FAILED, one_line(error))
+
+
+def _complete_summary(spec: RunSpec) -> dict[str, Any] | None:
+    """The run's summary.json if it is complete and made from the spec's inputs."""
+    path = spec.run_dir / "summary.json"
+    try:
+        summary = json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, ValueError):
+        return None
+    if not isinstance(summary, dict) or summary.get("complete") is not True:
+        return None
+    if (spec.inputs_sha256 is not None
+            and inputs_digest(summary.get("inputs")) != spec.inputs_sha256):
+        return None
+    return summary
+
+
+def already_done(spec: RunSpec) -> RunOutcome | None:
+    """The `SKIPPED_DONE` outcome of a run complete in its directory from the same inputs
+    (an earlier sweep made it); None when it has to be run."""
+    summary = _complete_summary(spec)
+    if summary is None:
+        return None
+    return RunOutcome(spec, SKIPPED_DONE, None, _wall(summary), summary)
+
+
+def _wall(summary: Mapping[str, Any]) -> float | None:
+    value = summary.get("wall_time_s")
+    return float(value) if isinstance(value, int | float) else None
+
+
+def execute(spec: RunSpec) -> RunOutcome:
+    """Run one (variant, seed) into its run directory, in this process; never raises.
+
+    A run directory with a complete summary.json of the same inputs is not run again
+    (`SKIPPED_DONE`). Bad input, a failed run and any other exception give a `FAILED`
+    outcome with a one-line message.
+    """
+    with _PROCESS_LOCK:
+        start = time.perf_counter()
+        try:
+            done = already_done(spec)
+            if done is not None:
+                return done
+            from cosim.scenario import load_scenario
+            from cosim.simulation import run_scenario
+
+            scenario = load_scenario(spec.scenario, spec.overrides)
+            run_scenario(scenario, spec.run_dir, source=spec.scenario)
+            summary = json.loads((spec.run_dir / "summary.json").read_text(encoding="utf-8"))
+            if summary.get("complete") is not True:  # stopped by a signal
+                return RunOutcome(spec, FAILED, one_line(str(summary.get("reason"))),
+                                  _wall(summary))
+            return RunOutcome(spec, OK, None, _wall(summary), summary)
+        except InputError as exc:
+            error = exc.one_line()
+        except RunError as exc:
+            error = one_line(str(exc)) or "the run failed"
+        except Exception as exc:
+            error = one_line(f"{type(exc).__name__}: {exc}")
+        return RunOutcome(spec, FAILED, error, time.perf_counter() - start)
