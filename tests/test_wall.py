@@ -258,9 +258,9 @@ def test_the_rules_cover_every_package_they_name() -> None:
 
 @pytest.fixture
 def breaking_package(tmp_path: Path) -> Path:
-    """A package ``wallcase`` whose module ``onboard_like`` imports sumolib through a helper,
+    """A package ``leaky`` whose module ``onboard_like`` imports sumolib through a helper,
     and whose module ``lazy`` imports libsumo inside a function only."""
-    package = tmp_path / "wallcase"
+    package = tmp_path / "leaky"
     package.mkdir()
     (package / "__init__.py").write_text('"""A package that breaks the wall."""\n')
     (package / "helper.py").write_text("import json\n\nimport sumolib\n")
@@ -273,29 +273,29 @@ def breaking_package(tmp_path: Path) -> Path:
 
 def test_the_closure_check_reports_a_module_that_loads_sumolib_indirectly(
         breaking_package: Path) -> None:
-    found = breaches(["wallcase.onboard_like", "wallcase.clean", "wallcase.lazy"],
+    found = breaches(["leaky.onboard_like", "leaky.clean", "leaky.lazy"],
                      RULES[0].forbidden, [breaking_package, ROOT])
     assert found == {
-        "wallcase.onboard_like": [  # sumolib.net imports pyproj
-            "wallcase.onboard_like loads pyproj: "
-            "wallcase.onboard_like -> wallcase.helper -> sumolib -> sumolib.net -> pyproj",
-            "wallcase.onboard_like loads sumolib: "
-            "wallcase.onboard_like -> wallcase.helper -> sumolib"],
-        "wallcase.clean": [],
-        "wallcase.lazy": [],  # an import inside a function: for the source check
+        "leaky.onboard_like": [  # sumolib.net imports pyproj
+            "leaky.onboard_like loads pyproj: "
+            "leaky.onboard_like -> leaky.helper -> sumolib -> sumolib.net -> pyproj",
+            "leaky.onboard_like loads sumolib: "
+            "leaky.onboard_like -> leaky.helper -> sumolib"],
+        "leaky.clean": [],
+        "leaky.lazy": [],  # an import inside a function: for the source check
     }
 
 
 def test_the_source_check_reports_an_import_inside_a_function(breaking_package: Path) -> None:
     forbidden = RULES[0].forbidden
-    assert source_breaches("wallcase.lazy", forbidden, breaking_package) == [
-        "wallcase/lazy.py:2 imports libsumo"]
-    assert source_breaches("wallcase.helper", forbidden, breaking_package) == [
-        "wallcase/helper.py:3 imports sumolib"]
-    assert source_breaches("wallcase.onboard_like", ("wallcase.helper",),
-                           breaking_package) == ["wallcase/onboard_like.py:1 imports "
-                                                 "wallcase.helper"]
-    assert source_breaches("wallcase.clean", forbidden, breaking_package) == []
+    assert source_breaches("leaky.lazy", forbidden, breaking_package) == [
+        "leaky/lazy.py:2 imports libsumo"]
+    assert source_breaches("leaky.helper", forbidden, breaking_package) == [
+        "leaky/helper.py:3 imports sumolib"]
+    assert source_breaches("leaky.onboard_like", ("leaky.helper",),
+                           breaking_package) == ["leaky/onboard_like.py:1 imports "
+                                                 "leaky.helper"]
+    assert source_breaches("leaky.clean", forbidden, breaking_package) == []
 
 
 def test_the_closure_check_sees_the_chain_through_poles_gis() -> None:
