@@ -29,7 +29,7 @@ from typing import Any, Protocol
 
 from cosim.errors import InputError, RunError
 from cosim.sweep.plan import RunSpec
-from cosim.sweep.worker import RunOutcome, execute, failed, one_line
+from cosim.sweep.worker import RunOutcome, execute, failed_outcome, one_line
 
 MAX_TASKS_PER_CHILD = 25
 """Runs a local worker process does before it is replaced by a fresh one."""
@@ -82,15 +82,16 @@ class ProcessPool:
             broken.sort(key=order.__getitem__)
             if finished:
                 deaths_in_a_row = 0
-            if broken and isolate:
+            if broken and isolate:  # alone in its pool, the first broken run is the culprit
                 deaths_in_a_row += 1
-                report(failed(broken[0], "the worker process running it died "
-                                         "(a crash in SUMO or out of memory?)"))
-                broken = broken[1:]
+                culprit, *broken = broken
+                report(failed_outcome(culprit, "the worker process running it died (a crash "
+                                               "in SUMO or out of memory?)"))
                 if deaths_in_a_row >= DEATHS_BEFORE_GIVING_UP:
                     for spec in broken:
-                        report(failed(spec, f"not run: {deaths_in_a_row} worker processes "
-                                            "died in a row without finishing a run"))
+                        report(failed_outcome(spec, f"not run: {deaths_in_a_row} worker "
+                                                    "processes died in a row without "
+                                                    "finishing a run"))
                     return []
             isolate = bool(broken) and not isolate
             remaining = broken
@@ -116,7 +117,7 @@ class ProcessPool:
                     broken.append(spec)
                     continue
                 except Exception as exc:
-                    outcome = failed(spec, f"{type(exc).__name__}: {exc}")
+                    outcome = failed_outcome(spec, f"{type(exc).__name__}: {exc}")
                 finished += 1
                 report(outcome)
         except BaseException:
@@ -189,7 +190,8 @@ class DaskCluster:
                 try:
                     outcome = future.result()
                 except Exception as exc:
-                    outcome = failed(spec, f"on the Dask cluster: {type(exc).__name__}: {exc}")
+                    outcome = failed_outcome(
+                        spec, f"on the Dask cluster: {type(exc).__name__}: {exc}")
                 report(outcome)
                 future.release()
             return notes

@@ -49,7 +49,7 @@ def one_line(text: str) -> str:
     return " ".join(text.split())
 
 
-def failed(spec: RunSpec, error: str) -> RunOutcome:
+def failed_outcome(spec: RunSpec, error: str) -> RunOutcome:
     """The `FAILED` outcome of `spec`, its error on one line."""
     return RunOutcome(spec, FAILED, one_line(error))
 
