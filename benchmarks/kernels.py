@@ -84,12 +84,15 @@ def onboard_kernels(repeats: int) -> dict[str, float]:
     """Kernels of one cybercar, without SUMO."""
     from cosim.agent import CybercarAgent
     from cosim.clock import Clock
+    from cosim.compile import body_config, onboard_config
     from cosim.messages import LadarScan
     from cosim.onboard.perception import pole_detections
     from cosim.onboard.pole_matching import match_poles
     from cosim.onboard.pose_filter import PoseFilter
+    from cosim.prepare import PreparedCybercar
     from cosim.scenario import load_scenario
     from cosim.world.central import plan_path
+    from cosim.world.faults import NO_FAULTS
     from cosim.world.network import load_network
     from cosim.world.raycast import cast_fan
     from cosim.world.sensors.ladar import build_scene
@@ -106,7 +109,9 @@ def onboard_kernels(repeats: int) -> dict[str, float]:
     poles, users = crowd(x0, y0, h0, seed=7)
     database = PoleDatabase.from_poles([Pole(f"p{i}", float(x), float(y), 0.05) for i, (x, y)
                                         in enumerate(zip(poles.x_m, poles.y_m, strict=True))])
-    agent = CybercarAgent(spec, plan, clock, 1, poles, database)
+    prepared = PreparedCybercar(plan, body_config(spec), onboard_config(spec, clock, 0.05),
+                                NO_FAULTS)
+    agent = CybercarAgent(spec, prepared, clock, 1, poles, database)
     agent.depart(0.0)
     agent.users = users
     body = agent.body
@@ -173,16 +178,15 @@ def onboard_kernels(repeats: int) -> dict[str, float]:
 def sumo_kernels(warmup_s: float, repeats: int, steps: int) -> dict[str, float]:
     """One SUMO step of rush_hour after `warmup_s`, and one sync of a cybercar in it."""
     from cosim.compile import vehicle_params
+    from cosim.prepare import prepare
     from cosim.scenario import load_scenario
-    from cosim.simulation import SENSING_RADIUS_M, plan_cybercars
+    from cosim.simulation import SENSING_RADIUS_M
     from cosim.world.demand import generate_demand
-    from cosim.world.network import load_network
     from cosim.world.sumo_bridge import SumoBridge
 
     scenario = load_scenario(DEFAULT_SCENARIO, {"duration_s": warmup_s + steps * 0.1 + 60,
                                                  "cybercars.*.depart_s": 0.0})
-    network = load_network(scenario.network)
-    plan = plan_cybercars(scenario, network, None)[0]
+    plan = prepare(scenario).cybercars[0].planned
     params = vehicle_params(scenario.cybercars[0].vehicle)
     bridge = SumoBridge()
     with tempfile.TemporaryDirectory(prefix="cosim-kernels-") as work:

@@ -18,13 +18,13 @@ import numpy as np
 import pyarrow as pa
 
 from cosim.clock import Clock
-from cosim.compile import body_config, onboard_config
 from cosim.onboard.cybercar import OnboardComputer
 from cosim.onboard.localisation import PoleObservation
+from cosim.prepare import PreparedCybercar
 from cosim.scenario import CybercarSpec
 from cosim.world.central import PathFollower, PlannedPath
 from cosim.world.contacts import ContactMonitor
-from cosim.world.faults import NO_FAULTS, SensorFaults
+from cosim.world.faults import SensorFaults
 from cosim.world.road_users import RoadUsers
 from cosim.world.sensors.ladar import ScanScene, TruePoles, build_scene
 from cosim.world.vehicle import CybercarBody, placed_at_start
@@ -97,7 +97,8 @@ class CybercarAgent:
     """One cybercar: world body, onboard computer and bookkeeping."""
 
     spec: CybercarSpec
-    planned: PlannedPath
+    prepared: PreparedCybercar
+    """Its path, its body's and its software's parameters (`cosim.prepare`)."""
     clock: Clock
     seed: int
     poles: TruePoles
@@ -112,14 +113,9 @@ class CybercarAgent:
     contact_log: list[dict[str, Any]] = field(default_factory=list)
     """The collision events of this cybercar."""
     users: RoadUsers = EMPTY_ROAD
-    faults: SensorFaults = NO_FAULTS
-    """What its sensors suffer (the scenario's faults)."""
 
     def __post_init__(self) -> None:
-        diameter = (float(np.median(self.database.diameter_m))
-                    if self.database is not None and len(self.database) else 0.05)
-        self.onboard = OnboardComputer(onboard_config(self.spec, self.clock, diameter),
-                                       self.database)
+        self.onboard = OnboardComputer(self.prepared.onboard, self.database)
         self.follower = PathFollower(self.planned)
 
     @property
@@ -127,10 +123,20 @@ class CybercarAgent:
         """The cybercar's id."""
         return self.spec.id
 
+    @property
+    def planned(self) -> PlannedPath:
+        """The path it is sent, with its SUMO bookkeeping."""
+        return self.prepared.planned
+
+    @property
+    def faults(self) -> SensorFaults:
+        """What its sensors suffer (the scenario's faults)."""
+        return self.prepared.faults
+
     def depart(self, t_s: float) -> None:
         """Stand the body at the start of the path and send the path to the vehicle."""
         path = self.planned.message
-        body = body_config(self.spec, self.faults)
+        body = self.prepared.body
         start = placed_at_start(body, float(path.x_m[0]), float(path.y_m[0]),
                                 float(path.heading_rad[0]), self.seed)
         self.body = CybercarBody(body, start, self.seed, self.clock.dt_s,

@@ -16,10 +16,10 @@ from dataclasses import dataclass
 from pathlib import Path
 from xml.sax.saxutils import quoteattr
 
+from cosim.prepare import prepare
 from cosim.scenario import Scenario
-from cosim.simulation import plan_cybercars
 from cosim.world.demand import generate_demand
-from cosim.world.network import CYBERCAR_VCLASS, load_network
+from cosim.world.network import CYBERCAR_VCLASS
 from cosim.world.sumo_bridge import SumoBridge
 from cosim.world.sumo_tools import SumoError
 
@@ -47,8 +47,7 @@ def write_stand_ins(scenario: Scenario, out: Path) -> Path:
 
     A looping cybercar's route is repeated enough times to last the run.
     """
-    network = load_network(scenario.network)
-    planned = plan_cybercars(scenario, network, None)
+    planned = [car.planned for car in prepare(scenario).cybercars]
     lines = ['<routes xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance" '
              'xsi:noNamespaceSchemaLocation="http://sumo.dlr.de/xsd/routes_file.xsd">']
     types: dict[tuple[float, float, float, float, float], str] = {}

@@ -250,22 +250,16 @@ def _status(metrics: dict[str, Any]) -> str:
 
 
 def _cmd_validate(args: argparse.Namespace, console: Console) -> int:
+    from cosim.prepare import prepare
     from cosim.scenario import load_scenario
-    from cosim.simulation import check_events, check_route_files, open_network, plan_cybercars
-    from cosim.world.poles import load_layout
 
     scenario = load_scenario(args.scenario)
-    network = open_network(scenario, args.scenario)
-    check_route_files(scenario, args.scenario)
-    poles = (load_layout(scenario.poles, network, source=args.scenario)
-             if scenario.poles is not None else [])
-    planned = plan_cybercars(scenario, network, args.scenario)
-    check_events(scenario, planned, args.scenario)
-    lengths = ", ".join(f"{car.id} {p.message.length_m:.0f} m"
-                        for car, p in zip(scenario.cybercars, planned, strict=True))
-    console.print(f"{args.scenario}: valid; {len(planned)} cybercar(s)"
+    run = prepare(scenario, args.scenario)
+    lengths = ", ".join(f"{spec.id} {car.planned.message.length_m:.0f} m"
+                        for spec, car in zip(scenario.cybercars, run.cybercars, strict=True))
+    console.print(f"{args.scenario}: valid; {len(run.cybercars)} cybercar(s)"
                   + (f": {lengths}" if lengths else "")
-                  + (f"; {len(poles)} poles" if poles else ""))
+                  + (f"; {len(run.layout)} poles" if run.layout else ""))
     return EXIT_OK
 
 

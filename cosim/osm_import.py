@@ -272,8 +272,8 @@ def _netconvert(config: Path, net_file: Path, source: Path, osm: Path) -> None:
 
 def _finish(net_file: Path, out_dir: Path, name: str, spacing_m: float, seed: int,
             phases: dict[str, float]) -> ImportResult:
+    from cosim.prepare import prepare
     from cosim.scenario import load_scenario
-    from cosim.simulation import check_events, open_network, plan_cybercars
     from cosim.world.poles import gis_network
     from poles_gis.errors import PoleInputError
     from poles_gis.formats import write_geojson
@@ -297,8 +297,7 @@ def _finish(net_file: Path, out_dir: Path, name: str, spacing_m: float, seed: in
         _write_scenario(scenario, name, route, seed,
                         starter_duration_s(drawn.planned.message.length_m))
         starter = load_scenario(scenario)  # what a user runs first must work
-        check_events(starter, plan_cybercars(starter, open_network(starter, scenario),
-                                             scenario), scenario)
+        prepare(starter, scenario)
     all_edges = network.net.getEdges(withInternal=True)
     lanes_km = sum(lane.getLength() for e in all_edges if e.getFunction() == ""
                    for lane in e.getLanes()) / 1000.0

@@ -101,12 +101,12 @@ class _Route:
 
 
 def _scenario_routes(scenario_path: Path) -> list[_Route]:
+    from cosim.prepare import open_network, plan_cybercars
     from cosim.scenario import load_scenario
-    from cosim.simulation import plan_cybercars
-    from cosim.world.network import load_network
 
+    # the routes' paths only: the scenario's own layout is what these commands make or check
     scenario = load_scenario(scenario_path)
-    planned = plan_cybercars(scenario, load_network(scenario.network), scenario_path)
+    planned = plan_cybercars(scenario, open_network(scenario, scenario_path), scenario_path)
     if not planned:
         raise InputError("the scenario has no cybercars, so no routes", source=scenario_path,
                          field="cybercars")

@@ -25,8 +25,8 @@ import math
 import signal
 import threading
 import time
-import xml.etree.ElementTree as ET
 from collections.abc import Callable, Iterator
+from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
@@ -36,8 +36,8 @@ import pyarrow.parquet as pq
 
 from cosim import __version__
 from cosim.agent import NEIGHBOUR_SCHEMA, TRAJECTORY_SCHEMA, CybercarAgent, Status
-from cosim.clock import Clock
-from cosim.errors import InputError, RunError
+from cosim.compile import vehicle_params
+from cosim.errors import RunError
 from cosim.metrics.localisation import localisation_metrics
 from cosim.metrics.safety import (
     SAFETY_KEYS,
@@ -48,21 +48,16 @@ from cosim.metrics.safety import (
 )
 from cosim.metrics.tracking import cybercar_metrics, cybercar_rows
 from cosim.onboard.cybercar import STALLED
+from cosim.prepare import PreparedRun, prepare
 from cosim.results.plots import plot_localisation, plot_safety
 from cosim.results.writer import ColumnWriter, JsonlWriter, read_jsonl, write_json
 from cosim.scenario import Scenario, file_sha256, input_files
-from cosim.world.actors import Actor, ActorState, actors_of, speed_plan, time_to_reach, with_truth
-from cosim.world.central import PlannedPath, plan_path
+from cosim.world.actors import Actor, ActorState, speed_plan, time_to_reach, with_truth
 from cosim.world.demand import generate_demand
-from cosim.world.faults import poles_in_the_world, sensor_faults
 from cosim.world.live_view import CarBelief, GuiOptions, LiveView
-from cosim.world.network import RoadNetwork, load_network
-from cosim.world.poles import load_layout
 from cosim.world.sensors.ladar import TruePoles
 from cosim.world.sumo_bridge import GuiLaunch, SumoBridge, sumo_version
 from cosim.world.sumo_tools import SumoError
-from poles_gis.database import PoleDatabase
-from poles_gis.pole import Pole
 
 SENSING_RADIUS_M = 30.0
 """Radius of the context subscriptions around each cybercar [m]."""
@@ -72,107 +67,7 @@ ARRIVAL_TOLERANCE_M = 0.5
 WALL_CLOCK_FIELDS = ("wall_time_s", "real_time_factor")
 """Fields of summary.json that depend on the machine, not on the scenario and seed."""
 
-__all__ = ["TRAJECTORY_SCHEMA", "WALL_CLOCK_FIELDS", "Simulation", "plan_cybercars",
-           "run_scenario"]
-
-
-def plan_cybercars(scenario: Scenario, network: RoadNetwork, source: Path | None
-                   ) -> list[PlannedPath]:
-    """Plan every cybercar's path (this is also the semantic check of the routes).
-
-    Raises:
-        InputError: a route that does not fit the network.
-    """
-    return [plan_path(car, network, source=source, field=f"cybercars[{i}]")
-            for i, car in enumerate(scenario.cybercars)]
-
-
-def open_network(scenario: Scenario, source: Path | None) -> RoadNetwork:
-    """The scenario's network.
-
-    Raises:
-        InputError: naming the scenario file and its `network` field, when the file is not
-            a readable SUMO network.
-    """
-    try:
-        return load_network(scenario.network)
-    except InputError as exc:
-        raise InputError(f"{scenario.network}: {exc.message}", source=source,
-                         field="network") from None
-
-
-def check_route_files(scenario: Scenario, source: Path | None) -> None:
-    """Each of the scenario's own route files is a SUMO route file (well-formed XML whose
-    root is `routes`), so that SUMO does not fail on it in the middle of starting.
-
-    Raises:
-        InputError: naming the scenario file and the `demand.route_files` item.
-    """
-    for i, path in enumerate(scenario.demand.route_files):
-        field = f"demand.route_files[{i}]"
-        root = None
-        try:
-            for event, element in ET.iterparse(path, events=("start", "end")):
-                if root is None:
-                    root = element
-                elif event == "end":
-                    element.clear()  # a whole demand file need not sit in memory
-        except ET.ParseError as exc:
-            raise InputError(f"{path}: not well-formed XML ({exc})", source=source,
-                             field=field) from None
-        except OSError as exc:
-            raise InputError(f"{path}: cannot be read ({exc.strerror})", source=source,
-                             field=field) from None
-        if root is None or root.tag != "routes":
-            tag = root.tag if root is not None else "nothing"
-            raise InputError(f"{path}: not a SUMO route file (its root is <{tag}>, expected "
-                             "<routes>)", source=source, field=field)
-
-
-def check_events(scenario: Scenario, planned: list[PlannedPath],
-                 source: Path | None) -> list[Actor]:
-    """The actors of the scenario's events, placed on the planned paths (and the faults'
-    zones checked against the paths, see `check_fault_zones`).
-
-    Raises:
-        InputError: an event that does not fit its cybercar's path, a fault zone off them.
-    """
-    check_fault_zones(scenario, planned, source)
-    return actors_of(scenario.events,
-                     {c.id: p.message for c, p in zip(scenario.cybercars, planned, strict=True)},
-                     {c.id: c.vehicle.width_m for c in scenario.cybercars}, source=source)
-
-
-def check_fault_zones(scenario: Scenario, planned: list[PlannedPath],
-                      source: Path | None) -> None:
-    """Each fault zone lies on the path of a cybercar it concerns: a zone that none drives
-    through (a zone written for another network, say) would change nothing, silently.
-
-    Raises:
-        InputError: naming the fault's zone field.
-    """
-    paths = {car.id: p.message for car, p in zip(scenario.cybercars, planned, strict=True)}
-    for i, fault in enumerate(scenario.faults):
-        zone = getattr(fault, "zone", None)
-        if zone is None:
-            continue
-        who = getattr(fault, "cybercar", None)
-        concerned = [paths[who]] if who in paths else list(paths.values())
-        near = min((float(np.hypot(m.x_m - zone.x_m, m.y_m - zone.y_m).min() - zone.radius_m)
-                    for m in concerned), default=math.inf)
-        if near > 0.0:
-            whose = f"the path of cybercar {who!r}" if who in paths else "any cybercar's path"
-            raise InputError(f"the zone at ({zone.x_m:g}, {zone.y_m:g}) of radius "
-                             f"{zone.radius_m:g} m does not reach {whose} (its edge is "
-                             f"{near:.0f} m from it)", source=source,
-                             field=f"faults[{i}].zone")
-
-
-def true_poles(poles: list[Pole]) -> TruePoles:
-    """The poles as they stand in the world."""
-    xy = np.array([(p.x, p.y) for p in poles], dtype=np.float64).reshape(-1, 2)
-    radius = np.array([0.5 * p.diameter_m for p in poles], dtype=np.float64)
-    return TruePoles(xy[:, 0].copy(), xy[:, 1].copy(), radius)
+__all__ = ["TRAJECTORY_SCHEMA", "WALL_CLOCK_FIELDS", "Simulation", "run_scenario"]
 
 
 ProgressCallback = Callable[[float, float], None]
@@ -186,26 +81,27 @@ class Simulation:
 
     def __init__(self, scenario: Scenario, run_dir: Path, *, source: Path | None = None,
                  progress: ProgressCallback | None = None,
-                 phase: PhaseCallback | None = None, gui: GuiOptions | None = None) -> None:
+                 phase: PhaseCallback | None = None, gui: GuiOptions | None = None,
+                 prepared: PreparedRun | None = None) -> None:
+        """Prepare the run (`cosim.prepare`, unless `prepared` is given for `scenario`).
+
+        Raises:
+            InputError: what `prepare` finds wrong with the scenario.
+        """
+        run = prepared if prepared is not None else prepare(scenario, source)
         self.scenario = scenario
         self.run_dir = run_dir
         self.source = source
         self.progress = progress
         self.phase = phase
-        self.clock = Clock.for_step(scenario.step_length_s)
-        self.network = open_network(scenario, source)
-        check_route_files(scenario, source)
-        layout = (load_layout(scenario.poles, self.network, source=source)
-                  if scenario.poles is not None else [])
-        planned = plan_cybercars(scenario, self.network, source)
-        world_poles = poles_in_the_world(true_poles(layout), scenario.faults, scenario.seed,
-                                         tuple(p.message for p in planned))
-        database = PoleDatabase.from_poles(layout) if layout else None
-        self.cars = [CybercarAgent(spec, plan, self.clock, scenario.seed, world_poles, database,
-                                   faults=sensor_faults(scenario.faults, spec.id,
-                                                        scenario.seed))
-                     for spec, plan in zip(scenario.cybercars, planned, strict=True)]
-        self.actors = check_events(scenario, planned, source)
+        self.clock = run.clock
+        self.network = run.network
+        self.cars = [CybercarAgent(spec, car, self.clock, scenario.seed, run.world_poles,
+                                   run.database)
+                     for spec, car in zip(scenario.cybercars, run.cybercars, strict=True)]
+        self.actors = [replace(actor) for actor in run.actors]
+        layout = list(run.layout)
+        world_poles = run.world_poles
         self._actor_states: dict[str, ActorState] = {}
         self._held: set[str] = set()
         """Scripted vehicles that stand at a SUMO stop (no longer moved every step)."""
@@ -312,7 +208,7 @@ class Simulation:
             if rows.num_rows < 2:  # never drove
                 out[car.id] = dict.fromkeys(SAFETY_KEYS)
                 continue
-            params = car.spec.vehicle.to_params()
+            params = vehicle_params(car.spec.vehicle)
             ego = EgoTrack(rows["t"].to_numpy(), rows["x"].to_numpy(), rows["y"].to_numpy(),
                            rows["heading"].to_numpy(), rows["speed"].to_numpy(),
                            params.length_m, params.width_m, params.rear_axle_to_centre_m)

@@ -27,17 +27,12 @@ from cosim.geometry import FloatArray, PolylineCursor, polyline_lengths
 from cosim.messages import PathMessage
 from cosim.onboard.cybercar import OnboardComputer
 from cosim.onboard.localisation import PoleObservation
-from cosim.scenario import CybercarSpec, Fault
-from cosim.simulation import true_poles
-from cosim.world.central import plan_path
-from cosim.world.faults import NO_FAULTS, SensorFaults, poles_in_the_world
-from cosim.world.network import load_network
+from cosim.prepare import prepare
+from cosim.scenario import CybercarSpec, Fault, Scenario
 from cosim.world.physics import VehicleState
-from cosim.world.poles import load_layout
 from cosim.world.road_users import RoadUsers
 from cosim.world.sensors.ladar import TruePoles, build_scene
 from cosim.world.vehicle import CybercarBody
-from poles_gis.database import PoleDatabase
 
 
 @dataclass(frozen=True)
@@ -54,17 +49,21 @@ class TrackRun:
 
 def drive(spec: CybercarSpec, net_file: Path, poles_file: Path, duration_s: float,
           seed: int, step_length_s: float = 0.1, road_users: RoadUsers = EMPTY_ROAD,
-          faults: SensorFaults = NO_FAULTS, map_faults: Sequence[Fault] = ()) -> TrackRun:
+          faults: Sequence[Fault] = ()) -> TrackRun:
     """Drive one cybercar along its route for `duration_s` (or to the end of its path),
-    among `road_users` that stand still where they are, with `faults` in its sensors and
-    `map_faults` (missing, moved, spurious poles) in the world."""
-    clock = Clock.for_step(step_length_s)
-    network = load_network(net_file)
-    layout = load_layout(poles_file, network)
-    planned = plan_path(spec, network)
-    world = poles_in_the_world(true_poles(layout), list(map_faults), seed, (planned.message,))
-    agent = CybercarAgent(spec, planned, clock, seed, world, PoleDatabase.from_poles(layout),
-                          faults=faults)
+    among `road_users` that stand still where they are, with `faults` (a scenario's: in its
+    sensors, or missing, moved and spurious poles in the world).
+
+    Raises:
+        InputError: what `cosim.prepare` finds wrong with the route, poles or faults.
+    """
+    scenario = Scenario.model_validate({
+        "name": "track", "network": net_file, "poles": poles_file, "duration_s": duration_s,
+        "seed": seed, "step_length_s": step_length_s, "cybercars": [spec],
+        "faults": list(faults)})
+    run = prepare(scenario)
+    clock = run.clock
+    agent = CybercarAgent(spec, run.cybercars[0], clock, seed, run.world_poles, run.database)
     agent.depart(0.0)
     agent.users = road_users
     columns: list[list[object]] = [[] for _ in TRAJECTORY_SCHEMA.names]

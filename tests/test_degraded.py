@@ -2,20 +2,26 @@
 when it can again."""
 
 import numpy as np
+from pydantic import TypeAdapter
 
-from cosim.scenario import CybercarSpec
+from cosim.scenario import CybercarSpec, Fault
 from cosim.track import drive
-from cosim.world.faults import SensorFaults
 from tests.conftest import STRAIGHT_NET
+
+
+def faults(*specs: dict[str, object]) -> list[Fault]:
+    return [TypeAdapter(Fault).validate_python(f) for f in specs]
+
+
+LADAR_OUT_20_40 = {"type": "ladar_dropout", "window": {"start_s": 20.0, "end_s": 40.0}}
 
 
 def test_a_silent_scanner_stops_the_cybercar_comfortably_until_scans_return() -> None:
     spec = CybercarSpec.model_validate({
         "id": "cc", "route": {"edges": ["road"]}, "cruise_speed_mps": 4.0,
         "localisation": {"mode": "ekf"}, "anticollision": {"enabled": True}})
-    faults = SensorFaults(ladar_dropouts_s=((20.0, 40.0),))
     run = drive(spec, STRAIGHT_NET, STRAIGHT_NET.parent / "poles.geojson", 60.0, 1,
-                faults=faults)
+                faults=faults(LADAR_OUT_20_40))
     t = np.asarray(run.trajectory["t"].to_pylist())
     v = np.asarray(run.trajectory["speed"].to_pylist())
     before = v[(t > 15.0) & (t < 20.0)]
@@ -37,21 +43,20 @@ def test_without_anticollision_there_is_no_corridor_to_watch() -> None:
         "id": "cc", "route": {"edges": ["road"]}, "cruise_speed_mps": 4.0,
         "localisation": {"mode": "ekf"}, "anticollision": {"enabled": False}})
     run = drive(spec, STRAIGHT_NET, STRAIGHT_NET.parent / "poles.geojson", 40.0, 1,
-                faults=SensorFaults(ladar_dropouts_s=((20.0, 40.0),)))
+                faults=faults(LADAR_OUT_20_40))
     t = np.asarray(run.trajectory["t"].to_pylist())
     v = np.asarray(run.trajectory["speed"].to_pylist())
     assert v[(t > 27.0) & (t < 40.0)].min() > 3.5
 
 
 def test_a_stuck_gyro_is_found_out_and_the_cybercar_stops_on_its_path() -> None:
-    from cosim.world.faults import SensorFaults as Faults
     from tests.conftest import TINY_NET
 
     spec = CybercarSpec.model_validate({
         "id": "cc", "route": {"edges": ["n2p", "p2q", "q2r", "r2n"], "loop": True},
         "cruise_speed_mps": 3.0, "localisation": {"mode": "ekf"}})
     run = drive(spec, TINY_NET, TINY_NET.parent / "poles.geojson", 90.0, 1,
-                faults=Faults(gyro_stuck_s=((20.0, 1e9),)))
+                faults=faults({"type": "gyro_stuck", "window": {"start_s": 20.0, "end_s": 1e9}}))
     t = np.asarray(run.trajectory["t"].to_pylist())
     v = np.asarray(run.trajectory["speed"].to_pylist())
     assert v[(t > 15.0) & (t < 20.0)].max() > 2.5  # driving when the gyro sticks
@@ -71,16 +76,10 @@ def position_std(run: "object") -> np.ndarray:
     return np.sqrt(0.5 * (a + b) + np.sqrt(0.25 * (a - b) ** 2 + c * c))
 
 
-def road_works(centre_x: float, radius_m: float) -> tuple[SensorFaults, list]:
+def road_works(centre_x: float, radius_m: float) -> list[Fault]:
     """Poles gone and GPS hidden within a zone of the straight road (poles every 50 m)."""
-    from pydantic import TypeAdapter
-
-    from cosim.scenario import Fault
-    from cosim.world.sensors.gps import OutageZone
-
     zone = {"x_m": centre_x, "y_m": 0.0, "radius_m": radius_m}
-    return (SensorFaults(gps_outage_zones=(OutageZone(centre_x, 0.0, radius_m),)),
-            [TypeAdapter(Fault).validate_python({"type": "poles_missing", "zone": zone})])
+    return faults({"type": "gps_outage", "zone": zone}, {"type": "poles_missing", "zone": zone})
 
 
 EKF = CybercarSpec.model_validate({"id": "cc", "route": {"edges": ["road"]},
@@ -88,9 +87,9 @@ EKF = CybercarSpec.model_validate({"id": "cc", "route": {"edges": ["road"]},
 
 
 def test_an_uncertain_pose_slows_the_cybercar_until_the_next_pole() -> None:
-    sensors, world = road_works(400.0, 100.0)  # no pole, no GPS from x = 300 m to 500 m
+    works = road_works(400.0, 100.0)  # no pole, no GPS from x = 300 m to 500 m
     run = drive(EKF, STRAIGHT_NET, STRAIGHT_NET.parent / "poles.geojson", 200.0, 1,
-                faults=sensors, map_faults=world)
+                faults=works)
     t = np.asarray(run.trajectory["t"].to_pylist())
     v = np.asarray(run.trajectory["speed"].to_pylist())
     std = position_std(run)
@@ -108,9 +107,9 @@ def test_an_uncertain_pose_slows_the_cybercar_until_the_next_pole() -> None:
 
 
 def test_a_pose_too_uncertain_to_drive_on_stops_the_cybercar_in_its_lane() -> None:
-    sensors, world = road_works(300.0, 200.0)  # no pole, no GPS beyond x = 100 m
+    works = road_works(300.0, 200.0)  # no pole, no GPS beyond x = 100 m
     run = drive(EKF, STRAIGHT_NET, STRAIGHT_NET.parent / "poles.geojson", 200.0, 1,
-                faults=sensors, map_faults=world)
+                faults=works)
     t = np.asarray(run.trajectory["t"].to_pylist())
     v = np.asarray(run.trajectory["speed"].to_pylist())
     std = position_std(run)
@@ -127,14 +126,9 @@ def test_a_pose_too_uncertain_to_drive_on_stops_the_cybercar_in_its_lane() -> No
 
 
 def test_spurious_reflectors_move_no_estimate() -> None:
-    from pydantic import TypeAdapter
-
-    from cosim.scenario import Fault
-
-    signs = [TypeAdapter(Fault).validate_python({"type": "spurious_reflectors",
-                                                  "per_km": 50, "offset_m": 2.0})]
+    signs = faults({"type": "spurious_reflectors", "per_km": 50, "offset_m": 2.0})
     runs = [drive(EKF, STRAIGHT_NET, STRAIGHT_NET.parent / "poles.geojson", 140.0, 2,
-                  map_faults=m) for m in ([], signs)]
+                  faults=m) for m in ([], signs)]
     errors = []
     for run in runs:
         table = run.trajectory

@@ -7,8 +7,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from cosim.prepare import plan_cybercars
 from cosim.scenario import load_scenario
-from cosim.simulation import plan_cybercars
 from cosim.world.network import load_network
 from tests.conftest import NETWORKS, OLD_TOWN_NET, SCENARIOS, STRAIGHT_NET
 from tests.test_cli import cosim, one_error_line

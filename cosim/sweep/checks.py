@@ -40,7 +40,6 @@ class VariantChecker:
         except InputError as exc:
             self.base_error = exc
         self.semantics: dict[str, InputError | None] = {}
-        self.networks: dict[Path, Any] = {}
         self.file_sha: dict[Path, str] = {}
 
     def _load(self, overrides: Mapping[str, Any]) -> Any:
@@ -96,22 +95,17 @@ class VariantChecker:
         return InputError(exc.one_line(), field=set_options(params))
 
     def _semantic_error(self, scenario: Any) -> InputError | None:
-        """Routes and pole layout against the network, once per distinct content."""
-        from cosim.simulation import plan_cybercars
-        from cosim.world.network import load_network
-        from cosim.world.poles import load_layout
+        """Every check of a run (`cosim.prepare`), once per distinct scenario but for its
+        seed (the checks do not depend on it)."""
+        from cosim.prepare import prepare
 
         dump = scenario.model_dump(mode="json")
-        key = json.dumps([dump["network"], dump["poles"], dump["cybercars"]], sort_keys=True)
+        dump.pop("seed", None)
+        key = json.dumps(dump, sort_keys=True)
         if key not in self.semantics:
             error = None
             try:
-                if scenario.network not in self.networks:
-                    self.networks[scenario.network] = load_network(scenario.network)
-                network = self.networks[scenario.network]
-                if scenario.poles is not None:
-                    load_layout(scenario.poles, network, source=self.path)
-                plan_cybercars(scenario, network, self.path)
+                prepare(scenario, self.path)
             except InputError as exc:
                 error = exc
             self.semantics[key] = error

@@ -1,0 +1,207 @@
+"""Everything a run needs, checked once: `prepare(scenario)` runs every semantic check of a
+scenario against its network and files, and returns one frozen record that the run, the
+`validate` command, the sweep's up-front check, the OSM import, the pole tools, the test
+track and the SUMO-alone baseline all start from. A check that passes here does not fail
+later in the run.
+
+The checks, in order: the network is a SUMO network; the scenario's own route files are SUMO
+route files; the pole layout reads and belongs to the network; every cybercar's route is
+drivable and its path planned; every event fits its cybercar's path and every fault zone
+lies on a path it concerns.
+"""
+
+from __future__ import annotations
+
+import math
+import xml.etree.ElementTree as ET
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from cosim.clock import Clock
+from cosim.compile import body_config, onboard_config
+from cosim.errors import InputError
+from cosim.onboard.cybercar import OnboardConfig
+from cosim.scenario import Scenario
+from cosim.world.actors import Actor, actors_of
+from cosim.world.central import PlannedPath, plan_path
+from cosim.world.faults import SensorFaults, poles_in_the_world, sensor_faults
+from cosim.world.network import RoadNetwork, load_network
+from cosim.world.poles import load_layout
+from cosim.world.sensors.ladar import TruePoles
+from cosim.world.vehicle import BodyConfig
+from poles_gis.database import PoleDatabase
+from poles_gis.pole import Pole
+
+
+@dataclass(frozen=True)
+class PreparedCybercar:
+    """One cybercar, ready to depart.
+
+    Attributes:
+        planned: the path central management sends it, with its SUMO bookkeeping.
+        body: its true vehicle and sensors (with their faults).
+        onboard: what its onboard software is configured with.
+        faults: what its sensors suffer.
+    """
+
+    planned: PlannedPath
+    body: BodyConfig
+    onboard: OnboardConfig
+    faults: SensorFaults
+
+
+@dataclass(frozen=True)
+class PreparedRun:
+    """A scenario checked against its network and files, with everything built from it.
+
+    Attributes:
+        scenario: the scenario.
+        source: the file it was read from (for error messages), if any.
+        clock: the base clock and SUMO's step.
+        network: the road network.
+        layout: the pole layout as the cybercars' database has it.
+        database: that database (None without a layout).
+        world_poles: the reflectors as they stand in the world (after the map faults).
+        cybercars: per cybercar of the scenario, in its order.
+        actors: the scripted actors of its events, before their triggers: a run works on
+            copies of them.
+    """
+
+    scenario: Scenario
+    source: Path | None
+    clock: Clock
+    network: RoadNetwork
+    layout: tuple[Pole, ...]
+    database: PoleDatabase | None
+    world_poles: TruePoles
+    cybercars: tuple[PreparedCybercar, ...]
+    actors: tuple[Actor, ...]
+
+
+def prepare(scenario: Scenario, source: Path | None = None) -> PreparedRun:
+    """Check `scenario` against its network and files, and build what a run starts from.
+
+    Raises:
+        InputError: the first check that fails, naming the file, the field and what was
+            expected.
+    """
+    clock = Clock.for_step(scenario.step_length_s)
+    network = open_network(scenario, source)
+    check_route_files(scenario, source)
+    layout = (tuple(load_layout(scenario.poles, network, source=source))
+              if scenario.poles is not None else ())
+    planned = plan_cybercars(scenario, network, source)
+    actors = tuple(check_events(scenario, planned, source))
+    world_poles = poles_in_the_world(true_poles(list(layout)), scenario.faults, scenario.seed,
+                                     tuple(p.message for p in planned))
+    database = PoleDatabase.from_poles(list(layout)) if layout else None
+    diameter = (float(np.median(database.diameter_m))
+                if database is not None and len(database) else 0.05)
+    cars = []
+    for spec, plan in zip(scenario.cybercars, planned, strict=True):
+        faults = sensor_faults(scenario.faults, spec.id, scenario.seed)
+        cars.append(PreparedCybercar(plan, body_config(spec, faults),
+                                     onboard_config(spec, clock, diameter), faults))
+    return PreparedRun(scenario, source, clock, network, layout, database, world_poles,
+                       tuple(cars), actors)
+
+
+def plan_cybercars(scenario: Scenario, network: RoadNetwork, source: Path | None
+                   ) -> list[PlannedPath]:
+    """Plan every cybercar's path (this is also the semantic check of the routes).
+
+    Raises:
+        InputError: a route that does not fit the network.
+    """
+    return [plan_path(car, network, source=source, field=f"cybercars[{i}]")
+            for i, car in enumerate(scenario.cybercars)]
+
+
+def open_network(scenario: Scenario, source: Path | None) -> RoadNetwork:
+    """The scenario's network.
+
+    Raises:
+        InputError: naming the scenario file and its `network` field, when the file is not
+            a readable SUMO network.
+    """
+    try:
+        return load_network(scenario.network)
+    except InputError as exc:
+        raise InputError(f"{scenario.network}: {exc.message}", source=source,
+                         field="network") from None
+
+
+def check_route_files(scenario: Scenario, source: Path | None) -> None:
+    """Each of the scenario's own route files is a SUMO route file (well-formed XML whose
+    root is `routes`), so that SUMO does not fail on it in the middle of starting.
+
+    Raises:
+        InputError: naming the scenario file and the `demand.route_files` item.
+    """
+    for i, path in enumerate(scenario.demand.route_files):
+        field = f"demand.route_files[{i}]"
+        root = None
+        try:
+            for event, element in ET.iterparse(path, events=("start", "end")):
+                if root is None:
+                    root = element
+                elif event == "end":
+                    element.clear()  # a whole demand file need not sit in memory
+        except ET.ParseError as exc:
+            raise InputError(f"{path}: not well-formed XML ({exc})", source=source,
+                             field=field) from None
+        except OSError as exc:
+            raise InputError(f"{path}: cannot be read ({exc.strerror})", source=source,
+                             field=field) from None
+        if root is None or root.tag != "routes":
+            tag = root.tag if root is not None else "nothing"
+            raise InputError(f"{path}: not a SUMO route file (its root is <{tag}>, expected "
+                             "<routes>)", source=source, field=field)
+
+
+def check_events(scenario: Scenario, planned: list[PlannedPath],
+                 source: Path | None) -> list[Actor]:
+    """The actors of the scenario's events, placed on the planned paths (and the faults'
+    zones checked against the paths, see `check_fault_zones`).
+
+    Raises:
+        InputError: an event that does not fit its cybercar's path, a fault zone off them.
+    """
+    check_fault_zones(scenario, planned, source)
+    return actors_of(scenario.events,
+                     {c.id: p.message for c, p in zip(scenario.cybercars, planned, strict=True)},
+                     {c.id: c.vehicle.width_m for c in scenario.cybercars}, source=source)
+
+
+def check_fault_zones(scenario: Scenario, planned: list[PlannedPath],
+                      source: Path | None) -> None:
+    """Each fault zone lies on the path of a cybercar it concerns: a zone that none drives
+    through (a zone written for another network, say) would change nothing, silently.
+
+    Raises:
+        InputError: naming the fault's zone field.
+    """
+    paths = {car.id: p.message for car, p in zip(scenario.cybercars, planned, strict=True)}
+    for i, fault in enumerate(scenario.faults):
+        zone = getattr(fault, "zone", None)
+        if zone is None:
+            continue
+        who = getattr(fault, "cybercar", None)
+        concerned = [paths[who]] if who in paths else list(paths.values())
+        near = min((float(np.hypot(m.x_m - zone.x_m, m.y_m - zone.y_m).min() - zone.radius_m)
+                    for m in concerned), default=math.inf)
+        if near > 0.0:
+            whose = f"the path of cybercar {who!r}" if who in paths else "any cybercar's path"
+            raise InputError(f"the zone at ({zone.x_m:g}, {zone.y_m:g}) of radius "
+                             f"{zone.radius_m:g} m does not reach {whose} (its edge is "
+                             f"{near:.0f} m from it)", source=source,
+                             field=f"faults[{i}].zone")
+
+
+def true_poles(poles: list[Pole]) -> TruePoles:
+    """The poles as they stand in the world."""
+    xy = np.array([(p.x, p.y) for p in poles], dtype=np.float64).reshape(-1, 2)
+    radius = np.array([0.5 * p.diameter_m for p in poles], dtype=np.float64)
+    return TruePoles(xy[:, 0].copy(), xy[:, 1].copy(), radius)
