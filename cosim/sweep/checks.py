@@ -1,7 +1,8 @@
 """Validation of the variants of a sweep, and the digest of each run's inputs.
 
 Before anything runs, the scenario and every variant are validated like ``cosim validate``
-does (schema, routes, pole layout); a bad field path or value is an `InputError` naming the
+does (the schema, then every check of `cosim.prepare.prepare`: network, route files, pole
+layout, routes, events, fault zones); a bad field path or value is an `InputError` naming the
 ``--set`` option at fault, or the scenario file when the fault is its own. The digest of a
 run's inputs (`inputs_digest` of the ``inputs`` its summary.json will hold) lets a later
 sweep recognise a complete run of the same inputs.
