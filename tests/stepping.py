@@ -1,9 +1,9 @@
 """`cosim run` in a child process, and a wait until it is stepping (not a fixed sleep).
 
-The child draws its progress bar as on a terminal (rich's ``TTY_COMPATIBLE``), so that its
-standard output says how far the run is: a simulated time above zero means the stepping
-loop has begun, where Ctrl-C, SIGTERM or a closed sumo-gui window stop the run at the end
-of a step.
+The child draws its progress bar as on a terminal (rich's ``TTY_COMPATIBLE``, and
+``FORCE_COLOR`` for older releases of rich), so that its standard output says how far the
+run is: a simulated time above zero means the stepping loop has begun, where Ctrl-C,
+SIGTERM or a closed sumo-gui window stop the run at the end of a step.
 """
 
 from __future__ import annotations
@@ -25,8 +25,8 @@ def start_run(scenario: Path, *args: str, env: Mapping[str, str] | None = None
               ) -> subprocess.Popen[str]:
     """``cosim run SCENARIO ARGS`` in a child process that shows its progress bar on its
     standard output (a pipe: read it with `wait_until_stepping`, then `communicate`)."""
-    child_env = {**os.environ, "TTY_COMPATIBLE": "1", "TERM": "xterm", "COLUMNS": "120",
-                 **(env or {})}
+    child_env = {**os.environ, "TTY_COMPATIBLE": "1", "FORCE_COLOR": "1", "TERM": "xterm",
+                 "COLUMNS": "120", **(env or {})}
     return subprocess.Popen([sys.executable, "-m", "cosim.cli", "run", str(scenario), *args],
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
                             env=child_env)
