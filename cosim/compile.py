@@ -3,7 +3,9 @@ the user's names, defaults) into what the models run on (SI units, radians).
 
 The runtime parameter classes of the world (physics, sensors) and of the onboard software
 (localisation, guidance, control) take every value from here; a default a scenario field
-has lives in the schema only (`cosim.scenario`).
+has lives in the schema only (`cosim.scenario`). Those classes have no defaults for what a
+scenario can say: their few remaining defaults are internal constants that no scenario field
+sets (`tests/test_compile.py` holds them to that list).
 """
 
 from __future__ import annotations
@@ -34,7 +36,6 @@ from cosim.world.vehicle import BodyConfig
 def vehicle_params(spec: VehicleSpec) -> VehicleParams:
     """The true vehicle's geometry and actuator limits in SI units (radians)."""
     return VehicleParams(
-
         wheelbase_m=spec.wheelbase_m,
         length_m=spec.length_m,
         width_m=spec.width_m,

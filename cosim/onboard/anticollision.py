@@ -43,7 +43,9 @@ from cosim.onboard.obstacles import Obstacle, ScanPoints
 
 @dataclass(frozen=True, slots=True)
 class AnticollisionConfig:
-    """Parameters of the anticollision law."""
+    """Parameters of the anticollision law (built by `cosim.compile` from the scenario's
+    `AnticollisionSpec` and the vehicle; `moving_above_mps` and `min_hits` are not scenario
+    fields)."""
 
     enabled: bool
     half_width_m: float
@@ -64,22 +66,22 @@ class AnticollisionConfig:
     """How far ahead obstacles are considered [m]."""
     prediction_s: float
     """How far ahead moving obstacles' tracks are continued [s]."""
+    restart_delay_s: float
+    """Time the corridor must stay clear before a stopped vehicle moves off [s]."""
+    scan_timeout_s: float
+    """With no scan for this long the vehicle stops until scans come back [s]."""
+    proximity_groups: tuple[str, ...]
+    """Which way each transducer of the proximity ring faces (`front`, `left`, `right`,
+    `rear`), in the order of its readings; empty without a ring."""
+    proximity_hold_m: float
+    """A stopped vehicle does not move off while the ring reads nearer than this ahead or
+    beside it [m]."""
+    proximity_stop_m: float
+    """A moving vehicle stops when the ring reads nearer than this ahead of it [m]."""
     moving_above_mps: float = 0.3
     """Tracks slower than this are taken as standing still."""
     min_hits: int = 2
     """Scans a track needs before its velocity is trusted."""
-    restart_delay_s: float = 1.0
-    """Time the corridor must stay clear before a stopped vehicle moves off [s]."""
-    scan_timeout_s: float = 0.35
-    """With no scan for this long the vehicle stops until scans come back [s]."""
-    proximity_groups: tuple[str, ...] = ()
-    """Which way each transducer of the proximity ring faces (`front`, `left`, `right`,
-    `rear`), in the order of its readings; empty without a ring."""
-    proximity_hold_m: float = 0.4
-    """A stopped vehicle does not move off while the ring reads nearer than this ahead or
-    beside it [m]."""
-    proximity_stop_m: float = 0.25
-    """A moving vehicle stops when the ring reads nearer than this ahead of it [m]."""
 
 
 BRAKE_START_FRACTION = 0.5

@@ -75,11 +75,11 @@ class OnboardConfig:
     planner: PlannerConfig
     controller: ControllerConfig
     base_rate_hz: int
-    tracker: TrackerConfig | None = None
+    tracker: TrackerConfig | None
     """Obstacle tracking (None when anticollision is off)."""
-    planning_divider: int = 3
+    planning_divider: int
     """Perception and target planning run every `planning_divider` ticks (10 Hz at 30 Hz)."""
-    progress: ProgressConfig | None = None
+    progress: ProgressConfig | None
     """The progress watchdog (None: off)."""
 
 

@@ -47,14 +47,16 @@ class PlannerConfig:
     """Shortest lookahead [m]."""
     lookahead_time_s: float
     """Lookahead per unit of speed [s]."""
-    lead_time_s: float = 0.0
+    lead_time_s: float
     """Extra lookahead per unit of speed for the steering's response [s]."""
-    speed_preview_s: float = 0.5
-    """How far ahead (in time at the current speed) the allowed speed is read [s]."""
-    arrival_tolerance_m: float = 0.05
-    """Distance to the end of an open path under which the path counts as done [m]."""
-    anticollision: AnticollisionConfig | None = None
+    anticollision: AnticollisionConfig | None
     """The obstacle law; None: obstacles are ignored."""
+    speed_preview_s: float = 0.5
+    """How far ahead (in time at the current speed) the allowed speed is read [s] (not a
+    scenario field)."""
+    arrival_tolerance_m: float = 0.05
+    """Distance to the end of an open path under which the path counts as done [m] (not a
+    scenario field)."""
 
 
 @dataclass(frozen=True, slots=True)

@@ -128,11 +128,11 @@ TRUSTED = Integrity(Trust.FULL)
 class IntegrityConfig:
     """Integrity monitoring of a filter localiser (see `scenario.IntegritySpec`)."""
 
-    caution_position_std_m: float = 0.2
-    stop_position_std_m: float = 0.3
-    caution_speed_mps: float = 1.0
-    window: int = 10
-    max_outside_gate: int = 5
+    caution_position_std_m: float
+    stop_position_std_m: float
+    caution_speed_mps: float
+    window: int
+    max_outside_gate: int
 
 
 @dataclass(frozen=True, slots=True)
@@ -147,7 +147,7 @@ class LocalisationConfig:
     relocalise_after_scans: int
     initial_position_std_m: float
     initial_heading_std_rad: float
-    integrity: IntegrityConfig | None = None
+    integrity: IntegrityConfig | None
     """Integrity monitoring (None: only an untrusted gyro stops the vehicle)."""
 
 

@@ -54,7 +54,8 @@ X, Y, PSI, OMEGA, BIAS, SCALE, EX, EY, GYRO_SCALE = range(N)
 
 @dataclass(frozen=True, slots=True)
 class FilterModel:
-    """Noise model of the filter, SI units."""
+    """Noise model of the filter, SI units (built by `cosim.compile` from the scenario's
+    `FilterModelSpec`)."""
 
     wheelbase_m: float
     steering_noise_rad: float
@@ -69,6 +70,8 @@ class FilterModel:
     gps_bias_time_constant_s: float
     gps_noise_std_m: float
     gps_period_s: float = 1.0
+    """Time between GPS fixes the filter assumes [s]: the receiver's 1 Hz, not a scenario
+    field."""
 
 
 @dataclass(frozen=True, slots=True)

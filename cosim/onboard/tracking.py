@@ -94,13 +94,14 @@ class ControllerConfig:
     """Largest lateral acceleration of the curvature commanded [m/s^2]."""
     max_accel_mps2: float
     max_brake_mps2: float
-    anticollision: AnticollisionConfig | None = None
+    anticollision: AnticollisionConfig | None
     """The obstacle law the speed loop brakes by (None: off)."""
-    hold_brake_mps2: float = 1.0
-    """Braking command that holds the vehicle at standstill [m/s^2]."""
-    end_brake_mps2: float = 0.8
+    end_brake_mps2: float
     """The constant deceleration that lands the vehicle on the end of its path takes over
     from the speed loop once it exceeds this [m/s^2]."""
+    hold_brake_mps2: float = 1.0
+    """Braking command that holds the vehicle at standstill [m/s^2] (not a scenario
+    field)."""
 
 
 @dataclass(frozen=True, slots=True)

@@ -28,29 +28,30 @@ from cosim.geometry import arc_move
 
 @dataclass(frozen=True, slots=True)
 class VehicleParams:
-    """Geometry and actuator limits of a cybercar (defaults: a golf-cart class vehicle)."""
+    """Geometry and actuator limits of a cybercar (built by `cosim.compile` from the
+    scenario's `VehicleSpec`, which holds the defaults)."""
 
-    wheelbase_m: float = 1.65
+    wheelbase_m: float
     """Distance from the rear axle M to the front axle [m]."""
-    length_m: float = 2.4
+    length_m: float
     """Overall length, bumper to bumper [m]."""
-    width_m: float = 1.2
+    width_m: float
     """Overall width [m]."""
-    rear_overhang_m: float = 0.35
+    rear_overhang_m: float
     """Distance from the rear bumper to the rear axle [m]."""
-    max_steer_rad: float = math.radians(35.0)
+    max_steer_rad: float
     """Mechanical steering limit, either side [rad]."""
-    max_steer_rate_radps: float = math.radians(60.0)
+    max_steer_rate_radps: float
     """Steering motor rate limit [rad/s]."""
-    steer_time_constant_s: float = 0.08
+    steer_time_constant_s: float
     """First-order lag of the steering motor [s]."""
-    max_accel_mps2: float = 1.5
+    max_accel_mps2: float
     """Traction limit [m/s^2]."""
-    max_brake_mps2: float = 4.0
+    max_brake_mps2: float
     """Braking limit (emergency brake) [m/s^2], positive."""
-    accel_time_constant_s: float = 0.25
+    accel_time_constant_s: float
     """First-order lag of traction and brakes [s]."""
-    max_speed_mps: float = 5.0
+    max_speed_mps: float
     """Top speed [m/s]."""
 
     @property

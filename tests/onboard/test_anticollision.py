@@ -30,7 +30,9 @@ from tests.conftest import STRAIGHT_NET
 CONFIG = AnticollisionConfig(enabled=True, half_width_m=0.6, front_m=2.05, rear_m=0.35,
                              margin_m=0.4,
                              min_distance_m=1.5, reaction_time_s=0.3, braking_mps2=2.5,
-                             range_m=20.0, prediction_s=3.0)
+                             range_m=20.0, prediction_s=3.0, restart_delay_s=1.0,
+                             scan_timeout_s=0.35, proximity_groups=(), proximity_hold_m=0.4,
+                             proximity_stop_m=0.25)
 
 
 def straight(length: float = 100.0) -> PathMessage:

@@ -10,7 +10,8 @@ from cosim.messages import PathMessage
 from cosim.onboard.guidance import PlannerConfig, TargetPlanner
 from cosim.onboard.localisation import PoseEstimate
 
-CONFIG = PlannerConfig(lookahead_min_m=1.5, lookahead_time_s=0.5)
+CONFIG = PlannerConfig(lookahead_min_m=1.5, lookahead_time_s=0.5, lead_time_s=0.0,
+                       anticollision=None)
 
 
 def straight_path(length: float = 50.0, speed: float = 4.0) -> PathMessage:

@@ -15,10 +15,11 @@ from cosim.onboard.obstacles import (
     obstacle_points,
 )
 from cosim.world.road_users import RoadUsers
-from cosim.world.sensors.ladar import Ladar, LadarParams, TruePoles, build_scene
+from cosim.world.sensors.ladar import Ladar, TruePoles, build_scene
+from tests import specs
 from tests.world.sensors.test_ladar import users
 
-PARAMS = LadarParams(mount_x_m=2.0)
+PARAMS = specs.ladar(mount_x_m=2.0)
 POSE = PoseEstimate(0.0, 0.0, 0.0, 0.0)
 NO_POLES = TruePoles(np.zeros(0), np.zeros(0), np.zeros(0))
 

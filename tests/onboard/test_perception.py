@@ -7,7 +7,8 @@ import pytest
 
 from cosim.messages import LadarScan
 from cosim.onboard.perception import pole_detections
-from cosim.world.sensors.ladar import Ladar, LadarParams, TruePoles, build_scene
+from cosim.world.sensors.ladar import Ladar, TruePoles, build_scene
+from tests import specs
 from tests.world.sensors.test_ladar import users
 
 STEP = math.radians(0.25)
@@ -44,7 +45,7 @@ def test_non_reflective_returns_are_not_poles() -> None:
 
 @pytest.mark.parametrize(("distance", "side"), [(3.0, 0.5), (7.0, -2.0), (11.0, 3.0)])
 def test_detections_of_a_ray_cast_pole_locate_its_centre(distance: float, side: float) -> None:
-    params = LadarParams(range_noise_m=0.0, range_resolution_m=0.0, mount_x_m=0.0)
+    params = specs.ladar(range_noise_m=0.0, range_resolution_m=0.0, mount_x_m=0.0)
     poles = TruePoles(np.array([distance]), np.array([side]), np.array([0.025]))
     scan = Ladar(params, np.random.default_rng(0)).scan(
         0.0, 0.0, 0.0, 0.0, build_scene(0.0, 0.0, 25.0, poles, users()))

@@ -15,11 +15,12 @@ from cosim.scenario import VehicleSpec
 from cosim.world.contacts import ContactMonitor
 from cosim.world.physics import VehicleState
 from cosim.world.raycast import NO_HIT, cast, cast_fan
-from cosim.world.sensors.ladar import LadarParams, build_scene
+from cosim.world.sensors.ladar import build_scene
+from tests import specs
 from tests.world.sensors.test_ladar import poles, scan, users
 
 PARAMS = vehicle_params(VehicleSpec())
-EXACT = LadarParams(range_noise_m=0.0, range_resolution_m=0.0)
+EXACT = specs.ladar(range_noise_m=0.0, range_resolution_m=0.0)
 
 DEGENERATE = users(
     persons=[(6.0, 2.0, 0.0), (8.0, -1.0, 0.25), (8.0, -1.0, 0.25)],

@@ -7,15 +7,16 @@ import numpy as np
 import pytest
 from pydantic import TypeAdapter, ValidationError
 
-from cosim.compile import body_config
+from cosim.compile import body_config, gps_params, gyro_params
 from cosim.scenario import CybercarSpec, Fault
 from cosim.world.faults import NO_FAULTS, poles_in_the_world, sensor_faults
 from cosim.world.physics import VehicleState
 from cosim.world.sensors import sensor_rng
-from cosim.world.sensors.gps import Gps, GpsParams
-from cosim.world.sensors.gyro import Gyro, GyroParams
+from cosim.world.sensors.gps import Gps
+from cosim.world.sensors.gyro import Gyro
 from cosim.world.sensors.ladar import TruePoles
 from cosim.world.vehicle import CybercarBody
+from tests import specs
 
 FAULTS = TypeAdapter(list[Fault])
 
@@ -40,11 +41,11 @@ def test_a_gps_outage_needs_a_window_or_a_zone() -> None:
 
 
 def test_multipath_moves_every_fix_of_its_window_by_the_jump() -> None:
-    jump = sensor_faults(faults({"type": "gps_multipath", "window": {"start_s": 10,
-                                                                      "end_s": 20},
-                                 "jump_m": 15.0, "direction_deg": 90.0}), "cc").gps_jumps
-    clean = Gps(GpsParams(), np.random.default_rng(4))
-    faulty = Gps(GpsParams(jumps=jump), np.random.default_rng(4))
+    multipath = sensor_faults(faults({"type": "gps_multipath", "window": {"start_s": 10,
+                                                                           "end_s": 20},
+                                      "jump_m": 15.0, "direction_deg": 90.0}), "cc")
+    clean = Gps(gps_params(specs.cybercar()), np.random.default_rng(4))
+    faulty = Gps(gps_params(specs.cybercar(), multipath), np.random.default_rng(4))
     for t in range(30):
         clean.measure(float(t), 100.0, 50.0)
         faulty.measure(float(t), 100.0, 50.0)
@@ -56,8 +57,11 @@ def test_multipath_moves_every_fix_of_its_window_by_the_jump() -> None:
 
 
 def test_a_stuck_gyro_repeats_its_last_reading_then_recovers() -> None:
-    clean = Gyro(GyroParams(), 1 / 30, np.random.default_rng(2))
-    stuck = Gyro(GyroParams(stuck_s=((1.0, 2.0),)), 1 / 30, np.random.default_rng(2))
+    stuck_1_2 = sensor_faults(faults({"type": "gyro_stuck",
+                                      "window": {"start_s": 1.0, "end_s": 2.0}}), "cc")
+    assert stuck_1_2.gyro_stuck_s == ((1.0, 2.0),)
+    clean = Gyro(gyro_params(specs.cybercar()), 1 / 30, np.random.default_rng(2))
+    stuck = Gyro(gyro_params(specs.cybercar(), stuck_1_2), 1 / 30, np.random.default_rng(2))
     values = []
     for k in range(90):
         t = k / 30
@@ -181,7 +185,7 @@ def test_reflective_jackets_are_worn_by_a_seeded_fraction_of_the_pedestrians() -
 
 def test_the_scanner_sees_a_reflective_jacket_as_it_sees_a_pole() -> None:
     from cosim.agent import EMPTY_ROAD
-    from cosim.world.sensors.ladar import Ladar, LadarParams, build_scene
+    from cosim.world.sensors.ladar import Ladar, build_scene
 
     people = dataclasses.replace(
         EMPTY_ROAD, person_ids=("a", "b"), person_x_m=np.array([8.0, 8.0]),
@@ -190,7 +194,7 @@ def test_the_scanner_sees_a_reflective_jacket_as_it_sees_a_pole() -> None:
     pole = TruePoles(np.array([8.0]), np.array([6.0]), np.array([0.025]))
     scene = build_scene(0.0, 0.0, 30.0, pole, people, np.array([True, False]))
     assert scene.reflective.tolist() == [True, True, False]
-    ladar = Ladar(LadarParams(mount_x_m=0.0), np.random.default_rng(1))
+    ladar = Ladar(specs.ladar(mount_x_m=0.0), np.random.default_rng(1))
     scan = ladar.scan(0.0, 0.0, 0.0, 0.0, scene)
     bearings = scan.angle_min_rad + scan.angle_step_rad * np.flatnonzero(scan.reflective)
     # returns from the pole (36.9 deg) and from the jacket of a (14.0 deg), not from b

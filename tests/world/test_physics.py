@@ -5,11 +5,14 @@ import math
 
 import pytest
 
+from cosim.compile import vehicle_params
 from cosim.geometry import arc_move
+from cosim.scenario import VehicleSpec
 from cosim.world.physics import VehicleParams, VehicleState, step
 
 DT = 1.0 / 30.0
-PARAMS = VehicleParams()
+PARAMS = vehicle_params(VehicleSpec())
+"""The golf cart: 1.65 m wheelbase, 35 deg lock, 1.5 / 4.0 m/s^2, 5 m/s."""
 
 
 def drive(state: VehicleState, seconds: float, steer_rate: float = 0.0, accel: float = 0.0,
@@ -93,7 +96,7 @@ def test_steering_angle_stops_at_the_mechanical_limit() -> None:
 def test_steering_lag_time_constant() -> None:
     """The actual rate reaches 1 - 1/e of a step command after one time constant."""
     tau = 0.1
-    params = VehicleParams(steer_time_constant_s=tau)
+    params = vehicle_params(VehicleSpec(steer_time_constant_s=tau))
     command = math.radians(20.0)
     state = step(VehicleState(0.0, 0.0, 0.0), command, 0.0, params, tau).state
     assert state.steering_rate_radps == pytest.approx(command * (1 - math.exp(-1)), rel=1e-9)
@@ -121,7 +124,7 @@ def test_traction_and_brake_limits_and_no_reverse() -> None:
 
 def test_braking_distance_from_speed_matches_the_kinematics() -> None:
     """With no actuator lag, braking at a from v stops in v^2 / (2 a)."""
-    params = VehicleParams(accel_time_constant_s=0.0)
+    params = vehicle_params(VehicleSpec(accel_time_constant_s=0.0))
     state = VehicleState(0.0, 0.0, 0.0, speed_mps=4.0, accel_mps2=0.0)
     distance = 0.0
     for _ in range(200):

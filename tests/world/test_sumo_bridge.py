@@ -8,15 +8,15 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from cosim.compile import vehicle_params
 from cosim.geometry import rectangle_corners, rectangles_overlap
-from cosim.scenario import CybercarSpec
+from cosim.scenario import CybercarSpec, VehicleSpec
 from cosim.world.central import PathFollower, plan_path
 from cosim.world.network import load_network
-from cosim.world.physics import VehicleParams
 from cosim.world.sumo_bridge import SumoBridge
 from tests.conftest import TINY_NET
 
-PARAMS = VehicleParams()
+PARAMS = vehicle_params(VehicleSpec())
 
 
 @pytest.fixture

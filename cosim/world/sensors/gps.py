@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import math
 from collections import deque
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -32,27 +32,29 @@ class OutageZone:
 
 @dataclass(frozen=True, slots=True)
 class GpsParams:
-    """Error model, rate, latency and outages of the receiver."""
+    """Error model, rate, latency and outages of the receiver (built by `cosim.compile`
+    from the scenario's `GpsSpec` and faults)."""
 
-    period_s: float = 1.0
-    """Time between fixes [s]."""
-    bias_std_m: float = 2.5
+    bias_std_m: float
     """Standard deviation of the correlated error, per axis [m]."""
-    bias_time_constant_s: float = 60.0
+    bias_time_constant_s: float
     """Correlation time of the correlated error [s]."""
-    noise_std_m: float = 0.4
+    noise_std_m: float
     """Standard deviation of the white part of the error, per axis [m]."""
-    latency_s: float = 0.0
+    latency_s: float
     """Delay between the time a fix refers to and its delivery [s]."""
-    course_min_distance_m: float = 3.0
+    course_min_distance_m: float
     """Shortest distance between two fixes for the course to be reported [m] (4 sigma of the
     difference of two fixes of a standing receiver with the default errors)."""
-    outages_s: tuple[tuple[float, float], ...] = ()
+    outages_s: tuple[tuple[float, float], ...]
     """Time windows (start, end) without fixes [s]."""
-    outage_zones: tuple[OutageZone, ...] = field(default=())
+    outage_zones: tuple[OutageZone, ...]
     """Places without fixes."""
-    jumps: tuple[tuple[float, float, float, float], ...] = ()
+    jumps: tuple[tuple[float, float, float, float], ...]
     """Multipath: (start [s], end [s], east [m], north [m]) added to every fix between."""
+    period_s: float = 1.0
+    """Time between fixes [s]: the receiver's 1 Hz, not a scenario field (the pose filter
+    assumes the same, `FilterModel.gps_period_s`)."""
 
 
 class Gps:

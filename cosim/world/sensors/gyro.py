@@ -18,17 +18,18 @@ from cosim.messages import GyroReading
 
 @dataclass(frozen=True, slots=True)
 class GyroParams:
-    """Error model of the gyro."""
+    """Error model of the gyro (built by `cosim.compile` from the scenario's `GyroSpec`
+    and faults)."""
 
-    turn_on_bias_std_radps: float = math.radians(1.0)
+    turn_on_bias_std_radps: float
     """Standard deviation of the bias at power-on [rad/s]."""
-    bias_walk_radps_per_sqrt_s: float = math.radians(0.005)
+    bias_walk_radps_per_sqrt_s: float
     """Random-walk intensity of the bias [rad/s/sqrt(s)]."""
-    noise_std_radps: float = math.radians(0.1)
+    noise_std_radps: float
     """Standard deviation of the white noise of one reading [rad/s]."""
-    scale_error_std: float = 0.005
+    scale_error_std: float
     """Standard deviation of the scale-factor error (fraction)."""
-    stuck_s: tuple[tuple[float, float], ...] = ()
+    stuck_s: tuple[tuple[float, float], ...]
     """Windows (start, end) [s] during which the gyro repeats its last reading (a fault)."""
 
 

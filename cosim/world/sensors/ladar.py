@@ -25,21 +25,22 @@ from cosim.world.road_users import RoadUsers
 
 @dataclass(frozen=True, slots=True)
 class LadarParams:
-    """Scanner geometry and errors."""
+    """Scanner geometry and errors (built by `cosim.compile` from the scenario's
+    `LadarSpec`)."""
 
-    fov_rad: float = math.radians(180.0)
+    fov_rad: float
     """Field of view, centred ahead [rad]."""
-    step_rad: float = math.radians(0.25)
+    step_rad: float
     """Angular step between beams [rad]."""
-    max_range_m: float = 20.0
+    max_range_m: float
     """Largest range reported [m]."""
-    range_noise_m: float = 0.02
+    range_noise_m: float
     """Standard deviation of the range noise [m] (+-5 cm class at 2.5 sigma)."""
-    range_resolution_m: float = 0.0039
+    range_resolution_m: float
     """Range quantisation step [m]."""
-    mount_x_m: float = 1.95
+    mount_x_m: float
     """Scanner position ahead of M [m]."""
-    mount_y_m: float = 0.0
+    mount_y_m: float
     """Scanner position left of M [m]."""
 
     @property

@@ -39,18 +39,19 @@ class Transducer:
 
 @dataclass(frozen=True, slots=True)
 class ProximityParams:
-    """Cone, range and errors of every transducer of the ring."""
+    """Cone, range and errors of every transducer of the ring (built by `cosim.compile`
+    from the scenario's `ProximitySpec`; `blind_m` and `rays` are not scenario fields)."""
 
-    max_range_m: float = 2.0
+    max_range_m: float
     """Farthest echo reported [m]."""
+    half_angle_rad: float
+    """Half the opening of a transducer's cone [rad]."""
+    noise_m: float
+    """Standard deviation of the range noise [m]."""
     blind_m: float = 0.15
     """Nearer echoes read as this distance [m]."""
-    half_angle_rad: float = math.radians(30.0)
-    """Half the opening of a transducer's cone [rad]."""
     rays: int = 7
     """Rays cast over a cone."""
-    noise_m: float = 0.01
-    """Standard deviation of the range noise [m]."""
 
 
 def ring_layout(params: VehicleParams) -> tuple[Transducer, ...]:

@@ -15,13 +15,14 @@ import numpy as np
 import pytest
 
 from cosim.messages import GpsFix
-from cosim.world.sensors.gps import Gps, GpsParams, OutageZone
+from cosim.world.sensors.gps import Gps, GpsParams
+from tests import specs
 
 N_SIGMA = 4.0
 N_SERIES = 100_000
 """Fixes per long series (per axis; both axes are pooled, so 2 * N_SERIES samples)."""
 
-QUIET = GpsParams(bias_std_m=0.1, bias_time_constant_s=60.0, noise_std_m=0.05,
+QUIET = specs.gps(bias_std_m=0.1, bias_time_constant_s=60.0, noise_std_m=0.05,
                   course_min_distance_m=1.0)
 """A receiver with small errors (per-axis difference of successive fixes ~0.07 m)."""
 
@@ -33,7 +34,7 @@ def _gps(params: GpsParams, seed: int) -> Gps:
 @cache
 def _series(tau_s: float) -> tuple[np.ndarray, np.ndarray]:
     """A long standing series: (correlated error b_k, white part fix - true - b_k), (n, 2)."""
-    params = GpsParams(bias_std_m=2.5, bias_time_constant_s=tau_s, noise_std_m=0.4)
+    params = specs.gps(bias_std_m=2.5, bias_time_constant_s=tau_s, noise_std_m=0.4)
     gps = _gps(params, seed=int(tau_s))
     bias = np.empty((N_SERIES, 2))
     white = np.empty((N_SERIES, 2))
@@ -117,7 +118,10 @@ def test_white_part_of_the_error(tau_s: float) -> None:
 
 
 def test_no_fix_during_an_outage_window() -> None:
-    params = GpsParams(bias_std_m=1.0, noise_std_m=0.2, outages_s=((5.0, 8.0), (20.0, 21.5)))
+    params = specs.gps(bias_std_m=1.0, noise_std_m=0.2,
+                       outages=[{"start_s": 5.0, "end_s": 8.0},
+                                {"start_s": 20.0, "end_s": 21.5}])
+    assert params.outages_s == ((5.0, 8.0), (20.0, 21.5))
     gps = _gps(params, seed=1)
     got: list[GpsFix] = []
     for k in range(30):
@@ -131,8 +135,8 @@ def test_no_fix_during_an_outage_window() -> None:
 def test_no_fix_inside_an_outage_zone() -> None:
     # driving east at 2 m/s through a disc of radius 6 m centred on (20, 0): inside for
     # x = 14 .. 26 m (t = 7 .. 13 s, the boundary x = 14 and 26 m counts as inside)
-    params = GpsParams(bias_std_m=0.1, noise_std_m=0.05, course_min_distance_m=1.0,
-                       outage_zones=(OutageZone(20.0, 0.0, 6.0),))
+    params = specs.gps(bias_std_m=0.1, noise_std_m=0.05, course_min_distance_m=1.0,
+                       outage_zones=[{"x_m": 20.0, "y_m": 0.0, "radius_m": 6.0}])
     gps = _gps(params, seed=2)
     got: list[GpsFix] = []
     for k in range(25):
@@ -148,8 +152,9 @@ def test_no_fix_inside_an_outage_zone() -> None:
 
 def test_outage_does_not_disturb_the_error_process() -> None:
     # the error keeps evolving during an outage: fixes after it are those of an unbroken run
-    base = GpsParams(bias_std_m=2.5, noise_std_m=0.4)
-    broken = GpsParams(bias_std_m=2.5, noise_std_m=0.4, outages_s=((10.0, 20.0),))
+    base = specs.gps(bias_std_m=2.5, noise_std_m=0.4)
+    broken = specs.gps(bias_std_m=2.5, noise_std_m=0.4,
+                       outages=[{"start_s": 10.0, "end_s": 20.0}])
     a, b = _gps(base, seed=7), _gps(broken, seed=7)
     fa: dict[float, GpsFix] = {}
     fb: dict[float, GpsFix] = {}
@@ -193,8 +198,9 @@ def test_standing_receiver_spurious_course_rate_matches_the_model() -> None:
     # characterisation with the shipped error figures (2.5 m, 60 s, 0.4 m, 1 m threshold):
     # s^2 = 2 * 0.4^2 + 2 * 2.5^2 * (1 - exp(-1/60)) = 0.527 m^2, so a standing receiver
     # reports a (meaningless) course on P = exp(-1 / (2 s^2)) = 38.7 % of its fixes
-    params = GpsParams(period_s=1.0, bias_std_m=2.5, bias_time_constant_s=60.0,
-                       noise_std_m=0.4, course_min_distance_m=1.0)
+    params = specs.gps(bias_std_m=2.5, bias_time_constant_s=60.0, noise_std_m=0.4,
+                       course_min_distance_m=1.0)
+    assert params.period_s == 1.0
     s2 = 2 * 0.4**2 + 2 * 2.5**2 * (1 - math.exp(-1 / 60))
     p = math.exp(-1.0 / (2 * s2))
     n = 10_000
@@ -205,7 +211,7 @@ def test_standing_receiver_spurious_course_rate_matches_the_model() -> None:
 
 def test_course_is_none_for_a_standing_receiver_with_default_params() -> None:
     # default 3 m threshold: exp(-9 / (2 * 0.527)) = 0.02 % of standing fixes
-    assert _standing_course_rate(GpsParams(), 3000, seed=5) < 0.002
+    assert _standing_course_rate(specs.gps(), 3000, seed=5) < 0.002
 
 
 @pytest.mark.parametrize(("speed_mps", "heading_rad"), [(3.0, 0.7), (6.0, -2.5), (10.0, 3.1)])
@@ -236,8 +242,8 @@ def test_course_is_the_direction_of_travel(speed_mps: float, heading_rad: float)
 
 def test_latency_delays_delivery_and_keeps_the_measurement_time() -> None:
     latency = 0.35
-    lagging = _gps(GpsParams(latency_s=latency), seed=8)
-    prompt = _gps(GpsParams(latency_s=0.0), seed=8)
+    lagging = _gps(specs.gps(latency_s=latency), seed=8)
+    prompt = _gps(specs.gps(latency_s=0.0), seed=8)
     dt = 1.0 / 30.0
     delivered: list[tuple[float, GpsFix]] = []
     reference: list[GpsFix] = []
@@ -258,7 +264,7 @@ def test_latency_delays_delivery_and_keeps_the_measurement_time() -> None:
 
 
 def test_latency_exact_boundary() -> None:
-    gps = _gps(GpsParams(latency_s=0.5), seed=9)
+    gps = _gps(specs.gps(latency_s=0.5), seed=9)
     gps.measure(3.0, 1.0, 2.0)
     assert gps.deliver(3.0) == []
     assert gps.deliver(3.499) == []
@@ -277,7 +283,7 @@ def _run(params: GpsParams, seed: int, n: int = 50) -> list[GpsFix]:
 
 
 def test_same_seed_same_fixes_different_seed_different() -> None:
-    params = GpsParams()
+    params = specs.gps()
     a, b, c = _run(params, 21), _run(params, 21), _run(params, 22)
     assert a == b
     assert len(a) == len(c) == 50

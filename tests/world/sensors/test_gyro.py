@@ -31,7 +31,7 @@ def _rel_std_of_std(n: int) -> float:
 
 def test_all_errors_zero_gives_the_true_rate_exactly() -> None:
     params = GyroParams(turn_on_bias_std_radps=0.0, bias_walk_radps_per_sqrt_s=0.0,
-                        noise_std_radps=0.0, scale_error_std=0.0)
+                        noise_std_radps=0.0, scale_error_std=0.0, stuck_s=())
     gyro = _gyro(params, seed=3)
     for k, rate in enumerate([0.0, 1e-6, -0.37, 0.5, math.pi, -12.0]):
         reading = gyro.read(k * DT_S, rate)
@@ -44,14 +44,14 @@ def test_all_errors_zero_gives_the_true_rate_exactly() -> None:
 @given(rate=st.floats(-10.0, 10.0, allow_nan=False, allow_infinity=False),
        seed=st.integers(0, 2**32 - 1))
 def test_all_errors_zero_exact_for_any_rate(rate: float, seed: int) -> None:
-    params = GyroParams(0.0, 0.0, 0.0, 0.0)
+    params = GyroParams(0.0, 0.0, 0.0, 0.0, stuck_s=())
     assert _gyro(params, seed).read(1.0, rate).rate_radps == rate
 
 
 def test_reading_is_scale_times_rate_plus_bias_without_noise() -> None:
     # no noise and no walk: the reading is exactly scale * rate + bias (both drawn at turn-on)
     params = GyroParams(turn_on_bias_std_radps=math.radians(2.0), bias_walk_radps_per_sqrt_s=0.0,
-                        noise_std_radps=0.0, scale_error_std=0.01)
+                        noise_std_radps=0.0, scale_error_std=0.01, stuck_s=())
     for seed in range(5):
         gyro = _gyro(params, seed)
         assert gyro.bias_radps != 0.0 and gyro.scale != 1.0
@@ -64,7 +64,7 @@ def test_reading_is_scale_times_rate_plus_bias_without_noise() -> None:
 def test_white_noise_std_at_zero_rate() -> None:
     noise = math.radians(0.1)
     params = GyroParams(turn_on_bias_std_radps=0.0, bias_walk_radps_per_sqrt_s=0.0,
-                        noise_std_radps=noise, scale_error_std=0.005)
+                        noise_std_radps=noise, scale_error_std=0.005, stuck_s=())
     gyro = _gyro(params, seed=11)
     n = 20_000
     r = np.array([gyro.read(k * DT_S, 0.0).rate_radps for k in range(n)])
@@ -80,7 +80,7 @@ def test_scale_factor_error_over_many_gyros() -> None:
     scale_std = 0.005
     params = GyroParams(turn_on_bias_std_radps=math.radians(1.0),
                         bias_walk_radps_per_sqrt_s=0.0, noise_std_radps=0.0,
-                        scale_error_std=scale_std)
+                        scale_error_std=scale_std, stuck_s=())
     n = 4000
     rate = 0.5
     errors = np.empty(n)
@@ -98,7 +98,7 @@ def test_scale_factor_error_over_many_gyros() -> None:
 def test_turn_on_bias_over_many_gyros() -> None:
     bias_std = math.radians(1.0)
     params = GyroParams(turn_on_bias_std_radps=bias_std, bias_walk_radps_per_sqrt_s=0.0,
-                        noise_std_radps=0.0, scale_error_std=0.005)
+                        noise_std_radps=0.0, scale_error_std=0.005, stuck_s=())
     n = 4000
     biases = np.array([_gyro(params, seed).read(0.0, 0.0).rate_radps for seed in range(n)])
     assert abs(biases.std(ddof=1) / bias_std - 1.0) < N_SIGMA * _rel_std_of_std(n)
@@ -109,7 +109,7 @@ def test_bias_random_walk_variance_grows_linearly_over_many_gyros() -> None:
     walk = math.radians(0.05)
     dt = 0.1
     params = GyroParams(turn_on_bias_std_radps=0.0, bias_walk_radps_per_sqrt_s=walk,
-                        noise_std_radps=0.0, scale_error_std=0.0)
+                        noise_std_radps=0.0, scale_error_std=0.0, stuck_s=())
     checkpoints = {10: 1.0, 30: 3.0, 60: 6.0}  # reading count -> elapsed time [s]
     n = 3000
     bias = np.empty((n, len(checkpoints)))
@@ -137,7 +137,7 @@ def test_bias_walk_increment_std_scales_with_sqrt_dt() -> None:
     walk = math.radians(0.005)
     params = GyroParams(turn_on_bias_std_radps=math.radians(1.0),
                         bias_walk_radps_per_sqrt_s=walk, noise_std_radps=math.radians(0.1),
-                        scale_error_std=0.005)
+                        scale_error_std=0.005, stuck_s=())
     n = 20_000
     for dt in (1.0 / 30.0, 0.1):
         gyro = _gyro(params, seed=5, dt_s=dt)

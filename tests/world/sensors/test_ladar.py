@@ -8,8 +8,9 @@ import pytest
 from cosim.world.raycast import NO_HIT, Scene, cast
 from cosim.world.road_users import RoadUsers
 from cosim.world.sensors.ladar import Ladar, LadarParams, TruePoles, build_scene
+from tests import specs
 
-EXACT = LadarParams(range_noise_m=0.0, range_resolution_m=0.0, mount_x_m=0.0)
+EXACT = specs.ladar(range_noise_m=0.0, range_resolution_m=0.0, mount_x_m=0.0)
 
 
 def users(persons: list[tuple[float, float, float]] = (),
@@ -92,7 +93,7 @@ def test_a_pole_behind_the_scanner_or_out_of_range_is_not_seen() -> None:
 
 
 def test_the_scanner_is_mounted_ahead_of_the_rear_axle() -> None:
-    params = LadarParams(range_noise_m=0.0, range_resolution_m=0.0, mount_x_m=2.0)
+    params = specs.ladar(range_noise_m=0.0, range_resolution_m=0.0, mount_x_m=2.0)
     s = scan(params, (0.0, 0.0, 0.0), poles((10.0, 0.0)), users())
     ahead = int(np.argmin(np.abs(s.bearings_rad)))
     assert s.ranges_m[ahead] == pytest.approx(8.0 - 0.025, abs=1e-3)
@@ -126,7 +127,7 @@ def test_the_limit_is_where_beam_spacing_equals_the_pole_diameter() -> None:
 
 
 def test_range_noise_and_quantisation() -> None:
-    params = LadarParams(mount_x_m=0.0)
+    params = specs.ladar(mount_x_m=0.0)
     wall = users(vehicles=[(10.0, 0.0, math.pi / 2, 40.0, 0.2)])
     ranges = np.concatenate([scan(params, (0.0, 0.0, 0.0), poles(), wall, seed)
                              .ranges_m for seed in range(20)])

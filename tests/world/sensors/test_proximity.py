@@ -9,10 +9,11 @@ from cosim.compile import vehicle_params
 from cosim.scenario import VehicleSpec
 from cosim.world.sensors.ladar import TruePoles, build_scene
 from cosim.world.sensors.proximity import GROUPS, ProximityParams, ProximityRing, ring_layout
+from tests import specs
 from tests.world.sensors.test_ladar import users
 
 PARAMS = vehicle_params(VehicleSpec())
-EXACT = ProximityParams(noise_m=0.0)
+EXACT = specs.proximity(noise_m=0.0)
 NO_POLES = TruePoles(np.zeros(0), np.zeros(0), np.zeros(0))
 
 
@@ -80,7 +81,7 @@ def test_range_limit_and_blind_zone() -> None:
 def test_noise_has_the_configured_spread_and_is_seeded() -> None:
     mid = PARAMS.rear_axle_to_centre_m
     scene = users([(mid, 0.5 * PARAMS.width_m + 1.0 + 0.25, 0.25)])
-    noisy = ProximityParams(noise_m=0.02)
+    noisy = specs.proximity(noise_m=0.02)
     draws = np.array([np.nanmin(read(scene, params=noisy, seed=s)["left"])
                       for s in range(300)])
     # the minimum of the side's three transducers, one of which sees exactly 1.0 m
