@@ -1,10 +1,16 @@
 """One cybercar in a run: its world body, its onboard computer, and what is recorded of it.
 
 The same agent runs inside the SUMO co-simulation (`cosim.simulation`) and on its own on a
-test track without traffic (`cosim.track`): each base tick its sensors measure the truth,
-the onboard computer answers with a command, physics integrates the tick, and one record
-row is kept. The agent is the only place where truth and belief meet, and only to be
-recorded side by side.
+test track without traffic (`cosim.track`). Its life, step by step:
+
+    depart(t)          -> Departure    stand at the start of its path, receive the path
+    observe(t, users)  -> [Collision]  the road users around it now (truth), its contacts
+    tick(k, t)         -> TrajectoryRow  each base tick: sense, think, act
+    pole_events()      -> [PoleSeen]   what its localisation made of the poles it saw
+    end_of_step(t)     -> Arrival | None  the arrival rule: at rest at the end of its path
+
+The agent is the only place where truth and belief meet, and only to be recorded side by
+side.
 """
 
 from __future__ import annotations
@@ -12,15 +18,22 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field, replace
 from enum import Enum
-from typing import Any
 
 import numpy as np
-import pyarrow as pa
 
 from cosim.clock import Clock
 from cosim.onboard.cybercar import OnboardComputer
 from cosim.onboard.localisation import PoleObservation
 from cosim.prepare import PreparedCybercar
+from cosim.results.records import (
+    Arrival,
+    Collision,
+    Departure,
+    NeighbourRow,
+    PoleSeen,
+    TrajectoryRow,
+    finite_or_none,
+)
 from cosim.scenario import CybercarSpec
 from cosim.world.central import PathFollower, PlannedPath
 from cosim.world.contacts import ContactMonitor
@@ -30,58 +43,12 @@ from cosim.world.sensors.ladar import ScanScene, TruePoles, build_scene
 from cosim.world.vehicle import CybercarBody, placed_at_start
 from poles_gis.database import PoleDatabase
 
-TRAJECTORY_SCHEMA = pa.schema([
-    ("t", pa.float64()),
-    ("cybercar", pa.dictionary(pa.int32(), pa.string())),
-    ("x", pa.float64()),
-    ("y", pa.float64()),
-    ("heading", pa.float64()),
-    ("speed", pa.float64()),
-    ("steering", pa.float64()),
-    ("odometer", pa.float64()),
-    ("path_offset", pa.float64()),
-    ("est_x", pa.float64()),
-    ("est_y", pa.float64()),
-    ("est_heading", pa.float64()),
-    ("var_x", pa.float64()),
-    ("var_y", pa.float64()),
-    ("var_heading", pa.float64()),
-    ("cov_xy", pa.float64()),
-    ("steering_cmd", pa.float64()),
-    ("speed_cmd", pa.float64()),
-    ("obstacle_gap", pa.float64()),
-    ("emergency", pa.bool_()),
-])
-"""Columns of trajectories.parquet, one row per cybercar per base tick while it drives.
-
-SI units, net frame: x, y of M [m], heading [rad], speed [m/s], steering [rad], odometer
-(true distance since departure) [m], path_offset (true signed distance from the path, left
-positive) [m]; est_* the onboard belief and var_*/cov_xy its covariance [m^2, rad^2];
-*_cmd the tracking-law commands; obstacle_gap the onboard gap from the front bumper to the
-nearest obstacle on the path [m] (NaN: none), emergency whether the emergency brake is on.
-"""
-
-NEIGHBOUR_SCHEMA = pa.schema([
-    ("t", pa.float64()),
-    ("cybercar", pa.dictionary(pa.int32(), pa.string())),
-    ("other", pa.string()),
-    ("kind", pa.dictionary(pa.int32(), pa.string())),
-    ("x", pa.float64()),
-    ("y", pa.float64()),
-    ("heading", pa.float64()),
-    ("speed", pa.float64()),
-    ("length", pa.float64()),
-    ("width", pa.float64()),
-])
-"""Columns of neighbours.parquet: the true road users around each cybercar, 10 Hz.
-
-t [s]; the cybercar; the other road user's id and kind (`pedestrian` or its SUMO vehicle
-class); its footprint centre x, y [m], heading [rad], speed [m/s], length and width [m]
-(a pedestrian is a circle of diameter `width`).
-"""
-
 EMPTY_ROAD = RoadUsers.empty()
 """No road user around (a test track, or before SUMO has been read)."""
+ARRIVAL_TOLERANCE_M = 0.5
+"""A cybercar at rest this close to the end of its path has completed it [m]."""
+STANDING_MPS = 0.05
+"""Below this speed a cybercar is at rest [m/s]."""
 
 
 class Status(Enum):
@@ -110,8 +77,6 @@ class CybercarAgent:
     depart_time_s: float | None = None
     arrival_time_s: float | None = None
     contacts: ContactMonitor = field(default_factory=ContactMonitor)
-    contact_log: list[dict[str, Any]] = field(default_factory=list)
-    """The collision events of this cybercar."""
     users: RoadUsers = EMPTY_ROAD
 
     def __post_init__(self) -> None:
@@ -133,7 +98,7 @@ class CybercarAgent:
         """What its sensors suffer (the scenario's faults)."""
         return self.prepared.faults
 
-    def depart(self, t_s: float) -> None:
+    def depart(self, t_s: float) -> Departure:
         """Stand the body at the start of the path and send the path to the vehicle."""
         path = self.planned.message
         body = self.prepared.body
@@ -144,6 +109,48 @@ class CybercarAgent:
         self.status = Status.DRIVING
         self.depart_time_s = t_s
         self.onboard.receive(replace(path, t_s=t_s))
+        return Departure(t_s, self.id, start.x_m, start.y_m, list(self.planned.route_edges))
+
+    def observe(self, t_s: float, users: RoadUsers) -> list[Collision]:
+        """The road users around the cybercar now (truth): what its sensors will see, and
+        the true footprint contacts that began."""
+        self.users = users
+        body = self.body
+        assert body is not None
+        state = body.state
+        return [Collision(t_s, self.id, c.other_id, c.kind, c.cybercar_speed_mps,
+                          c.other_speed_mps, c.cybercar_closing_mps, state.x_m, state.y_m)
+                for c in self.contacts.update(state, body.params, users)]
+
+    def pole_events(self) -> list[PoleSeen]:
+        """What its localisation made of the poles it saw since the last call."""
+        return [PoleSeen(obs.t_s, self.id, obs.match.verdict.value, obs.pole_id,
+                         obs.match.detection.range_m,
+                         float(np.degrees(obs.match.detection.bearing_rad)),
+                         obs.match.detection.beams,
+                         finite_or_none(obs.match.mahalanobis2), obs.nis)
+                for obs in self.observations()]
+
+    def end_of_step(self, t_s: float) -> Arrival | None:
+        """Where it stands at the end of a step along its path; the arrival, if it is at rest
+        at the end of its path now (then it is done)."""
+        body = self.body
+        assert body is not None
+        state = body.state
+        self.follower.update(state.x_m, state.y_m)
+        if not self.at_rest_at_the_end():
+            return None
+        self.status = Status.DONE
+        self.arrival_time_s = t_s
+        return Arrival(t_s, self.id, state.x_m, state.y_m, body.odometer_m)
+
+    def at_rest_at_the_end(self) -> bool:
+        """The arrival rule: at rest within `ARRIVAL_TOLERANCE_M` of the end of its path."""
+        body = self.body
+        assert body is not None
+        state = body.state
+        return (self.follower.at_end(state.x_m, state.y_m, ARRIVAL_TOLERANCE_M)
+                and state.speed_mps < STANDING_MPS)
 
     def _scene(self) -> ScanScene:
         body = self.body
@@ -156,7 +163,7 @@ class CybercarAgent:
                                dtype=bool)
         return build_scene(state.x_m, state.y_m, reach, self.poles, self.users, jackets)
 
-    def tick(self, tick: int, t_s: float) -> tuple[Any, ...]:
+    def tick(self, tick: int, t_s: float) -> TrajectoryRow:
         """One base tick: sense, think, act. Returns the record row of the tick."""
         body = self.body
         assert body is not None
@@ -169,31 +176,33 @@ class CybercarAgent:
         pose = tel.pose
         body.actuate(command)
         if pose is None:
-            est: tuple[float, ...] = (math.nan,) * 7
+            est = (math.nan,) * 7
         else:
             c = pose.covariance
             est = (pose.x_m, pose.y_m, pose.heading_rad, float(c[0, 0]), float(c[1, 1]),
                    float(c[2, 2]), float(c[0, 1]))
         target = tel.target
         gap = target.clearance.gap_m if target is not None else math.inf
-        return (t_s, self.spec.id, state.x_m, state.y_m, state.heading_rad, state.speed_mps,
-                state.steering_rad, odometer, offset, *est, tel.steering_cmd_rad,
-                tel.speed_cmd_mps, gap if math.isfinite(gap) else math.nan, tel.emergency)
+        return TrajectoryRow(
+            t_s, self.spec.id, state.x_m, state.y_m, state.heading_rad, state.speed_mps,
+            state.steering_rad, odometer, offset, est[0], est[1], est[2], est[3], est[4],
+            est[5], est[6], tel.steering_cmd_rad, tel.speed_cmd_mps,
+            gap if math.isfinite(gap) else math.nan, tel.emergency)
 
-    def neighbour_rows(self, t_s: float) -> list[tuple[Any, ...]]:
+    def neighbour_rows(self, t_s: float) -> list[NeighbourRow]:
         """Record rows of the road users around the cybercar now (truth)."""
         u = self.users
-        rows: list[tuple[Any, ...]] = [
-            (t_s, self.spec.id, u.vehicle_ids[i], u.vehicle_class[i], float(u.vehicle_x_m[i]),
-             float(u.vehicle_y_m[i]), float(u.vehicle_heading_rad[i]),
-             float(u.vehicle_speed_mps[i]), float(u.vehicle_length_m[i]),
-             float(u.vehicle_width_m[i]))
+        rows: list[NeighbourRow] = [
+            NeighbourRow(t_s, self.spec.id, u.vehicle_ids[i], u.vehicle_class[i],
+                         float(u.vehicle_x_m[i]), float(u.vehicle_y_m[i]),
+                         float(u.vehicle_heading_rad[i]), float(u.vehicle_speed_mps[i]),
+                         float(u.vehicle_length_m[i]), float(u.vehicle_width_m[i]))
             for i in range(len(u.vehicle_ids))]
         rows += [
-            (t_s, self.spec.id, u.person_ids[i], "pedestrian", float(u.person_x_m[i]),
-             float(u.person_y_m[i]), float(u.person_heading_rad[i]),
-             float(u.person_speed_mps[i]), 2.0 * float(u.person_radius_m[i]),
-             2.0 * float(u.person_radius_m[i]))
+            NeighbourRow(t_s, self.spec.id, u.person_ids[i], "pedestrian",
+                         float(u.person_x_m[i]), float(u.person_y_m[i]),
+                         float(u.person_heading_rad[i]), float(u.person_speed_mps[i]),
+                         2.0 * float(u.person_radius_m[i]), 2.0 * float(u.person_radius_m[i]))
             for i in range(len(u.person_ids))]
         return rows
 

@@ -28,7 +28,7 @@ import pyarrow.parquet as pq
 from pydantic import ValidationError
 
 from cosim.errors import InputError, RunError
-from cosim.results.writer import read_jsonl
+from cosim.results.records import read_events
 from cosim.scenario import Scenario, set_field
 from cosim.scenario import load_scenario as _load_file
 
@@ -153,8 +153,9 @@ class Result:
 
     @cached_property
     def events(self) -> pd.DataFrame:
-        """events.jsonl: departures, arrivals, pole matches, conflicts, collisions, ..."""
-        return pd.DataFrame(read_jsonl(self.run_dir / "events.jsonl"))
+        """events.jsonl and conflicts.jsonl: departures, arrivals, pole matches, collisions,
+        conflicts, ..., in time order."""
+        return pd.DataFrame(read_events(self.run_dir))
 
 
 def _frame(path: Path) -> pd.DataFrame:

@@ -78,6 +78,11 @@ def build_parser() -> argparse.ArgumentParser:
     sweep.add_parser(sub)
     osm_import.add_parser(sub)
 
+    analyse = sub.add_parser(
+        "analyse", help="derive a run's metrics again from its records (no SUMO)")
+    analyse.add_argument("directory", type=Path, help="run directory")
+    analyse.set_defaults(handler=_cmd_analyse)
+
     report = sub.add_parser("report", help="write report.html for a run or a sweep directory")
     report.add_argument("directory", type=Path, help="a run directory or a sweep directory")
     report.add_argument("--out", type=Path, help="the page (default: DIRECTORY/report.html)")
@@ -260,6 +265,22 @@ def _cmd_validate(args: argparse.Namespace, console: Console) -> int:
     console.print(f"{args.scenario}: valid; {len(run.cybercars)} cybercar(s)"
                   + (f": {lengths}" if lengths else "")
                   + (f"; {len(run.layout)} poles" if run.layout else ""))
+    return EXIT_OK
+
+
+def _cmd_analyse(args: argparse.Namespace, console: Console) -> int:
+    from cosim.analysis import analyse
+    from cosim.results.plots import plot_run
+    from cosim.results.records import write_conflicts
+    from cosim.results.writer import write_json
+
+    run_dir = args.directory
+    analysis = analyse(run_dir)
+    write_conflicts(run_dir, analysis.conflicts)
+    plot_run(run_dir)
+    summary = analysis.summary.to_json()
+    write_json(run_dir / "summary.json", summary)
+    _print_summary(console, summary, run_dir)
     return EXIT_OK
 
 

@@ -62,6 +62,10 @@ class Clock:
         """Time of base tick `tick` [s]."""
         return tick / self.base_rate_hz
 
+    def step_time_s(self, step: int) -> float:
+        """Time at which SUMO step `step` begins (the time of its first base tick) [s]."""
+        return self.time_s(step * self.ticks_per_step)
+
 
 
 @dataclass(frozen=True, slots=True)

@@ -20,7 +20,7 @@ from pathlib import Path
 import numpy as np
 import pyarrow as pa
 
-from cosim.agent import EMPTY_ROAD, TRAJECTORY_SCHEMA, CybercarAgent, Status
+from cosim.agent import EMPTY_ROAD, CybercarAgent, Status
 from cosim.clock import Clock
 from cosim.compile import body_config, onboard_config
 from cosim.geometry import FloatArray, PolylineCursor, polyline_lengths
@@ -28,6 +28,7 @@ from cosim.messages import PathMessage
 from cosim.onboard.cybercar import OnboardComputer
 from cosim.onboard.localisation import PoleObservation
 from cosim.prepare import prepare
+from cosim.results.records import TRAJECTORY_SCHEMA
 from cosim.scenario import CybercarSpec, Fault, Scenario
 from cosim.world.physics import VehicleState
 from cosim.world.road_users import RoadUsers
@@ -75,11 +76,9 @@ def drive(spec: CybercarSpec, net_file: Path, poles_file: Path, duration_s: floa
         for column, value in zip(columns, row, strict=True):
             column.append(value)
         observations += agent.observations()
-        if tick % clock.ticks_per_step == clock.ticks_per_step - 1:
-            state = body.state
-            if agent.follower.at_end(state.x_m, state.y_m, 0.5) and state.speed_mps < 0.05:
-                agent.status = Status.DONE
-                break
+        if (tick % clock.ticks_per_step == clock.ticks_per_step - 1
+                and agent.end_of_step(clock.time_s(tick + 1)) is not None):
+            break
     table = pa.Table.from_arrays(
         [pa.array(col, type=f.type) for col, f in zip(columns, TRAJECTORY_SCHEMA, strict=True)],
         schema=TRAJECTORY_SCHEMA)

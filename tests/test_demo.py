@@ -54,3 +54,14 @@ def test_demo_path_tracking_with_ground_truth_pose(demo_run: Path, car: str) -> 
     metrics = summary_of(demo_run)["cybercars"][car]
     assert metrics["path_lateral_error_rms_m"] <= 0.10
     assert metrics["path_lateral_error_max_m"] <= 0.30
+
+
+def test_demo_conflicts_are_derived_apart_in_time_order(demo_run: Path) -> None:
+    derived = [json.loads(line)
+               for line in (demo_run / "conflicts.jsonl").read_text().splitlines()]
+    assert {e["type"] for e in derived} == {"conflict"}
+    assert [e["t"] for e in derived] == sorted(e["t"] for e in derived)
+    counted = sum(c["safety"]["conflicts_ttc_below_1_5s"]
+                  for c in summary_of(demo_run)["cybercars"].values())
+    assert len(derived) == counted > 0
+    assert all(e["min_ttc_s"] < 1.5 and e["end_s"] >= e["t"] for e in derived)

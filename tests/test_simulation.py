@@ -223,3 +223,57 @@ faults:
     assert pole_times, "poles are seen outside the dropout"
     assert not [t for t in pole_times if 15.0 <= t < 25.0]
     assert [t for t in pole_times if t >= 25.0], "and again after it"
+
+
+def test_the_metrics_come_from_the_records_alone(tiny_run: Path, tmp_path: Path) -> None:
+    """`cosim analyse` derives summary.json and conflicts.jsonl again from the records:
+    the same bytes as the run wrote (its run-level facts are read back)."""
+    import shutil
+
+    from cosim import cli
+
+    copy = tmp_path / "again"
+    shutil.copytree(tiny_run, copy)
+    written = (tiny_run / "summary.json").read_bytes()
+    summary = json.loads(written)
+    for car in summary["cybercars"].values():  # spoil the metrics: analyse must redo them
+        car["distance_m"] = -1.0
+        car["safety"]["min_ttc_s"] = -1.0
+    (copy / "summary.json").write_text(json.dumps(summary))
+    (copy / "conflicts.jsonl").unlink()
+    assert cli.main(["analyse", str(copy)]) == 0
+    assert (copy / "summary.json").read_bytes() == written
+    assert (copy / "conflicts.jsonl").read_bytes() == (tiny_run / "conflicts.jsonl").read_bytes()
+
+
+def test_events_are_in_time_order_and_the_derived_conflicts_apart(tiny_run: Path) -> None:
+    events = [json.loads(line) for line in (tiny_run / "events.jsonl").read_text().splitlines()]
+    times = [e["t"] for e in events]
+    assert times == sorted(times)
+    assert {e["type"] for e in events} >= {"departure", "arrival", "pole"}
+    assert not [e for e in events if e["type"] == "conflict"]
+    assert (tiny_run / "conflicts.jsonl").is_file()
+
+
+def test_every_metric_of_the_summary_has_a_unit_and_an_aggregation(tiny_run: Path) -> None:
+    from cosim.results.summary import Summary, metric_info
+
+    summary = json.loads((tiny_run / "summary.json").read_text())
+    assert Summary.from_json(summary).to_json() == summary
+
+    def leaves(block: dict, prefix: str = "") -> list[str]:
+        names = []
+        for key, value in block.items():
+            names += (leaves(value, f"{prefix}{key}.") if isinstance(value, dict)
+                      else [f"{prefix}{key}"])
+        return names
+
+    for car in summary["cybercars"].values():
+        for name in leaves(car):
+            info = metric_info(name)
+            assert info is not None, name
+            assert info.over in ("sum", "min", "max", "mean", "none")
+    assert metric_info("safety.min_ttc_s").unit == "s"
+    assert metric_info("safety.collisions_at_fault").over == "sum"
+    assert metric_info("localisation.position_max_m").over == "max"
+    assert metric_info("sumo.collisions").over == "sum"

@@ -2,19 +2,21 @@
 
 from __future__ import annotations
 
+import json
 import os
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 
 import numpy as np
 import pyarrow as pa
+import pyarrow.compute as pc
+import pyarrow.parquet as pq
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
 from cosim.metrics.localisation import pose_errors
 from cosim.metrics.safety import EgoTrack, as_neighbour_arrays, footprint_gaps
 from cosim.metrics.tracking import cybercar_rows
-from cosim.world.central import PlannedPath
 
 
 def save_png(figure: Figure, path: Path) -> None:
@@ -24,19 +26,39 @@ def save_png(figure: Figure, path: Path) -> None:
     os.replace(tmp, path)
 
 
-def plot_localisation(table: pa.Table, run_dir: Path, paths: Sequence[PlannedPath],
+def plot_run(run_dir: Path) -> None:
+    """The pictures of a run, drawn from its records: map.png, localisation.png and
+    safety.png."""
+    table = pq.read_table(run_dir / "trajectories.parquet")
+    around = pq.read_table(run_dir / "neighbours.parquet")
+    paths = pq.read_table(run_dir / "paths.parquet", columns=["cybercar", "x", "y"])
+    poles = pq.read_table(run_dir / "poles.parquet", columns=["source", "x", "y"])
+    ids = [c["id"] for c in json.loads(
+        (run_dir / "scenario.json").read_text(encoding="utf-8"))["cybercars"]]
+    planned = {car: (cybercar_rows(paths, car)["x"].to_numpy(),
+                     cybercar_rows(paths, car)["y"].to_numpy()) for car in ids}
+    world = poles.filter(pc.equal(pc.cast(poles["source"], pa.string()), "world"))
+    if ids:
+        plot_localisation(table, run_dir, planned, ids,
+                          np.column_stack([world["x"].to_numpy(), world["y"].to_numpy()]))
+    plot_safety(table, around, run_dir, ids)
+
+
+def plot_localisation(table: pa.Table, run_dir: Path,
+                      paths: Mapping[str, tuple[np.ndarray, np.ndarray]],
                       ids: Sequence[str], poles_xy: np.ndarray) -> None:
-    """`map.png` (true and estimated paths, planned paths, poles) and `localisation.png`
-    (position and heading errors over time with their 3-sigma bounds), per cybercar."""
+    """`map.png` (true and estimated paths, planned paths (x, y per cybercar), poles) and
+    `localisation.png` (position and heading errors over time with their 3-sigma bounds),
+    per cybercar."""
     figure = Figure(figsize=(9, 9))
     FigureCanvasAgg(figure)
     ax = figure.add_subplot()
     if len(poles_xy):
         ax.scatter(poles_xy[:, 0], poles_xy[:, 1], s=5, c="black", label="poles", zorder=1)
-    for planned, car in zip(paths, ids, strict=True):
+    for car in ids:
         rows = cybercar_rows(table, car)
-        m = planned.message
-        ax.plot(m.x_m, m.y_m, color="#cccccc", lw=3, zorder=0)
+        px, py = paths[car]
+        ax.plot(px, py, color="#cccccc", lw=3, zorder=0)
         if rows.num_rows:
             ax.plot(rows["x"].to_numpy(), rows["y"].to_numpy(), lw=1.2, label=f"{car} true")
             ax.plot(rows["est_x"].to_numpy(), rows["est_y"].to_numpy(), lw=0.8, ls="--",

@@ -34,7 +34,7 @@ from cosim.metrics.safety import EgoTrack, ttc_samples
 from cosim.metrics.tracking import cybercar_rows
 from cosim.results.formatting import format_value
 from cosim.results.plots import nearest_gaps
-from cosim.results.writer import read_jsonl
+from cosim.results.records import read_events
 
 EVENT_ROWS_MAX = 300
 """Events listed in a run's table (pole detections are never listed: they are thousands)."""
@@ -132,10 +132,9 @@ def _figure(width: float, height: float) -> Figure:
 # ---------------------------------------------------------------------- a run
 
 def _read_events(run_dir: Path) -> list[dict[str, Any]]:
-    path = run_dir / "events.jsonl"
-    if not path.is_file():
+    if not (run_dir / "events.jsonl").is_file():
         return []
-    return [e for e in read_jsonl(path) if e.get("type") != "pole"]
+    return [e for e in read_events(run_dir) if e.get("type") != "pole"]
 
 
 def _optional(path: Path) -> pa.Table | None:

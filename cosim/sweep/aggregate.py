@@ -4,11 +4,10 @@ Aggregation over the cybercars of a run (`run_metrics`): every numeric leaf of a
 block of summary.json is a metric named by its dotted path (``distance_m``,
 ``localisation.position_rmse_m``, ``safety.min_ttc_s``; booleans count as 0/1, so
 ``completed`` becomes the fraction of cybercars that completed their path). The cybercars'
-values (nulls left out) are then combined as `aggregation` says: summed for counts
-(``collisions``, ``collisions_at_fault``, ``emergency_stops``, ``conflicts*``,
-``poles_*``), the minimum for minima (``min_*``, ``*_min_*``, e.g.
-``post_encroachment_time_min_s``), the maximum for maxima (``max_*``, ``*_max_*``), and the
-mean for everything else. The run-level ``sumo.max_persons``, ``sumo.max_vehicles`` and
+values (nulls left out) are then combined as `aggregation` says, which is what the metric's
+field in the typed summary declares (`cosim.results.summary`): summed for counts, the
+minimum for minima (closest approaches, TTC, PET), the maximum for maxima, the mean for the
+rest. The run-level ``sumo.max_persons``, ``sumo.max_vehicles`` and
 ``sumo.collisions`` are added as they are.
 
 Statistics over the runs of a variant (`describe`): n, mean, the 95 % confidence interval
@@ -22,6 +21,7 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any, Literal
 
+from cosim.results.summary import metric_info
 from cosim.sweep.worker import RunOutcome
 
 Metrics = dict[str, float | int | None]
@@ -29,23 +29,14 @@ Metrics = dict[str, float | int | None]
 How = Literal["sum", "min", "max", "mean"]
 """How the cybercars' values of a metric make the run's value."""
 
-_COUNT_LEAVES = frozenset({"collisions", "collisions_at_fault", "emergency_stops"})
-
-
 def aggregation(metric: str) -> How:
-    """How a metric is aggregated over the cybercars of a run: sum, min, max or mean.
-
-    The rule goes by the metric's name (its last dotted part): counts are summed, minima
-    and maxima kept, the rest averaged.
-    """
-    leaf = metric.rsplit(".", 1)[-1]
-    if leaf in _COUNT_LEAVES or leaf.startswith(("conflicts", "poles_")):
-        return "sum"
-    if leaf.startswith("min_") or "_min_" in leaf or leaf.endswith("_min"):
-        return "min"
-    if leaf.startswith("max_") or "_max_" in leaf or leaf.endswith("_max"):
-        return "max"
-    return "mean"
+    """How a metric is aggregated over the cybercars of a run: as its field in the typed
+    summary says (`cosim.results.summary.metric_info`); averaged when it is no metric of
+    its own (a label, a single cybercar's time) or unknown to this version."""
+    info = metric_info(metric)
+    if info is None or info.over == "none":
+        return "mean"
+    return info.over
 
 
 def _leaves(block: Mapping[str, Any], prefix: str, out: Metrics) -> None:

@@ -50,7 +50,7 @@ class VariantChecker:
 
     def inputs_sha256(self, params: Params, seed: int) -> str:
         """Load and check the run; the digest of its inputs as its summary.json has them."""
-        from cosim.scenario import file_sha256, input_files
+        from cosim.scenario import input_fingerprint
 
         try:
             scenario = self._load({**dict(params), "seed": seed})
@@ -61,15 +61,7 @@ class VariantChecker:
         error = self._semantic_error(scenario)
         if error is not None:
             raise self._blame_semantics(params, error)
-        text = json.dumps(scenario.model_dump(mode="json"), sort_keys=True)
-        files = {}
-        for path in input_files(scenario):
-            if path not in self.file_sha:
-                self.file_sha[path] = file_sha256(path)
-            files[path.name] = self.file_sha[path]
-        inputs = {"scenario_sha256": hashlib.sha256(text.encode("utf-8")).hexdigest(),
-                  "files": files}
-        return inputs_digest(inputs)
+        return inputs_digest(input_fingerprint(scenario, self.file_sha))
 
     def _stopped(self, scenario: Any, params: Params, seed: int) -> Any:
         """The run's scenario with the sweep's --duration as its ``stop_at_s``."""
