@@ -104,8 +104,7 @@ class CybercarAgent:
         body = self.prepared.body
         start = placed_at_start(body, float(path.x_m[0]), float(path.y_m[0]),
                                 float(path.heading_rad[0]), self.seed)
-        self.body = CybercarBody(body, start, self.seed, self.clock.dt_s,
-                                 self.clock.base_rate_hz)
+        self.body = CybercarBody(body, start, self.seed, self.clock)
         self.status = Status.DRIVING
         self.depart_time_s = t_s
         self.onboard.receive(replace(path, t_s=t_s))

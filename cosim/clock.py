@@ -6,10 +6,21 @@ from ticks, never accumulated, so that no rounding drift can creep in over long 
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
+from types import MappingProxyType
 
 BASE_RATE_HZ = 30
 """Base rate of the onboard computer [Hz]: odometry, gyro, heading filter, tracking, PI."""
+
+RATES_HZ: Mapping[str, int] = MappingProxyType({
+    "encoder": 30, "steering": 30, "gyro": 30, "localisation": 30, "control": 30,
+    "ladar": 10, "proximity": 10, "perception": 10, "planning": 10,
+    "gps": 1,
+})
+"""The rate of every sensor and onboard task [Hz], the paper's: odometry, gyro, tracking
+law and PI at 30 Hz, the laser scanner (and the proximity ring), perception and target
+planning at 10 Hz, GPS at 1 Hz. Each must divide the base rate (`Clock.divider`)."""
 
 _TOLERANCE = 1e-9
 
@@ -61,6 +72,18 @@ class Clock:
     def time_s(self, tick: int) -> float:
         """Time of base tick `tick` [s]."""
         return tick / self.base_rate_hz
+
+    def divider(self, what: str) -> int:
+        """Every how many base ticks `what` (a key of `RATES_HZ`) runs.
+
+        Raises:
+            ValueError: its rate does not divide the base rate.
+        """
+        rate = RATES_HZ[what]
+        if self.base_rate_hz % rate:
+            raise ValueError(f"{what} at {rate} Hz does not divide the base rate "
+                             f"{self.base_rate_hz} Hz")
+        return self.base_rate_hz // rate
 
     def step_time_s(self, step: int) -> float:
         """Time at which SUMO step `step` begins (the time of its first base tick) [s]."""

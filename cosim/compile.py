@@ -103,7 +103,7 @@ def onboard_config(spec: CybercarSpec, clock: Clock, pole_diameter_m: float = 0.
             max_brake_mps2=vehicle.max_brake_mps2, anticollision=anticollision_config(spec),
             end_brake_mps2=0.8 * g.decel_comfort_mps2),
         base_rate_hz=clock.base_rate_hz,
-        planning_divider=clock.base_rate_hz // 10,
+        planning_divider=clock.divider("planning"),
         progress=ProgressConfig(g.stall_timeout_s),
     )
 

@@ -173,8 +173,7 @@ def follow(spec: CybercarSpec, path: PathMessage, duration_s: float, *,
     true pose is moved `push[0]` to the left and turned `push[1]` [m, rad]."""
     clock = Clock.for_step(0.1)
     first = VehicleState(float(path.x_m[0]), float(path.y_m[0]), float(path.heading_rad[0]))
-    body = CybercarBody(body_config(spec), start or first, seed, clock.dt_s,
-                        clock.base_rate_hz)
+    body = CybercarBody(body_config(spec), start or first, seed, clock)
     onboard = OnboardComputer(onboard_config(spec, clock))
     onboard.receive(path)
     no_poles = TruePoles(np.zeros(0), np.zeros(0), np.zeros(0))

@@ -33,3 +33,15 @@ def test_rate_dividers() -> None:
         Rate(0)
     with pytest.raises(ValueError, match="phase"):
         Rate(3, phase=3)
+
+
+def test_every_rate_comes_from_one_table() -> None:
+    from cosim.clock import RATES_HZ
+
+    clock = Clock.for_step(0.1)
+    assert {name: clock.divider(name) for name in ("gyro", "ladar", "planning", "gps")} == {
+        "gyro": 1, "ladar": 3, "planning": 3, "gps": 30}
+    assert all(clock.base_rate_hz % rate == 0 for rate in RATES_HZ.values())
+    assert Clock(20, 2).divider("ladar") == 2  # a 20 Hz computer scans every 2nd tick
+    with pytest.raises(ValueError, match="ladar at 10 Hz does not divide the base rate 25 Hz"):
+        Clock(25, 5).divider("ladar")

@@ -45,8 +45,7 @@ def drive(path: PathMessage, seconds: float, start: VehicleState | None = None,
     spec = CybercarSpec.model_validate({"id": "cc", "route": {"edges": ["x"]},
                                         "localisation": {"mode": "ground_truth"},
                                         **spec_fields})
-    body = CybercarBody(body_config(spec), start or VehicleState(0.0, 0.0, 0.0), 7,
-                        CLOCK.dt_s, 30)
+    body = CybercarBody(body_config(spec), start or VehicleState(0.0, 0.0, 0.0), 7, CLOCK)
     onboard = OnboardComputer(onboard_config(spec, CLOCK))
 
     def scene() -> object:

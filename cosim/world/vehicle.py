@@ -6,6 +6,7 @@ import math
 from collections.abc import Callable
 from dataclasses import dataclass
 
+from cosim.clock import Clock
 from cosim.messages import (
     ActuatorCommand,
     EncoderReading,
@@ -30,8 +31,6 @@ from cosim.world.sensors.proximity import ProximityParams, ProximityRing, ring_l
 Measurement = (EncoderReading | SteeringReading | GyroReading | GpsFix | LadarScan | PoseFix
                | ProximityReading)
 
-LADAR_DIVIDER = 3
-"""The scanner and the proximity ring run every 3rd base tick (10 Hz)."""
 
 
 @dataclass(frozen=True)
@@ -89,14 +88,15 @@ class CybercarBody:
         yaw_rate_radps: true mean yaw rate over the last tick [rad/s].
     """
 
-    def __init__(self, config: BodyConfig, start: VehicleState, seed: int, dt_s: float,
-                 gps_divider: int) -> None:
+    def __init__(self, config: BodyConfig, start: VehicleState, seed: int,
+                 clock: Clock) -> None:
         self.params: VehicleParams = config.vehicle
         self.state = start
         self.odometer_m = 0.0
         self.yaw_rate_radps = 0.0
-        self.dt_s = dt_s
-        self.gps_divider = gps_divider
+        self.dt_s = dt_s = clock.dt_s
+        self.gps_divider = clock.divider("gps")
+        self.scan_divider = clock.divider("ladar")
         self.encoder = Encoder(config.counts_per_rev, config.wheel_radius_true_m)
         self.steering_sensor = SteeringPotentiometer(
             config.steering_offset_rad, config.steering_noise_rad,
@@ -127,7 +127,7 @@ class CybercarBody:
         if tick % self.gps_divider == 0:
             self.gps.measure(t_s, state.x_m, state.y_m)
         out += self.gps.deliver(t_s)
-        if tick % LADAR_DIVIDER == 0:
+        if tick % self.scan_divider == 0:
             seen = scene()
             if not self.faults.ladar_out(t_s):
                 out.append(self.ladar.scan(t_s, state.x_m, state.y_m, state.heading_rad,

@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 from pydantic import TypeAdapter, ValidationError
 
+from cosim.clock import Clock
 from cosim.compile import body_config, gps_params, gyro_params
 from cosim.scenario import CybercarSpec, Fault
 from cosim.world.faults import NO_FAULTS, poles_in_the_world, sensor_faults
@@ -82,7 +83,8 @@ def test_a_ladar_dropout_delivers_no_scan_in_its_window() -> None:
     spec = CybercarSpec.model_validate({"id": "cc", "route": {"edges": ["a"]}})
     dropout = sensor_faults(faults({"type": "ladar_dropout",
                                     "window": {"start_s": 1.0, "end_s": 2.0}}), "cc")
-    body = CybercarBody(body_config(spec, dropout), VehicleState(0.0, 0.0, 0.0), 1, 1 / 30, 30)
+    body = CybercarBody(body_config(spec, dropout), VehicleState(0.0, 0.0, 0.0), 1,
+                        Clock.for_step(0.1))
     scene: ScanScene = build_scene(0.0, 0.0, 25.0, TruePoles(np.zeros(0), np.zeros(0),
                                                                np.zeros(0)), RoadUsers.empty())
     scans = {}
@@ -135,7 +137,7 @@ def test_encoder_slip_adds_counts_only_on_the_wet_patch() -> None:
     counts = {}
     for name, f in (("dry", NO_FAULTS), ("wet", wet)):
         body = CybercarBody(body_config(spec, f), VehicleState(-2.0, 0.0, 0.0, 2.0), 1,
-                            1 / 30, 30)
+                            Clock.for_step(0.1))
         for _ in range(30):  # 1 s at 2 m/s, all on the patch
             body.actuate(ActuatorCommand(0.0, 0.0, 0.0))
         counts[name] = body.encoder.read(1.0).count
