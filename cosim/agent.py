@@ -189,21 +189,14 @@ class CybercarAgent:
             gap if math.isfinite(gap) else math.nan, tel.emergency)
 
     def neighbour_rows(self, t_s: float) -> list[NeighbourRow]:
-        """Record rows of the road users around the cybercar now (truth)."""
+        """Record rows of the road users around the cybercar now (truth): their footprints."""
         u = self.users
-        rows: list[NeighbourRow] = [
-            NeighbourRow(t_s, self.spec.id, u.vehicle_ids[i], u.vehicle_class[i],
-                         float(u.vehicle_x_m[i]), float(u.vehicle_y_m[i]),
-                         float(u.vehicle_heading_rad[i]), float(u.vehicle_speed_mps[i]),
-                         float(u.vehicle_length_m[i]), float(u.vehicle_width_m[i]))
-            for i in range(len(u.vehicle_ids))]
-        rows += [
-            NeighbourRow(t_s, self.spec.id, u.person_ids[i], "pedestrian",
-                         float(u.person_x_m[i]), float(u.person_y_m[i]),
-                         float(u.person_heading_rad[i]), float(u.person_speed_mps[i]),
-                         2.0 * float(u.person_radius_m[i]), 2.0 * float(u.person_radius_m[i]))
-            for i in range(len(u.person_ids))]
-        return rows
+        fp = u.footprints()
+        x, y, heading = fp.x.tolist(), fp.y.tolist(), fp.heading.tolist()
+        speed, length, width = fp.speed.tolist(), fp.length.tolist(), fp.width.tolist()
+        return [NeighbourRow(t_s, self.spec.id, other, kind, x[i], y[i], heading[i], speed[i],
+                             length[i], width[i])
+                for i, (other, kind) in enumerate(zip(u.ids, u.kinds, strict=True))]
 
     def observations(self) -> list[PoleObservation]:
         """Pole observations of the onboard software since the last call."""

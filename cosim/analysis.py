@@ -22,9 +22,11 @@ import pyarrow.parquet as pq
 from cosim.compile import vehicle_params
 from cosim.errors import InputError
 from cosim.metrics.localisation import localisation_metrics
-from cosim.metrics.safety import SAFETY_KEYS, EgoTrack, as_neighbour_arrays, conflicts
+from cosim.metrics.safety import SAFETY_KEYS
 from cosim.metrics.safety import safety_metrics as safety_block
 from cosim.metrics.tracking import cybercar_metrics, cybercar_rows
+from cosim.metrics.truth import EgoTrack, as_neighbour_arrays
+from cosim.metrics.ttc import conflicts
 from cosim.onboard.cybercar import STALLED
 from cosim.results.records import Conflict, read_events
 from cosim.results.summary import (
@@ -150,10 +152,9 @@ def _safety(spec: CybercarSpec, rows: Any, around: Any, contacts: list[dict[str,
             ) -> tuple[dict[str, Any], list[Conflict]]:
     if rows.num_rows < 2:  # never drove
         return dict.fromkeys(SAFETY_KEYS), []
-    params = vehicle_params(spec.vehicle)
     ego = EgoTrack(rows["t"].to_numpy(), rows["x"].to_numpy(), rows["y"].to_numpy(),
                    rows["heading"].to_numpy(), rows["speed"].to_numpy(),
-                   params.length_m, params.width_m, params.rear_axle_to_centre_m)
+                   vehicle_params(spec.vehicle).outline)
     users = as_neighbour_arrays(around, spec.id)
     episodes = [Conflict(c.start_s, spec.id, c.other, c.kind, c.end_s, c.min_ttc_s,
                          c.t_min_ttc_s, c.cybercar_speed_mps, c.other_speed_mps)

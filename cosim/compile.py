@@ -16,7 +16,8 @@ from cosim.clock import Clock
 from cosim.onboard.anticollision import AnticollisionConfig
 from cosim.onboard.cybercar import OnboardConfig
 from cosim.onboard.guidance import PlannerConfig
-from cosim.onboard.localisation import IntegrityConfig, LocalisationConfig
+from cosim.onboard.integrity import IntegrityConfig
+from cosim.onboard.localisation import LocalisationConfig, localisation_mode
 from cosim.onboard.obstacles import TrackerConfig
 from cosim.onboard.odometry import OdometryCalibration
 from cosim.onboard.pole_matching import SensorGeometry
@@ -83,7 +84,7 @@ def onboard_config(spec: CybercarSpec, clock: Clock, pole_diameter_m: float = 0.
             initial_position_std_m=loc.initial_position_std_m,
             initial_heading_std_rad=math.radians(loc.initial_heading_std_deg),
             integrity=integrity_config(loc)),
-        calibration_s=loc.calibration_s if loc.mode != "ground_truth" else 0.0,
+        calibration_s=0.0 if localisation_mode(loc.mode).pose_sensor else loc.calibration_s,
         odometry=OdometryCalibration(vehicle.wheelbase_m, spec.sensors.encoder.wheel_radius_m,
                                      spec.sensors.encoder.counts_per_rev),
         planner=PlannerConfig(g.lookahead_min_m, g.lookahead_time_s,
@@ -110,9 +111,9 @@ def onboard_config(spec: CybercarSpec, clock: Clock, pole_diameter_m: float = 0.
 
 def integrity_config(spec: LocalisationSpec) -> IntegrityConfig | None:
     """Integrity monitoring of a cybercar's pose (None when it is off)."""
-    i = spec.integrity
-    enabled = i.enabled if i.enabled is not None else spec.mode == "ekf"
-    if not enabled or spec.mode == "ground_truth":
+    i, mode = spec.integrity, localisation_mode(spec.mode)
+    enabled = i.enabled if i.enabled is not None else mode.monitored
+    if not enabled or mode.pose_sensor:
         return None
     return IntegrityConfig(i.caution_position_std_m, i.stop_position_std_m,
                            i.caution_speed_mps, i.window, i.max_outside_gate)
@@ -125,9 +126,7 @@ def anticollision_config(spec: CybercarSpec) -> AnticollisionConfig | None:
         return None
     vehicle = vehicle_params(spec.vehicle)
     return AnticollisionConfig(
-        enabled=True, half_width_m=0.5 * vehicle.width_m,
-        front_m=vehicle.rear_axle_to_front_m, rear_m=vehicle.rear_overhang_m,
-        margin_m=a.corridor_margin_m,
+        enabled=True, outline=vehicle.outline, margin_m=a.corridor_margin_m,
         min_distance_m=a.min_distance_m, reaction_time_s=a.reaction_time_s,
         braking_mps2=a.braking_mps2, range_m=a.range_m, prediction_s=a.prediction_s,
         restart_delay_s=a.restart_delay_s, scan_timeout_s=a.scan_timeout_s,
@@ -182,6 +181,6 @@ def body_config(spec: CybercarSpec, faults: SensorFaults = NO_FAULTS) -> BodyCon
         steering_resolution_rad=math.radians(pot.resolution_deg),
         gyro=gyro_params(spec, faults), gps=gps_params(spec, faults), ladar=ladar_params(spec),
         proximity=proximity_params(spec) if spec.sensors.proximity.enabled else None,
-        pose_sensor=spec.localisation.mode == "ground_truth",
+        pose_sensor=localisation_mode(spec.localisation.mode).pose_sensor,
         placement_std_m=v.placement_std_m,
         placement_heading_std_rad=math.radians(v.placement_heading_std_deg), faults=faults)

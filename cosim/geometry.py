@@ -77,14 +77,15 @@ _ACROSS = np.array([-1.0, 1.0, 1.0, -1.0])
 
 
 def rectangles_overlap(corners_a: FloatArray, corners_b: FloatArray) -> NDArray[np.bool_]:
-    """Separating-axis test between one rectangle and many.
+    """Separating-axis test between one rectangle and many, or between pairs.
 
     Args:
-        corners_a: corners of one rectangle, shape (4, 2).
+        corners_a: corners of one rectangle, shape (4, 2), or of N rectangles, (N, 4, 2),
+            one for each of b.
         corners_b: corners of N rectangles, shape (N, 4, 2).
 
     Returns:
-        Boolean array (N,): True where rectangle b[i] overlaps a (touching counts).
+        Boolean array (N,): True where rectangle b[i] overlaps a (or a[i]); touching counts.
     """
     if corners_b.shape[0] == 0:
         return np.zeros(0, dtype=bool)

@@ -22,9 +22,10 @@ import numpy as np
 from cosim.clock import Clock
 from cosim.compile import body_config, onboard_config
 from cosim.errors import InputError
+from cosim.events import Actor
 from cosim.onboard.cybercar import OnboardConfig
 from cosim.scenario import Scenario
-from cosim.world.actors import Actor, actors_of
+from cosim.world.actors import actors_of
 from cosim.world.central import PlannedPath, plan_path
 from cosim.world.faults import SensorFaults, poles_in_the_world, sensor_faults
 from cosim.world.network import RoadNetwork, load_network

@@ -1,73 +1,61 @@
-"""Scenario files: the typed schema, YAML loading, path resolution and one-line errors.
+"""Scenario files: the typed schema, and loading a file into it with one-line errors.
 
 A scenario is a YAML file validated against `Scenario` (pydantic, unknown keys refused,
 numbers range-checked, strict types). Relative paths inside it are resolved against the
 directory of the scenario file. Angles are given in degrees in the file (`*_deg`) and
 converted to radians when the schema hands parameters to the code.
+
+The sections' building blocks live in `cosim.spec`, the fault and event kinds in
+`cosim.faults` and `cosim.events` (one module per kind, registered by name: the `faults` and
+`events` lists hold any registered kind), the YAML reading in `cosim.yaml_input`, the error
+messages in `cosim.input_errors` and the input fingerprint in `cosim.fingerprint`; their
+public names are importable from here as well.
 """
 
 from __future__ import annotations
 
-import difflib
-import hashlib
-import json
-import types
-import typing
-from collections.abc import Iterator, Mapping, Sequence
+from collections.abc import Mapping
 from pathlib import Path
-from typing import Annotated, Any, Literal, Self
+from typing import Any, Literal, Self
 
-import yaml
-from pydantic import (
-    AfterValidator,
-    BaseModel,
-    BeforeValidator,
-    ConfigDict,
-    Field,
-    ValidationError,
-    ValidationInfo,
-    field_validator,
-    model_validator,
-)
+from pydantic import Field, ValidationError, ValidationInfo, field_validator, model_validator
 
 from cosim.clock import BASE_RATE_HZ, ticks_per_step
 from cosim.errors import InputError
-
-# ----------------------------------------------------------------------------- paths
-
-
-def _resolve_path(value: object, info: ValidationInfo) -> object:
-    """Resolve a path given in a scenario file against the scenario's directory."""
-    if not isinstance(value, str | Path):
-        return value
-    path = Path(value).expanduser()
-    base = (info.context or {}).get("base_dir")
-    if not path.is_absolute() and base is not None:
-        path = Path(base) / path
-    return path.resolve()
-
-
-def _must_exist(path: Path) -> Path:
-    if not path.is_file():
-        raise ValueError(f"file not found: {path}")
-    return path
-
-
-InputFile = Annotated[Path, BeforeValidator(_resolve_path), AfterValidator(_must_exist)]
-"""A path to an existing file, relative to the scenario file."""
-
-Identifier = Annotated[str, Field(pattern=r"^[A-Za-z0-9_.\-]+$", min_length=1, max_length=64)]
-"""An id usable in SUMO and in file names: letters, digits, `_`, `.`, `-`."""
-
-EdgeId = Annotated[str, Field(min_length=1)]
-
-
-class StrictModel(BaseModel):
-    """Base of every scenario section: unknown keys refused, no type coercion."""
-
-    model_config = ConfigDict(extra="forbid", strict=True, frozen=True,
-                              use_attribute_docstrings=True)
-
+from cosim.events import EVENTS as EVENTS
+from cosim.events import Event as Event
+from cosim.events import EventSpec as EventSpec
+from cosim.events import TimeToArrivalTrigger as TimeToArrivalTrigger
+from cosim.events import TimeTrigger as TimeTrigger
+from cosim.events import Trigger as Trigger
+from cosim.events.parked_vehicle import ParkedVehicleEvent as ParkedVehicleEvent
+from cosim.events.pedestrian_along_path import PedestrianAlongPathEvent as PedestrianAlongPathEvent
+from cosim.events.pedestrian_crossing import PedestrianCrossingEvent as PedestrianCrossingEvent
+from cosim.events.stopped_vehicle import StoppedVehicleEvent as StoppedVehicleEvent
+from cosim.faults import FAULTS as FAULTS
+from cosim.faults import Fault as Fault
+from cosim.faults import FaultSpec as FaultSpec
+from cosim.faults.encoder_slip import EncoderSlipFault as EncoderSlipFault
+from cosim.faults.gps_multipath import GpsMultipathFault as GpsMultipathFault
+from cosim.faults.gps_outage import GpsOutageFault as GpsOutageFault
+from cosim.faults.gyro_stuck import GyroStuckFault as GyroStuckFault
+from cosim.faults.ladar_dropout import LadarDropoutFault as LadarDropoutFault
+from cosim.faults.poles_missing import PolesMissingFault as PolesMissingFault
+from cosim.faults.poles_moved import PolesMovedFault as PolesMovedFault
+from cosim.faults.reflective_jackets import ReflectiveJacketsFault as ReflectiveJacketsFault
+from cosim.faults.spurious_reflectors import SpuriousReflectorsFault as SpuriousReflectorsFault
+from cosim.fingerprint import file_sha256 as file_sha256
+from cosim.fingerprint import input_files as input_files
+from cosim.fingerprint import input_fingerprint as input_fingerprint
+from cosim.input_errors import input_error
+from cosim.spec import EdgeId as EdgeId
+from cosim.spec import Identifier as Identifier
+from cosim.spec import InputFile as InputFile
+from cosim.spec import StrictModel as StrictModel
+from cosim.spec import TimeWindow as TimeWindow
+from cosim.spec import Zone as Zone
+from cosim.yaml_input import read_yaml
+from cosim.yaml_input import set_field as set_field
 
 # ----------------------------------------------------------------------------- sections
 
@@ -270,32 +258,6 @@ class GyroSpec(StrictModel):
     """Standard deviation of the scale-factor error (fraction)."""
 
 
-class TimeWindow(StrictModel):
-    """A time window [s]."""
-
-    start_s: float = Field(ge=0.0)
-    """Start [s]."""
-    end_s: float = Field(gt=0.0)
-    """End [s]."""
-
-    @model_validator(mode="after")
-    def _ordered(self) -> Self:
-        if self.end_s <= self.start_s:
-            raise ValueError(f"end_s {self.end_s} must be after start_s {self.start_s}")
-        return self
-
-
-class Zone(StrictModel):
-    """A disc in net coordinates [m]."""
-
-    x_m: float
-    """Centre, east [m]."""
-    y_m: float
-    """Centre, north [m]."""
-    radius_m: float = Field(gt=0.0, le=10_000.0)
-    """Radius [m]."""
-
-
 class GpsSpec(StrictModel):
     """GPS receiver (Trimble Lassen SK8 class), 1 Hz."""
 
@@ -309,9 +271,9 @@ class GpsSpec(StrictModel):
     """Delay of each fix [s]."""
     course_min_distance_m: float = Field(3.0, gt=0.0, le=100.0)
     """Shortest move between two fixes for the course to be reported [m]."""
-    outages: list[TimeWindow] = []
+    outages: list[TimeWindow] = []  # noqa: RUF012 (a pydantic default: copied)
     """Time windows without fixes."""
-    outage_zones: list[Zone] = []
+    outage_zones: list[Zone] = []  # noqa: RUF012 (a pydantic default: copied)
     """Places without fixes (urban canyons)."""
 
 
@@ -487,219 +449,6 @@ class CybercarSpec(StrictModel):
         return self
 
 
-class TimeToArrivalTrigger(StrictModel):
-    """Start when the cybercar's front is this many seconds from the event point, driving
-    its planned speed profile (a standing cybercar never starts it)."""
-
-    time_to_arrival_s: float = Field(gt=0.0, le=120.0)
-    """Time the cybercar's front needs to reach the crossing point, driving its planned
-    speed profile from its present speed [s] (on a straight at cruise speed: distance /
-    speed, as Euro NCAP's)."""
-
-
-class TimeTrigger(StrictModel):
-    """Start at a time."""
-
-    time_s: float = Field(ge=0.0)
-    """Simulation time [s]."""
-
-
-Trigger = TimeToArrivalTrigger | TimeTrigger
-
-
-class _PathEvent(StrictModel):
-    """An event placed relative to a cybercar's path."""
-
-    id: Identifier | None = None
-    """SUMO id of the person or vehicle (default: the event's type and index)."""
-    cybercar: Identifier
-    """Whose path the event is placed on."""
-    at_path_distance_m: float = Field(gt=0.0, le=100_000.0)
-    """Where along that path [m]."""
-
-
-class PedestrianCrossingEvent(_PathEvent):
-    """A pedestrian crossing the cybercar's path (Euro NCAP style): it waits at the kerb and
-    starts walking on its trigger, on a course that meets the cybercar at `overlap` of its
-    width if neither reacted."""
-
-    type: Literal["pedestrian_crossing"]
-    side: Literal["near", "far"] = "near"
-    """`near`: from the right of the cybercar (the kerb side); `far`: from its left."""
-    speed_mps: float = Field(1.39, gt=0.0, le=10.0)
-    """Walking speed [m/s] (1.39 = 5 km/h, 2.22 = 8 km/h)."""
-    overlap: float = Field(0.5, ge=0.0, le=1.0)
-    """Where it would be struck, as a fraction of the cybercar's width from its entry side."""
-    trigger: Trigger = TimeToArrivalTrigger(time_to_arrival_s=4.0)
-    """When it starts walking."""
-    occluded_by_parked: bool = False
-    """Two parked cars stand beside the path before the crossing point, and the pedestrian
-    starts just behind them."""
-    pedestrian: Literal["adult", "child"] = "adult"
-    """Size: adult (0.48 m) or child (0.35 m)."""
-    start_distance_m: float | None = Field(None, gt=0.0, le=100.0)
-    """Distance walked from its start to the point where it would be struck [m]; default:
-    speed x trigger time to arrival (a collision course), or just behind the parked cars."""
-
-
-class ParkedVehicleEvent(_PathEvent):
-    """A car parked beside the cybercar's path (present for the whole run)."""
-
-    type: Literal["parked_vehicle"]
-    side: Literal["near", "far"] = "near"
-    """Which side of the path: `near` right, `far` left."""
-    lateral_offset_m: float | None = Field(None, ge=0.0, le=20.0)
-    """Distance of its centre from the path [m]; default: parked 0.5 m clear of the
-    cybercar's width."""
-    length_m: float = Field(4.5, gt=0.5, le=20.0)
-    """Length [m]."""
-    width_m: float = Field(1.8, gt=0.3, le=4.0)
-    """Width [m]."""
-
-
-class StoppedVehicleEvent(_PathEvent):
-    """A car standing on the cybercar's path (broken down, delivering)."""
-
-    type: Literal["stopped_vehicle"]
-    lateral_offset_m: float = Field(0.0, ge=-10.0, le=10.0)
-    """Offset of its centre from the path, left positive [m]."""
-    length_m: float = Field(4.5, gt=0.5, le=20.0)
-    """Length [m]."""
-    width_m: float = Field(1.8, gt=0.3, le=4.0)
-    """Width [m]."""
-
-
-class PedestrianAlongPathEvent(_PathEvent):
-    """A pedestrian walking along the cybercar's lane, ahead of it."""
-
-    type: Literal["pedestrian_along_path"]
-    speed_mps: float = Field(1.2, ge=0.0, le=10.0)
-    """Walking speed [m/s] (0: standing on the lane)."""
-    lateral_offset_m: float = Field(0.0, ge=-10.0, le=10.0)
-    """Offset from the path, left positive [m]."""
-    direction: Literal["same", "opposite"] = "same"
-    """Walking with the cybercar's direction of travel, or towards it."""
-    trigger: Trigger = TimeTrigger(time_s=0.0)
-    """When it starts walking (it stands there before)."""
-
-
-Event = Annotated[
-    PedestrianCrossingEvent | ParkedVehicleEvent | StoppedVehicleEvent
-    | PedestrianAlongPathEvent,
-    Field(discriminator="type"),
-]
-
-
-class _CybercarFault(StrictModel):
-    cybercar: str | None = None
-    """The cybercar whose sensor fails (every cybercar when omitted)."""
-
-
-class GpsOutageFault(_CybercarFault):
-    """No GPS fix during a time window, or inside a zone (an urban canyon)."""
-
-    type: Literal["gps_outage"]
-    window: TimeWindow | None = None
-    """When [s]."""
-    zone: Zone | None = None
-    """Where."""
-
-    @model_validator(mode="after")
-    def _when_or_where(self) -> Self:
-        if (self.window is None) == (self.zone is None):
-            raise ValueError("give either window or zone")
-        return self
-
-
-class GpsMultipathFault(_CybercarFault):
-    """During a time window every fix is off by a fixed jump (a reflected signal)."""
-
-    type: Literal["gps_multipath"]
-    window: TimeWindow
-    """When [s]."""
-    jump_m: float = Field(gt=0.0, le=1000.0)
-    """Size of the jump [m]."""
-    direction_deg: float = Field(0.0, ge=-360.0, le=360.0)
-    """Direction of the jump, counter-clockwise from east [deg]."""
-
-
-class LadarDropoutFault(_CybercarFault):
-    """The laser scanner delivers no scan during a time window."""
-
-    type: Literal["ladar_dropout"]
-    window: TimeWindow
-    """When [s]."""
-
-
-class GyroStuckFault(_CybercarFault):
-    """From a time on, the gyro repeats its last reading."""
-
-    type: Literal["gyro_stuck"]
-    window: TimeWindow
-    """When [s] (`end_s` beyond the run for a gyro that never recovers)."""
-
-
-class EncoderSlipFault(_CybercarFault):
-    """On a wet patch the driven wheels slip: the encoder counts more than the distance
-    travelled."""
-
-    type: Literal["encoder_slip"]
-    zone: Zone
-    """Where."""
-    slip: float = Field(gt=0.0, le=1.0)
-    """Extra rotation as a fraction of the distance travelled (0.1: 10 % more counts)."""
-
-
-class SpuriousReflectorsFault(StrictModel):
-    """Reflective objects that are not poles (shop signs, a reflective jacket on a bollard)
-    beside the cybercars' paths: in the world, not in the database."""
-
-    type: Literal["spurious_reflectors"]
-    per_km: float = Field(gt=0.0, le=1000.0)
-    """How many per kilometre of path."""
-    offset_m: float = Field(2.0, gt=0.0, le=20.0)
-    """Distance from the path, on either side at random [m]."""
-    diameter_m: float = Field(0.05, gt=0.0, le=2.0)
-    """Their width [m] (a pole-sized reflector by default)."""
-
-
-class ReflectiveJacketsFault(StrictModel):
-    """Pedestrians in reflective jackets: moving reflectors that the scanner cannot tell
-    from poles by their return."""
-
-    type: Literal["reflective_jackets"]
-    fraction: float = Field(gt=0.0, le=1.0)
-    """Fraction of the pedestrians who wear one (drawn per pedestrian from the seed)."""
-
-
-class PolesMissingFault(StrictModel):
-    """Poles of the layout that do not stand in the world (the database still has them):
-    knocked down at random, or all those of a street under road works."""
-
-    type: Literal["poles_missing"]
-    fraction: float = Field(1.0, gt=0.0, le=1.0)
-    """Fraction of the poles, drawn at random from the scenario seed."""
-    zone: Zone | None = None
-    """Only the poles inside this zone (everywhere when omitted)."""
-
-
-class PolesMovedFault(StrictModel):
-    """Poles that stand away from where the database puts them."""
-
-    type: Literal["poles_moved"]
-    fraction: float = Field(gt=0.0, le=1.0)
-    """Fraction of the poles, drawn at random from the scenario seed."""
-    distance_m: float = Field(gt=0.0, le=50.0)
-    """How far each of them stands from its database position, in a random direction [m]."""
-
-
-Fault = Annotated[
-    GpsOutageFault | GpsMultipathFault | LadarDropoutFault | GyroStuckFault | EncoderSlipFault
-    | PolesMissingFault | PolesMovedFault | SpuriousReflectorsFault | ReflectiveJacketsFault,
-    Field(discriminator="type"),
-]
-
-
 class DemandSpec(StrictModel):
     """SUMO background traffic, generated reproducibly from the scenario seed."""
 
@@ -709,7 +458,7 @@ class DemandSpec(StrictModel):
     """Cars (`passenger` class) departing per hour, on random routable trips."""
     bicycles_per_hour: float = Field(0.0, ge=0.0, le=50_000.0)
     """Bicycles departing per hour, on random routable trips."""
-    route_files: list[InputFile] = []
+    route_files: list[InputFile] = []  # noqa: RUF012 (a pydantic default: copied)
     """Extra SUMO route files, loaded as they are."""
     pedestrian_jam_time_s: float = Field(10.0, gt=0.0, le=3600.0)
     """Time a SUMO pedestrian blocked in a jam (by other pedestrians, or by a standing
@@ -749,27 +498,29 @@ class Scenario(StrictModel):
 
     @field_validator("faults")
     @classmethod
-    def _faults_name_cybercars(cls, faults: list[Any], info: ValidationInfo) -> list[Any]:
+    def _faults_name_cybercars(cls, faults: list[FaultSpec], info: ValidationInfo
+                               ) -> list[FaultSpec]:
         cars = {c.id for c in info.data.get("cybercars", [])}
         for i, fault in enumerate(faults):
             car = getattr(fault, "cybercar", None)
             if car is not None and car not in cars:
                 raise ValueError(f"faults[{i}].cybercar: no cybercar {car!r} "
                                  f"(cybercars: {', '.join(sorted(cars)) or 'none'})")
-            if fault.type in ("poles_missing", "poles_moved") and info.data.get("poles") is None:
-                raise ValueError(f"faults[{i}]: {fault.type} needs the scenario's poles")
+            if fault.needs_poles and info.data.get("poles") is None:
+                raise ValueError(f"faults[{i}]: {fault.kind} needs the scenario's poles")
         return faults
 
     @field_validator("events")
     @classmethod
-    def _events_name_cybercars(cls, events: list[Any], info: ValidationInfo) -> list[Any]:
+    def _events_name_cybercars(cls, events: list[EventSpec], info: ValidationInfo
+                               ) -> list[EventSpec]:
         cars = {c.id for c in info.data.get("cybercars", [])}
         ids: set[str] = set()
         for i, event in enumerate(events):
             if event.cybercar not in cars:
                 raise ValueError(f"events[{i}].cybercar: no cybercar {event.cybercar!r} "
                                  f"(cybercars: {', '.join(sorted(cars)) or 'none'})")
-            name = event.id or f"{event.type}{i}"
+            name = event.id or f"{event.kind}{i}"
             if name in ids or name in cars:
                 raise ValueError(f"events[{i}].id: {name!r} is used twice")
             ids.add(name)
@@ -820,184 +571,8 @@ class Scenario(StrictModel):
         return cars
 
 
-# ----------------------------------------------------------------------------- loading
-
-
-class _UniqueKeyLoader(yaml.SafeLoader):
-    """Safe YAML loader that refuses a key given twice in one mapping."""
-
-    def construct_mapping(self, node: yaml.MappingNode, deep: bool = False) -> dict[Any, Any]:
-        seen: set[object] = set()
-        for key_node, _ in node.value:
-            key = self.construct_object(key_node, deep=deep)
-            if key in seen:
-                raise yaml.constructor.ConstructorError(
-                    None, None, f"key {key!r} is given twice", key_node.start_mark
-                )
-            seen.add(key)
-        return super().construct_mapping(node, deep=deep)
-
-
-def _read_yaml(path: Path) -> tuple[Any, yaml.Node | None]:
-    try:
-        text = path.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise InputError("file not found", source=path) from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise InputError(f"cannot read the file ({exc})", source=path) from None
-    try:
-        data = yaml.load(text, Loader=_UniqueKeyLoader)
-        node = yaml.compose(text, Loader=yaml.SafeLoader)
-    except yaml.MarkedYAMLError as exc:
-        mark = exc.problem_mark or exc.context_mark
-        line = mark.line + 1 if mark is not None else None
-        raise InputError(f"YAML syntax error: {exc.problem or exc}", source=path,
-                         line=line) from None
-    except yaml.YAMLError as exc:
-        raise InputError(f"YAML error: {exc}", source=path) from None
-    return data, node
-
-
-def _line_of(node: yaml.Node | None, loc: Sequence[int | str]) -> int | None:
-    """1-based line of the YAML node at `loc`, or of the deepest ancestor found."""
-    line = node.start_mark.line + 1 if node is not None else None
-    for key in loc:
-        if isinstance(node, yaml.MappingNode):
-            match = [v for k, v in node.value if k.value == key]
-            if not match:
-                keys = [k for k, _ in node.value if k.value == key]
-                return keys[0].start_mark.line + 1 if keys else line
-            node = match[0]
-        elif isinstance(node, yaml.SequenceNode) and isinstance(key, int):
-            if key >= len(node.value):
-                return line
-            node = node.value[key]
-        else:
-            return line
-        line = node.start_mark.line + 1
-    return line
-
-
-def _field_path(loc: Sequence[int | str]) -> str:
-    out = ""
-    for key in loc:
-        out += f"[{key}]" if isinstance(key, int) else (f".{key}" if out else str(key))
-    return out
-
-
-def _model_at(loc: Sequence[int | str]) -> type[BaseModel] | None:
-    """The schema section that holds the field at `loc` (for "did you mean" hints)."""
-    model: type[BaseModel] = Scenario
-    for key in loc[:-1]:
-        if isinstance(key, int):
-            continue
-        field = model.model_fields.get(key)
-        if field is None:
-            return None
-        inner = _section_of(field.annotation)
-        if inner is None:
-            return None
-        model = inner
-    return model
-
-
-def _section_of(annotation: object) -> type[BaseModel] | None:
-    if isinstance(annotation, type) and issubclass(annotation, BaseModel):
-        return annotation
-    origin = typing.get_origin(annotation)
-    if origin in (list, typing.Union, types.UnionType, Annotated):
-        for arg in typing.get_args(annotation):
-            found = _section_of(arg)
-            if found is not None:
-                return found
-    return None
-
-
-def _closest(key: str, known: Sequence[str]) -> str | None:
-    """The known field most like `key`, whole or by one of its words (`sped` -> speed)."""
-
-    def score(name: str) -> float:
-        parts = [name, *name.split("_")]
-        return max(difflib.SequenceMatcher(None, key, part).ratio() for part in parts)
-
-    best = max(known, key=score, default=None)
-    return best if best is not None and score(best) >= 0.75 else None
-
-
-def _describe(error: Mapping[str, Any]) -> str:
-    loc = [k for k in error["loc"] if isinstance(k, int | str)]
-    kind = error["type"]
-    if kind == "extra_forbidden":
-        model = _model_at(loc)
-        known = sorted(model.model_fields) if model is not None else []
-        close = _closest(str(loc[-1]), known)
-        hint = f" (did you mean {close!r}?)" if close else ""
-        return f"unknown key{hint}; expected one of: {', '.join(known)}"
-    message = str(error["msg"])
-    if message.startswith("Value error, "):
-        message = message[len("Value error, "):]
-    if kind == "missing":
-        return "required field is missing"
-    value = error.get("input")
-    if "input" in error and not isinstance(value, dict | list):
-        shown = repr(value)
-        if len(shown) <= 60:
-            message += f" (got {shown})"
-    return message
-
-
-def _validation_to_input_error(
-    exc: ValidationError, path: Path, node: yaml.Node | None
-) -> InputError:
-    # An unknown key first: it is usually the misspelling of the field reported missing.
-    errors = sorted(exc.errors(), key=lambda e: e["type"] != "extra_forbidden")
-    first = errors[0]
-    loc = [k for k in first["loc"] if isinstance(k, int | str)]
-    more = f" [+{len(errors) - 1} more]" if len(errors) > 1 else ""
-    return InputError(_describe(first) + more, source=path, field=_field_path(loc) or None,
-                      line=_line_of(node, loc))
-
-
-def set_field(data: dict[str, Any], dotted: str, value: Any) -> None:
-    """Set a field of raw scenario data by its dotted path, in place.
-
-    ``seed``, ``demand.vehicles_per_hour``, ``cybercars.0.cruise_speed_mps``; ``*`` stands
-    for every item of a list: ``cybercars.*.localisation.mode``. Missing sections are
-    created; the result is validated with the rest of the scenario.
-
-    Raises:
-        InputError: a path that runs through something that is not a section or a list.
-    """
-    keys = dotted.split(".")
-    if not all(keys):
-        raise InputError(f"bad field path {dotted!r}", field=dotted)
-    _set(data, keys, value, dotted)
-
-
-def _set(node: Any, keys: list[str], value: Any, dotted: str) -> None:
-    key, rest = keys[0], keys[1:]
-    if isinstance(node, list):
-        if key == "*":
-            targets = range(len(node))
-        elif key.isdigit() and int(key) < len(node):
-            targets = range(int(key), int(key) + 1)
-        else:
-            raise InputError(f"no item {key!r} in the list at {dotted!r}", field=dotted)
-        for i in targets:
-            if rest:
-                _set(node[i], rest, value, dotted)
-            else:
-                node[i] = value
-        return
-    if not isinstance(node, dict):
-        raise InputError(f"{dotted!r} runs through a value that is not a section",
-                         field=dotted)
-    if not rest:
-        node[key] = value
-        return
-    if key not in node or node[key] is None:
-        node[key] = {}
-    _set(node[key], rest, value, dotted)
+FAULTS.used_by(Scenario)
+EVENTS.used_by(Scenario)
 
 
 def load_scenario(path: str | Path, overrides: Mapping[str, Any] | None = None) -> Scenario:
@@ -1013,7 +588,7 @@ def load_scenario(path: str | Path, overrides: Mapping[str, Any] | None = None) 
         InputError: naming the file, the line and the field, for any bad input.
     """
     path = Path(path)
-    data, node = _read_yaml(path)
+    data, node = read_yaml(path)
     if not isinstance(data, dict):
         raise InputError("a scenario file must be a YAML mapping (key: value lines)",
                          source=path, line=1)
@@ -1025,50 +600,9 @@ def load_scenario(path: str | Path, overrides: Mapping[str, Any] | None = None) 
     try:
         return Scenario.model_validate(data, context={"base_dir": path.parent.resolve()})
     except ValidationError as exc:
-        raise _validation_to_input_error(exc, path, node) from None
+        raise input_error(exc, Scenario, path, node) from None
 
 
 def scenario_json_schema() -> dict[str, Any]:
     """JSON Schema of scenario files."""
     return Scenario.model_json_schema()
-
-
-def input_files(scenario: Scenario) -> Iterator[Path]:
-    """Every file a scenario reads."""
-    yield scenario.network
-    if scenario.poles is not None:
-        yield scenario.poles
-    yield from scenario.demand.route_files
-
-
-def file_sha256(path: Path) -> str:
-    """Hex SHA-256 of a file's bytes."""
-    digest = hashlib.sha256()
-    with path.open("rb") as stream:
-        for chunk in iter(lambda: stream.read(1 << 20), b""):
-            digest.update(chunk)
-    return digest.hexdigest()
-
-
-def input_fingerprint(scenario: Scenario, known: dict[Path, str] | None = None
-                      ) -> dict[str, Any]:
-    """The ``inputs`` block of a run's summary.json: the SHA-256 of the scenario (its
-    canonical JSON) and of every file it reads, keyed by the file's resolved path (two
-    files of the same name in different folders are two inputs).
-
-    Args:
-        known: digests already computed, by resolved path; filled in as files are read.
-    """
-    text = json.dumps(scenario.model_dump(mode="json"), sort_keys=True)
-    files: dict[str, str] = {}
-    for path in input_files(scenario):
-        resolved = path.resolve()
-        if known is not None and resolved in known:
-            digest = known[resolved]
-        else:
-            digest = file_sha256(resolved)
-            if known is not None:
-                known[resolved] = digest
-        files[str(resolved)] = digest
-    return {"scenario_sha256": hashlib.sha256(text.encode("utf-8")).hexdigest(),
-            "files": files}

@@ -34,6 +34,8 @@ from cosim import __version__
 from cosim.agent import CybercarAgent, Status
 from cosim.analysis import RunFacts, analyse
 from cosim.errors import RunError
+from cosim.events import Actor
+from cosim.events.arrival import speed_plan, time_to_reach
 from cosim.prepare import PreparedRun, prepare
 from cosim.results.plots import plot_run
 from cosim.results.records import (
@@ -48,7 +50,7 @@ from cosim.results.records import (
 from cosim.results.summary import SumoCounts
 from cosim.results.writer import ColumnWriter, write_json
 from cosim.scenario import Scenario, input_fingerprint
-from cosim.world.actors import Actor, speed_plan, time_to_reach, with_truth
+from cosim.world.actors import with_truth
 from cosim.world.demand import generate_demand
 from cosim.world.live_view import CarBelief, GuiOptions, LiveView
 from cosim.world.scripted import ScriptedActors

@@ -16,7 +16,8 @@ from cosim.compile import body_config, onboard_config
 from cosim.onboard.anticollision import AnticollisionConfig
 from cosim.onboard.cybercar import OnboardConfig
 from cosim.onboard.guidance import PlannerConfig
-from cosim.onboard.localisation import IntegrityConfig, LocalisationConfig
+from cosim.onboard.integrity import IntegrityConfig
+from cosim.onboard.localisation import LocalisationConfig
 from cosim.onboard.obstacles import TrackerConfig
 from cosim.onboard.odometry import OdometryCalibration
 from cosim.onboard.pole_matching import SensorGeometry
@@ -133,7 +134,8 @@ def test_default_specs_compile_to_the_documented_values() -> None:
     assert loc.model.gps_noise_std_m == 0.4
     ac = onboard.planner.anticollision
     assert ac is not None and ac == onboard.controller.anticollision
-    assert (ac.half_width_m, ac.front_m, ac.rear_m) == pytest.approx((0.6, 2.05, 0.35))
+    body = ac.outline
+    assert (body.half_width_m, body.front_m, body.rear_m) == pytest.approx((0.6, 2.05, 0.35))
     assert (ac.min_distance_m, ac.margin_m, ac.braking_mps2) == (1.5, 0.4, 2.5)
     assert (ac.restart_delay_s, ac.scan_timeout_s) == (1.0, 0.35)
     assert (ac.proximity_hold_m, ac.proximity_stop_m) == (0.4, 0.25)

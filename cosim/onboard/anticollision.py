@@ -1,8 +1,10 @@
 """Anticollision (10 Hz): the speed the obstacles on the path allow.
 
 The corridor is the path ahead of the vehicle's front bumper, as wide as the vehicle plus a
-margin each side, up to the scanner's range. What is in it now is read from the scan's
-points themselves (the exact near face of a parked car, say); what is about to enter it
+margin each side, up to the scanner's range (the vehicle's body is its
+`cosim.footprints.Outline`, by which the live contacts and the safety metrics place its
+footprint too). What is in it now is read from the scan's points themselves (the exact near
+face of a parked car, say); what is about to enter it
 from the tracks of moving obstacles, continued at their estimated velocity for a few
 seconds (a pedestrian about to step onto the lane counts before it is on it). For a
 standing vehicle the corridor starts at its rear bumper, and the tracks that have gone out
@@ -36,6 +38,7 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit
 
+from cosim.footprints import Outline
 from cosim.geometry import FloatArray
 from cosim.messages import PathMessage, ProximityReading
 from cosim.onboard.obstacles import Obstacle, ScanPoints
@@ -48,12 +51,9 @@ class AnticollisionConfig:
     fields)."""
 
     enabled: bool
-    half_width_m: float
-    """Half the vehicle width [m]."""
-    front_m: float
-    """Distance from M to the front bumper [m]."""
-    rear_m: float
-    """Distance from the rear bumper to M [m]."""
+    outline: Outline
+    """The vehicle's footprint about M: the corridor starts at its front bumper (at its rear
+    bumper when standing) and is as wide as it plus the margins."""
     margin_m: float
     """Corridor margin each side, beyond the vehicle's half width [m]."""
     min_distance_m: float
@@ -208,10 +208,11 @@ def clearance(path: PathMessage, progress_m: float, obstacles: list[Obstacle],
     someone)."""
     if not config.enabled:
         return CLEAR
-    front = progress_m + config.front_m
-    rear = progress_m - config.rear_m if standing else front
+    body = config.outline
+    front = progress_m + body.front_m
+    rear = progress_m - body.rear_m if standing else front
     end = front + config.range_m
-    half = config.half_width_m + config.margin_m
+    half = body.half_width_m + config.margin_m
     best = CLEAR
     if points is not None and len(points.x_m):
         along, across = _corridor_coordinates(path, rear, end, points.x_m, points.y_m, half)

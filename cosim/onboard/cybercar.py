@@ -35,12 +35,12 @@ from cosim.messages import (
     SteeringReading,
 )
 from cosim.onboard.guidance import PlannerConfig, Target, TargetPlanner
+from cosim.onboard.integrity import Trust
 from cosim.onboard.localisation import (
     LocalisationConfig,
     Localiser,
     PoleObservation,
     PoseEstimate,
-    Trust,
     make_localiser,
 )
 from cosim.onboard.obstacles import (

@@ -14,9 +14,12 @@ import pyarrow.parquet as pq
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
+from cosim.compile import vehicle_params
+from cosim.footprints import Outline, footprint_gaps
 from cosim.metrics.localisation import pose_errors
-from cosim.metrics.safety import EgoTrack, as_neighbour_arrays, footprint_gaps
 from cosim.metrics.tracking import cybercar_rows
+from cosim.metrics.truth import EgoTrack, as_neighbour_arrays
+from cosim.scenario import CybercarSpec
 
 
 def save_png(figure: Figure, path: Path) -> None:
@@ -33,15 +36,22 @@ def plot_run(run_dir: Path) -> None:
     around = pq.read_table(run_dir / "neighbours.parquet")
     paths = pq.read_table(run_dir / "paths.parquet", columns=["cybercar", "x", "y"])
     poles = pq.read_table(run_dir / "poles.parquet", columns=["source", "x", "y"])
-    ids = [c["id"] for c in json.loads(
-        (run_dir / "scenario.json").read_text(encoding="utf-8"))["cybercars"]]
+    bodies = body_outlines(run_dir)
+    ids = list(bodies)
     planned = {car: (cybercar_rows(paths, car)["x"].to_numpy(),
                      cybercar_rows(paths, car)["y"].to_numpy()) for car in ids}
     world = poles.filter(pc.equal(pc.cast(poles["source"], pa.string()), "world"))
     if ids:
         plot_localisation(table, run_dir, planned, ids,
                           np.column_stack([world["x"].to_numpy(), world["y"].to_numpy()]))
-    plot_safety(table, around, run_dir, ids)
+    plot_safety(table, around, run_dir, bodies)
+
+
+def body_outlines(run_dir: Path) -> dict[str, Outline]:
+    """Each cybercar's body, in the order of the run's scenario.json."""
+    cars = json.loads((run_dir / "scenario.json").read_text(encoding="utf-8"))["cybercars"]
+    return {c["id"]: vehicle_params(CybercarSpec.model_validate(c).vehicle).outline
+            for c in cars}
 
 
 def plot_localisation(table: pa.Table, run_dir: Path,
@@ -98,10 +108,11 @@ def plot_localisation(table: pa.Table, run_dir: Path,
     save_png(figure, run_dir / "localisation.png")
 
 
-def plot_safety(table: pa.Table, neighbours: pa.Table, run_dir: Path, ids: Sequence[str]
-                ) -> None:
+def plot_safety(table: pa.Table, neighbours: pa.Table, run_dir: Path,
+                bodies: Mapping[str, Outline]) -> None:
     """`safety.png`: speed and the distance to the nearest road user over time, per
     cybercar (true footprint gap, and the gap the onboard anticollision saw ahead)."""
+    ids = list(bodies)
     figure = Figure(figsize=(10, 3.0 * max(len(ids), 1)))
     FigureCanvasAgg(figure)
     for k, car in enumerate(ids):
@@ -113,7 +124,7 @@ def plot_safety(table: pa.Table, neighbours: pa.Table, run_dir: Path, ids: Seque
             ax.plot(t, rows["speed"].to_numpy(), lw=1.0, color="tab:blue", label="speed")
             ax.plot(t, rows["speed_cmd"].to_numpy(), lw=0.6, color="tab:cyan",
                     label="speed command")
-            gap_t, gap = nearest_gaps(rows, neighbours, car)
+            gap_t, gap = nearest_gaps(rows, neighbours, car, bodies[car])
             twin.plot(gap_t, gap, lw=0.8, color="tab:red", label="nearest road user (true)")
             twin.plot(t, rows["obstacle_gap"].to_numpy(), lw=0.8, color="tab:orange",
                       ls="--", label="obstacle on the path (onboard)")
@@ -129,16 +140,16 @@ def plot_safety(table: pa.Table, neighbours: pa.Table, run_dir: Path, ids: Seque
     save_png(figure, run_dir / "safety.png")
 
 
-def nearest_gaps(rows: pa.Table, neighbours: pa.Table, car: str
+def nearest_gaps(rows: pa.Table, neighbours: pa.Table, car: str, body: Outline
                  ) -> tuple[np.ndarray, np.ndarray]:
     """Times and true footprint gap to the nearest road user of a cybercar [s, m]."""
     users = as_neighbour_arrays(neighbours, car)
     if len(users.t) == 0:
         return np.zeros(0), np.zeros(0)
     track = EgoTrack(rows["t"].to_numpy(), rows["x"].to_numpy(), rows["y"].to_numpy(),
-                     rows["heading"].to_numpy(), rows["speed"].to_numpy())
+                     rows["heading"].to_numpy(), rows["speed"].to_numpy(), body)
     ego = track.sample(users.t, method="nearest").footprints()
-    gaps = footprint_gaps(ego, users.footprints())
+    gaps = footprint_gaps(ego, users.footprints)
     times = np.unique(users.t)
     nearest = np.full(len(times), np.inf)
     np.minimum.at(nearest, np.searchsorted(times, users.t), gaps)

@@ -36,8 +36,6 @@ from cosim.compile import ladar_params, vehicle_params
 from cosim.errors import InputError
 from cosim.geometry import rectangle_corners
 from cosim.scenario import CybercarSpec
-from cosim.world.contacts import footprint
-from cosim.world.physics import VehicleState
 from cosim.world.road_users import RoadUsers
 from cosim.world.sensors.ladar import Ladar, TruePoles, build_scene
 
@@ -81,8 +79,8 @@ class RecordedCar:
 
     def footprint(self, x: float, y: float, heading: float) -> np.ndarray:
         """Corners of the body at rear-axle pose (x, y, heading) [m, m, rad]."""
-        return footprint(VehicleState(float(x), float(y), float(heading), 0.0),
-                         vehicle_params(self.spec.vehicle))
+        return vehicle_params(self.spec.vehicle).outline.corners(float(x), float(y),
+                                                                 float(heading))
 
 
 def read_run(run_dir: Path) -> tuple[dict[str, Any], list[RecordedCar], Any, Any, Any]:

@@ -29,11 +29,13 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
 from cosim.errors import InputError
+from cosim.footprints import Outline
 from cosim.metrics.localisation import pose_errors
-from cosim.metrics.safety import EgoTrack, ttc_samples
 from cosim.metrics.tracking import cybercar_rows
+from cosim.metrics.truth import EgoTrack
+from cosim.metrics.ttc import ttc_samples
 from cosim.results.formatting import format_value
-from cosim.results.plots import nearest_gaps
+from cosim.results.plots import body_outlines, nearest_gaps
 from cosim.results.records import read_events
 
 EVENT_ROWS_MAX = 300
@@ -150,6 +152,7 @@ def run_page(run_dir: Path) -> str:
     neighbours = _optional(run_dir / "neighbours.parquet")
     events = _read_events(run_dir)
     cars = list(summary.get("cybercars", {}))
+    bodies = body_outlines(run_dir)
     parts = [_run_table(summary), "<h2>Cybercars</h2>", _cybercar_table(summary)]
     parts += ["<h2>Map</h2>", _image(_map_figure(table, paths, poles, events, cars), "map")]
     for car in cars:
@@ -158,8 +161,8 @@ def run_page(run_dir: Path) -> str:
             continue
         parts += [f"<h2>{_esc(car)}</h2>",
                   _image(_error_figure(rows, car), f"{car} localisation errors"),
-                  _image(_safety_figure(rows, neighbours, car, degraded_spans(events, car)),
-                         f"{car} safety")]
+                  _image(_safety_figure(rows, neighbours, car, bodies[car],
+                                        degraded_spans(events, car)), f"{car} safety")]
     parts += ["<h2>Events</h2>", _events_table(events)]
     return _page(f"cosim run: {summary.get('scenario')} seed {summary.get('seed')}",
                  "".join(parts))
@@ -332,7 +335,7 @@ def degraded_spans(events: list[dict[str, Any]], car: str
     return spans
 
 
-def _safety_figure(rows: pa.Table, neighbours: pa.Table | None, car: str,
+def _safety_figure(rows: pa.Table, neighbours: pa.Table | None, car: str, body: Outline,
                    degraded: Sequence[tuple[float, float, float]] = ()) -> Figure:
     figure = _figure(11, 6.5)
     ax_speed = figure.add_subplot(3, 1, 1)
@@ -352,9 +355,9 @@ def _safety_figure(rows: pa.Table, neighbours: pa.Table | None, car: str,
     ax_gap.plot(t, rows["obstacle_gap"].to_numpy(), lw=0.8, ls="--", color="tab:orange",
                 label="obstacle on the path (onboard)")
     if neighbours is not None and neighbours.num_rows:
-        gap_t, gap = nearest_gaps(rows, neighbours, car)
+        gap_t, gap = nearest_gaps(rows, neighbours, car, body)
         ax_gap.plot(gap_t, gap, lw=0.8, color="tab:red", label="nearest road user (true)")
-        ttc_t, ttc = _ttc_series(rows, neighbours, car)
+        ttc_t, ttc = _ttc_series(rows, neighbours, car, body)
         near = ttc <= TTC_SHOWN_S
         ax_ttc.scatter(ttc_t[near], ttc[near], s=4, color="tab:purple",
                        label="smallest TTC (true)")
@@ -370,14 +373,14 @@ def _safety_figure(rows: pa.Table, neighbours: pa.Table | None, car: str,
     return figure
 
 
-def _ttc_series(rows: pa.Table, neighbours: pa.Table, car: str
+def _ttc_series(rows: pa.Table, neighbours: pa.Table, car: str, body: Outline
                 ) -> tuple[np.ndarray, np.ndarray]:
     """Times and the smallest TTC with any road user at each neighbour sample [s, s]."""
     mine = neighbours.filter(pa.compute.equal(neighbours["cybercar"], car))
     if not mine.num_rows:
         return np.zeros(0), np.zeros(0)
     ego = EgoTrack(rows["t"].to_numpy(), rows["x"].to_numpy(), rows["y"].to_numpy(),
-                   rows["heading"].to_numpy(), rows["speed"].to_numpy())
+                   rows["heading"].to_numpy(), rows["speed"].to_numpy(), body)
     samples = ttc_samples(ego, mine)
     times = np.unique(samples.users.t)
     smallest = np.full(len(times), np.inf)

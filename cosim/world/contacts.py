@@ -2,10 +2,10 @@
 
 SUMO's own collision check does not see our vehicles' real footprints, so contacts are
 computed here, geometrically, from the true pose of the cybercar and SUMO's state of the
-others: the cybercar and vehicles are oriented rectangles, persons are circles. A contact
-is reported once, when it begins. Touching counts, so degenerate shapes are not missed: a
-vehicle of no length or width is a segment or a point, a person of no radius a point, and
-each is a contact when it lies on or inside the cybercar's footprint.
+others, with the footprint geometry the safety metrics use after the run
+(`cosim.footprints`): the cybercar and vehicles are oriented rectangles, persons are
+circles, and touching counts (`cosim.footprints.touching`). A contact is reported once,
+when it begins.
 """
 
 from __future__ import annotations
@@ -15,18 +15,10 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from cosim.geometry import (
-    FloatArray,
-    rectangle_circle_distance,
-    rectangle_corners,
-    rectangle_nearest_points,
-    rectangles_overlap,
-)
+from cosim import footprints
+from cosim.geometry import FloatArray, rectangle_nearest_points
 from cosim.world.physics import VehicleParams, VehicleState
 from cosim.world.road_users import RoadUsers
-
-_TOUCH_M = 1e-9
-"""Rounding allowance of the person-footprint distance [m]: touching counts."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -42,16 +34,6 @@ class Contact:
     """The cybercar's own speed towards the other at the contact [m/s]: its velocity
     along the normal from its footprint to the other's centre (0 for a pedestrian walking
     into its side, its full speed for one it drives into)."""
-
-
-def footprint(state: VehicleState, params: VehicleParams) -> FloatArray:
-    """Corners of a cybercar's true footprint, shape (4, 2)."""
-    c = params.rear_axle_to_centre_m
-    cx = state.x_m + c * np.cos(state.heading_rad)
-    cy = state.y_m + c * np.sin(state.heading_rad)
-    corners = rectangle_corners(np.array([cx]), np.array([cy]), np.array([state.heading_rad]),
-                                np.array([params.length_m]), np.array([params.width_m]))
-    return np.asarray(corners[0], dtype=np.float64)
 
 
 def closing_speeds(state: VehicleState, params: VehicleParams, corners: FloatArray,
@@ -83,42 +65,25 @@ class ContactMonitor:
         Only the road users whose bounding circle meets the cybercar's are tested exactly:
         in a crowd, most of them are metres away.
         """
-        c = params.rear_axle_to_centre_m
+        outline = params.outline
+        c = outline.centre_offset_m
         cx = state.x_m + c * math.cos(state.heading_rad)
         cy = state.y_m + c * math.sin(state.heading_rad)
-        reach = 0.5 * math.hypot(params.length_m, params.width_m)
-        near_v = np.flatnonzero(
-            np.hypot(users.vehicle_x_m - cx, users.vehicle_y_m - cy)
-            <= reach + 0.5 * np.hypot(users.vehicle_length_m, users.vehicle_width_m))
-        near_p = np.flatnonzero(np.hypot(users.person_x_m - cx, users.person_y_m - cy)
-                                <= reach + users.person_radius_m)
-        now: dict[str, Contact] = {}
-        if len(near_v) == 0 and len(near_p) == 0:
+        reach = 0.5 * math.hypot(outline.length_m, outline.width_m)
+        others = users.footprints()
+        near = np.flatnonzero(np.hypot(others.x - cx, others.y - cy) <= reach + others.reach())
+        if len(near) == 0:
             self.touching = set()
             return []
-        corners = footprint(state, params)
-        if len(near_v):
-            others = rectangle_corners(users.vehicle_x_m[near_v], users.vehicle_y_m[near_v],
-                                       users.vehicle_heading_rad[near_v],
-                                       users.vehicle_length_m[near_v],
-                                       users.vehicle_width_m[near_v])
-            hit = near_v[rectangles_overlap(corners, others)]
-            closing = closing_speeds(state, params, corners, users.vehicle_x_m[hit],
-                                     users.vehicle_y_m[hit])
-            for i, toward in zip(hit, closing, strict=True):
-                vid = users.vehicle_ids[i]
-                now[vid] = Contact(vid, users.vehicle_class[i], state.speed_mps,
-                                   float(users.vehicle_speed_mps[i]), float(toward))
-        if len(near_p):
-            gap = rectangle_circle_distance(corners, users.person_x_m[near_p],
-                                            users.person_y_m[near_p])
-            hit = near_p[gap <= users.person_radius_m[near_p] + _TOUCH_M]
-            closing = closing_speeds(state, params, corners, users.person_x_m[hit],
-                                     users.person_y_m[hit])
-            for i, toward in zip(hit, closing, strict=True):
-                pid = users.person_ids[i]
-                now[pid] = Contact(pid, "pedestrian", state.speed_mps,
-                                   float(users.person_speed_mps[i]), float(toward))
+        body = outline.footprints(state.x_m, state.y_m, state.heading_rad, state.speed_mps)
+        body_each = body.take(np.zeros(len(near), dtype=np.intp))
+        hit = near[footprints.touching(body_each, others.take(near))]
+        closing = closing_speeds(state, params, body.corners()[0], others.x[hit],
+                                 others.y[hit])
+        ids, kinds = users.ids, users.kinds
+        now = {ids[i]: Contact(ids[i], kinds[i], state.speed_mps, float(others.speed[i]),
+                               float(toward))
+               for i, toward in zip(hit, closing, strict=True)}
         new = [c for oid, c in now.items() if oid not in self.touching]
         self.touching = set(now)
         self.total += len(new)

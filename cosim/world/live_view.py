@@ -29,8 +29,7 @@ import numpy as np
 from cosim.onboard.cybercar import Telemetry
 from cosim.onboard.localisation import PoseEstimate
 from cosim.onboard.obstacles import Obstacle
-from cosim.world.contacts import footprint
-from cosim.world.physics import VehicleParams, VehicleState
+from cosim.world.physics import VehicleParams
 from cosim.world.sensors.ladar import TruePoles
 from poles_gis.pole import Pole
 
@@ -131,8 +130,7 @@ class LiveView:
             pose = car.pose
             if pose is None:
                 continue
-            believed = footprint(VehicleState(pose.x_m, pose.y_m, pose.heading_rad, 0.0),
-                                 car.params)
+            believed = car.params.outline.corners(pose.x_m, pose.y_m, pose.heading_rad)
             body = [(float(x), float(y)) for x, y in believed]
             self._shape(f"{car.car_id} belief", body, BELIEF_COLOUR, fill=False)
             ellipse = covariance_ellipse(pose.x_m, pose.y_m, pose.covariance[:2, :2])

@@ -23,6 +23,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+from cosim.footprints import Outline
 from cosim.geometry import arc_move
 
 
@@ -60,14 +61,19 @@ class VehicleParams:
         return self.length_m - self.rear_overhang_m - self.wheelbase_m
 
     @property
+    def outline(self) -> Outline:
+        """The body's footprint about M."""
+        return Outline(self.length_m, self.width_m, self.rear_overhang_m)
+
+    @property
     def rear_axle_to_front_m(self) -> float:
         """Distance from M to the front bumper centre (SUMO's reference point) [m]."""
-        return self.length_m - self.rear_overhang_m
+        return self.outline.front_m
 
     @property
     def rear_axle_to_centre_m(self) -> float:
         """Distance from M to the centre of the footprint [m]."""
-        return 0.5 * self.length_m - self.rear_overhang_m
+        return self.outline.centre_offset_m
 
     @property
     def min_turn_radius_m(self) -> float:

@@ -2,7 +2,10 @@
 bridge, what the sensors and contact checks see, what the recorder keeps.
 
 A plain struct of arrays, with no SUMO in it, so that the modules that only read road users
-(sensors, contacts, scripted actors, replay, test tracks) run without libsumo.
+(sensors, contacts, scripted actors, replay, test tracks) run without libsumo. Its
+footprints, in the form the geometry of `cosim.footprints` works on, are `footprints()`:
+that conversion (a person is a circle of its radius, of kind ``pedestrian``) is made here
+only, for the contacts and for the records alike.
 """
 
 from __future__ import annotations
@@ -11,6 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from cosim.footprints import PEDESTRIAN, Footprints
 from cosim.geometry import FloatArray
 
 
@@ -47,3 +51,31 @@ class RoadUsers:
                    vehicle_speed_mps=none, vehicle_class=(), person_ids=(), person_x_m=none,
                    person_y_m=none, person_heading_rad=none, person_radius_m=none,
                    person_speed_mps=none)
+
+    @property
+    def ids(self) -> tuple[str, ...]:
+        """Every road user's id, vehicles first, in the order of `footprints`."""
+        return self.vehicle_ids + self.person_ids
+
+    @property
+    def kinds(self) -> tuple[str, ...]:
+        """Every road user's kind (its SUMO vehicle class, or `PEDESTRIAN`), in the order
+        of `footprints`."""
+        return self.vehicle_class + (PEDESTRIAN,) * len(self.person_ids)
+
+    def footprints(self) -> Footprints:
+        """Every road user's footprint, vehicles first: rectangles, then the persons'
+        circles (of diameter twice their radius)."""
+        diameter = 2.0 * self.person_radius_m
+        return Footprints(
+            _joined(self.vehicle_x_m, self.person_x_m),
+            _joined(self.vehicle_y_m, self.person_y_m),
+            _joined(self.vehicle_heading_rad, self.person_heading_rad),
+            _joined(self.vehicle_speed_mps, self.person_speed_mps),
+            _joined(self.vehicle_length_m, diameter), _joined(self.vehicle_width_m, diameter),
+            np.concatenate([np.zeros(len(self.vehicle_ids), dtype=bool),
+                            np.ones(len(self.person_ids), dtype=bool)]))
+
+
+def _joined(vehicles: FloatArray, persons: FloatArray) -> FloatArray:
+    return np.concatenate([vehicles, persons]).astype(np.float64, copy=False)

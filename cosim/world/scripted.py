@@ -10,7 +10,7 @@ from collections.abc import Callable, Sequence
 from dataclasses import replace
 from typing import TYPE_CHECKING
 
-from cosim.world.actors import Actor, ActorState
+from cosim.events import Actor, ActorState
 from cosim.world.network import RoadNetwork
 
 if TYPE_CHECKING:  # the run hands the bridge in; this module runs without SUMO

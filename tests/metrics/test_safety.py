@@ -19,26 +19,22 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from cosim.footprints import Footprints, Outline, RoadUserState, footprint_gaps
 from cosim.geometry import rectangle_circle_distance, rectangle_corners, rectangles_overlap
+from cosim.metrics.encroachment import post_encroachment_times
 from cosim.metrics.safety import (
     SAFETY_KEYS,
-    EgoTrack,
-    Footprints,
-    RoadUserState,
-    as_neighbour_arrays,
     at_fault,
-    conflicts,
     emergency_stops,
-    footprint_gaps,
     minimum_distances,
-    post_encroachment_times,
     safety_metrics,
     time_stopped_s,
-    time_to_collision,
-    time_to_collision_many,
 )
+from cosim.metrics.truth import EgoTrack, as_neighbour_arrays
+from cosim.metrics.ttc import conflicts, time_to_collision, time_to_collision_many
 
 EGO_L, EGO_W, REAR_TO_CENTRE = 2.4, 1.2, 0.85
+EGO = Outline(EGO_L, EGO_W, 0.35)  # centre 1.2 - 0.35 = 0.85 m ahead of the rear axle
 CAR_L, CAR_W = 4.5, 1.8
 R_PED = 0.3
 
@@ -63,7 +59,7 @@ def straight_ego(duration_s: float, centre_x0: float, speed: float, hz: float = 
     t = np.arange(round(duration_s * hz) + 1) / hz
     centre = centre_x0 + speed * t
     return EgoTrack(t, centre - REAR_TO_CENTRE, np.zeros_like(t), np.zeros_like(t),
-                    np.full_like(t, speed))
+                    np.full_like(t, speed), EGO)
 
 
 def user_rows(other: str, kind: str, t: np.ndarray, x: np.ndarray, y: np.ndarray,
@@ -239,16 +235,17 @@ def test_ego_track_sampling() -> None:
     # heading from 3.0 to -3.0 rad: the short way round goes through pi, so the midpoint is
     # +-pi (not 0); x and speed are interpolated linearly
     ego = EgoTrack(np.array([0.0, 1.0]), np.array([0.0, 2.0]), np.zeros(2),
-                   np.array([3.0, -3.0]), np.array([1.0, 3.0]))
+                   np.array([3.0, -3.0]), np.array([1.0, 3.0]), EGO)
     mid = ego.sample([0.5])
     assert abs(mid.heading[0]) == pytest.approx(math.pi)
     assert mid.x[0] == pytest.approx(1.0) and mid.speed[0] == pytest.approx(2.0)
     near = ego.sample([0.2, 0.9], method="nearest")
     assert near.x.tolist() == [0.0, 2.0]
     # footprint centre 0.85 m ahead of the rear axle, along the heading (here 3.0 rad)
-    assert ego.centre_x[0] == pytest.approx(0.85 * math.cos(3.0))
+    assert ego.footprints().x[0] == pytest.approx(0.85 * math.cos(3.0))
     with pytest.raises(ValueError, match="increasing"):
-        EgoTrack(np.array([1.0, 0.0]), np.zeros(2), np.zeros(2), np.zeros(2), np.zeros(2))
+        EgoTrack(np.array([1.0, 0.0]), np.zeros(2), np.zeros(2), np.zeros(2), np.zeros(2),
+                 EGO)
 
 
 # ---------------------------------------------------------------------- minimum distances
@@ -322,7 +319,7 @@ def test_two_approaches_give_two_episodes() -> None:
     # t >= 11: stands                           -> inf
     # Two episodes, each with min TTC 4.05 - 2.9 = 1.15 s (at 2.9 and at 10.9).
     ego = EgoTrack(np.array([0.0, 12.0]), np.full(2, -REAR_TO_CENTRE), np.zeros(2),
-                   np.zeros(2), np.zeros(2))
+                   np.zeros(2), np.zeros(2), EGO)
     t = times_10hz(12)
     x = np.select([t < 3, t < 5, t < 8, t < 11], [5.55 - t, 2.55, 2.55 + (t - 5), 13.55 - t],
                   2.55)
@@ -342,7 +339,7 @@ def test_conflict_ends_when_the_user_disappears() -> None:
     # between 2.1 and 2.4 are missing (out of sight for 0.5 s > 1.5 sampling periods):
     # episodes [1.8, 2.0] (min 3.275 - 2.0 = 1.275) and [2.5, 3.2] (min 0.075 at 3.2).
     ego = EgoTrack(np.array([0.0, 5.0]), np.full(2, -REAR_TO_CENTRE), np.zeros(2),
-                   np.zeros(2), np.zeros(2))
+                   np.zeros(2), np.zeros(2), EGO)
     t = times_10hz(3.2)
     t = t[(t < 2.05) | (t > 2.45)]
     car = user_rows("c", "passenger", t, 10 - 2 * t, np.zeros_like(t), math.pi, 2.0, CAR_L,

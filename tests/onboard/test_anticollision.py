@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 from cosim.compile import vehicle_params
+from cosim.footprints import Outline
 from cosim.geometry import polyline_lengths
 from cosim.messages import PathMessage, ProximityReading
 from cosim.onboard.anticollision import (
@@ -27,8 +28,7 @@ from cosim.world.network import load_network
 from cosim.world.road_users import RoadUsers
 from tests.conftest import STRAIGHT_NET
 
-CONFIG = AnticollisionConfig(enabled=True, half_width_m=0.6, front_m=2.05, rear_m=0.35,
-                             margin_m=0.4,
+CONFIG = AnticollisionConfig(enabled=True, outline=Outline(2.4, 1.2, 0.35), margin_m=0.4,
                              min_distance_m=1.5, reaction_time_s=0.3, braking_mps2=2.5,
                              range_m=20.0, prediction_s=3.0, restart_delay_s=1.0,
                              scan_timeout_s=0.35, proximity_groups=(), proximity_hold_m=0.4,

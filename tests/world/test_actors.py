@@ -6,10 +6,11 @@ import numpy as np
 import pytest
 
 from cosim.errors import InputError
+from cosim.events.arrival import speed_plan, time_to_reach
 from cosim.geometry import polyline_lengths
 from cosim.messages import PathMessage
 from cosim.scenario import Scenario
-from cosim.world.actors import actors_of, speed_plan, time_to_reach, with_truth
+from cosim.world.actors import actors_of, with_truth
 from tests.world.sensors.test_ladar import users
 
 WIDTH = 1.2

@@ -10,12 +10,13 @@ import pyarrow.parquet as pq
 import pytest
 
 from cosim.compile import vehicle_params
+from cosim.events import path_frame
+from cosim.events.arrival import MOVING_MPS, speed_plan, time_to_reach
 from cosim.geometry import polyline_lengths
 from cosim.messages import PathMessage
 from cosim.prepare import plan_cybercars
 from cosim.scenario import load_scenario
 from cosim.simulation import run_scenario
-from cosim.world.actors import MOVING_MPS, path_frame, speed_plan, time_to_reach
 from cosim.world.network import load_network
 from tests.conftest import LOOP, TINY_NET
 

@@ -18,16 +18,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from cosim.faults import OutageZone as OutageZone
 from cosim.messages import GpsFix
-
-
-@dataclass(frozen=True, slots=True)
-class OutageZone:
-    """A disc where no fix is available (urban canyon, covered street) [m]."""
-
-    x_m: float
-    y_m: float
-    radius_m: float
 
 
 @dataclass(frozen=True, slots=True)

@@ -1,5 +1,6 @@
-"""Integrity monitoring of the pose filter: what counts as evidence that the pose is wrong,
-when the filter admits it is lost, and how it earns trust back (no SUMO, no vehicle)."""
+"""Integrity monitoring of the pose filter, through the filter: what counts as evidence that
+the pose is wrong, when the filter admits it is lost, and how it earns trust back (no SUMO,
+no vehicle). The monitor alone, on made-up verdicts, is in test_integrity.py."""
 
 import math
 
@@ -7,13 +8,8 @@ import numpy as np
 
 from cosim.clock import Clock
 from cosim.compile import onboard_config
-from cosim.onboard.localisation import (
-    REACQUIRE_JUMP_M,
-    REACQUIRE_POLES,
-    FilterLocaliser,
-    Trust,
-    make_localiser,
-)
+from cosim.onboard.integrity import REACQUIRE_JUMP_M, REACQUIRE_POLES, Trust
+from cosim.onboard.localisation import FilterLocaliser, make_localiser
 from cosim.onboard.odometry import OdometryIncrement
 from cosim.onboard.perception import PoleDetection
 from cosim.scenario import CybercarSpec
@@ -52,7 +48,7 @@ def test_reflectors_far_from_every_pole_say_nothing_about_the_pose() -> None:
     loc = localiser()
     for k in range(60):  # 6 s of a sign 4 m from pole A, and nothing else
         scan(loc, 0.1 * k, (12.0, 7.0))
-    assert loc.relocalisations == 0
+    assert loc.monitor.relocalisations == 0
     assert loc.integrity.trust is Trust.FULL
     assert loc.position_std_m() < 0.03
 
@@ -61,7 +57,7 @@ def test_one_pole_missed_again_and_again_is_the_map_not_the_pose() -> None:
     loc = localiser()
     for k in range(60):  # pole A stands 1 m from where the database puts it
         scan(loc, 0.1 * k, (12.0, 4.0))
-    assert loc.relocalisations == 0
+    assert loc.monitor.relocalisations == 0
     assert loc.integrity.trust is Trust.FULL
 
 
@@ -69,9 +65,9 @@ def test_two_poles_missed_for_ten_scans_make_the_filter_admit_it_is_lost() -> No
     loc = localiser(enabled=False)  # the relocalisation of every filter mode
     for k in range(9):  # the vehicle is really 1 m further south than it believes
         scan(loc, 0.1 * k, (12.0, 4.0), (14.0, -2.0))
-    assert loc.relocalisations == 0
+    assert loc.monitor.relocalisations == 0
     scan(loc, 0.9, (12.0, 4.0), (14.0, -2.0))
-    assert loc.relocalisations == 1
+    assert loc.monitor.relocalisations == 1
     assert loc.position_std_m() > 0.9  # widened by 1 m: the gates are open again
     assert loc.integrity.trust is Trust.FULL  # unmonitored
 
@@ -82,7 +78,7 @@ def test_after_a_loss_one_agreeing_pole_lets_it_creep_and_two_restore_trust() ->
     loc = localiser(stop_position_std_m=0.5)
     for k in range(3):  # 0.3 m off: 6 near detections outside the gate, over 2 poles
         scan(loc, 0.1 * k, (12.0, 3.3), (14.0, -2.7))
-    assert loc.relocalisations == 1
+    assert loc.monitor.relocalisations == 1
     assert loc.integrity.trust is Trust.NONE
     assert "6 of the last 6 pole detections disagreed" in (loc.integrity.reason or "")
     for k in range(10):  # pole A alone, matched through the open gate: a 0.3 m correction
@@ -133,7 +129,7 @@ def test_pole_detections_that_keep_disagreeing_with_a_confident_pose_are_a_loss(
     for k in range(3, 6):
         scan(loc, 0.1 * k, (12.0 + 0.01 * rng.standard_normal(), 3.3),
              (14.0, -2.7 + 0.01 * rng.standard_normal()))
-    assert loc.relocalisations == 1
+    assert loc.monitor.relocalisations == 1
     assert "disagreed with the pose" in (loc.integrity.reason or "")
 
 

@@ -1,0 +1,55 @@
+"""Input-file fingerprints: the SHA-256 of a scenario and of every file it reads, so that a
+run's summary and a sweep's resume know what a result was computed from.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+from collections.abc import Iterator
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:  # the schema re-exports these functions
+    from cosim.scenario import Scenario
+
+
+def input_files(scenario: Scenario) -> Iterator[Path]:
+    """Every file a scenario reads."""
+    yield scenario.network
+    if scenario.poles is not None:
+        yield scenario.poles
+    yield from scenario.demand.route_files
+
+
+def file_sha256(path: Path) -> str:
+    """Hex SHA-256 of a file's bytes."""
+    digest = hashlib.sha256()
+    with path.open("rb") as stream:
+        for chunk in iter(lambda: stream.read(1 << 20), b""):
+            digest.update(chunk)
+    return digest.hexdigest()
+
+
+def input_fingerprint(scenario: Scenario, known: dict[Path, str] | None = None
+                      ) -> dict[str, Any]:
+    """The ``inputs`` block of a run's summary.json: the SHA-256 of the scenario (its
+    canonical JSON) and of every file it reads, keyed by the file's resolved path (two
+    files of the same name in different folders are two inputs).
+
+    Args:
+        known: digests already computed, by resolved path; filled in as files are read.
+    """
+    text = json.dumps(scenario.model_dump(mode="json"), sort_keys=True)
+    files: dict[str, str] = {}
+    for path in input_files(scenario):
+        resolved = path.resolve()
+        if known is not None and resolved in known:
+            digest = known[resolved]
+        else:
+            digest = file_sha256(resolved)
+            if known is not None:
+                known[resolved] = digest
+        files[str(resolved)] = digest
+    return {"scenario_sha256": hashlib.sha256(text.encode("utf-8")).hexdigest(),
+            "files": files}

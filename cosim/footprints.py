@@ -1,0 +1,257 @@
+"""Footprints: the plane shapes of the cybercar and of the road users, and when they touch.
+
+One module for every part of cosim that asks where a body is or whether two bodies touch:
+the live contacts of a run (`cosim.world.contacts`), the safety metrics after it
+(`cosim.metrics`) and the anticollision corridor onboard (`cosim.onboard.anticollision`,
+through the cybercar's `Outline`). It imports only numpy and `cosim.geometry`, so each of
+them may use it without crossing the truth/belief wall.
+
+Shapes. A vehicle, the cybercar among them, is an oriented rectangle centred on its
+footprint centre, its long side along its heading; a pedestrian is a circle (its
+``width`` is the diameter, its ``length`` equal to it). The cybercar's footprint is placed
+by its reference point M, the middle of its rear axle (`Outline`).
+
+Touching. Two footprints touch when the distance between them (`footprint_gaps`) is at
+most `TOUCH_M`: overlapping and touching shapes both count, so that degenerate ones (a
+vehicle of no length or width is a segment or a point, a pedestrian of no radius a point)
+are not missed, and the rounding of the distance cannot separate shapes that meet.
+
+Frames and units: net coordinates (x east, y north) [m], headings [rad] counter-clockwise
+from +x, speeds [m/s] along the heading.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from cosim.geometry import FloatArray, rectangle_corners, rectangles_overlap
+
+BoolArray = NDArray[np.bool_]
+
+PEDESTRIAN = "pedestrian"
+"""Kind of a road user whose footprint is a circle; every other kind is a rectangle."""
+
+TOUCH_M = 1e-9
+"""Footprints this close or closer touch [m]: the rounding allowance of their distance."""
+
+
+@dataclass(frozen=True, slots=True)
+class Outline:
+    """The cybercar's body about its reference point M (the middle of its rear axle).
+
+    Attributes:
+        length_m: overall length, bumper to bumper [m].
+        width_m: overall width [m].
+        rear_overhang_m: distance from the rear bumper to M [m].
+    """
+
+    length_m: float
+    width_m: float
+    rear_overhang_m: float
+
+    @property
+    def centre_offset_m(self) -> float:
+        """Distance from M to the footprint centre, along the heading [m]."""
+        return 0.5 * self.length_m - self.rear_overhang_m
+
+    @property
+    def front_m(self) -> float:
+        """Distance from M to the front bumper [m]."""
+        return self.length_m - self.rear_overhang_m
+
+    @property
+    def rear_m(self) -> float:
+        """Distance from the rear bumper to M [m]."""
+        return self.rear_overhang_m
+
+    @property
+    def half_width_m(self) -> float:
+        """Half the width [m]."""
+        return 0.5 * self.width_m
+
+    def footprints(self, x_m: ArrayLike, y_m: ArrayLike, heading_rad: ArrayLike,
+                   speed_mps: ArrayLike) -> Footprints:
+        """The body's footprints at poses of M (arrays of one shape, or scalars)."""
+        x = np.atleast_1d(np.asarray(x_m, dtype=np.float64))
+        y = np.atleast_1d(np.asarray(y_m, dtype=np.float64))
+        h = np.atleast_1d(np.asarray(heading_rad, dtype=np.float64))
+        v = np.broadcast_to(np.asarray(speed_mps, dtype=np.float64), h.shape)
+        c = self.centre_offset_m
+        n = h.shape[0]
+        return Footprints(x + c * np.cos(h), y + c * np.sin(h), h, v,
+                          np.full(n, float(self.length_m)), np.full(n, float(self.width_m)),
+                          np.zeros(n, dtype=bool))
+
+    def corners(self, x_m: float, y_m: float, heading_rad: float) -> FloatArray:
+        """Corners of the footprint of M at one pose, shape (4, 2), counter-clockwise [m]."""
+        return np.asarray(self.footprints(x_m, y_m, heading_rad, 0.0).corners()[0],
+                          dtype=np.float64)
+
+
+@dataclass(frozen=True)
+class RoadUserState:
+    """One footprint at one instant, moving along its heading (the scalar form of
+    `Footprints`).
+
+    Attributes:
+        x_m, y_m: footprint centre, net frame [m].
+        heading_rad: heading, counter-clockwise from +x [rad]; also the direction of motion.
+        speed_mps: speed along the heading [m/s].
+        length_m, width_m: rectangle sides [m] (along, across the heading); for a circle,
+            ``width_m`` is the diameter and ``length_m`` is ignored.
+        circle: True for a pedestrian (a circle of radius ``width_m / 2``).
+    """
+
+    x_m: float
+    y_m: float
+    heading_rad: float
+    speed_mps: float
+    length_m: float
+    width_m: float
+    circle: bool = False
+
+    @classmethod
+    def pedestrian(cls, x_m: float, y_m: float, heading_rad: float, speed_mps: float,
+                   radius_m: float) -> RoadUserState:
+        """A pedestrian: a circle of radius ``radius_m`` centred on (x, y) [m]."""
+        return cls(x_m, y_m, heading_rad, speed_mps, 2.0 * radius_m, 2.0 * radius_m, True)
+
+
+@dataclass(frozen=True, eq=False)
+class Footprints:
+    """Many footprints (N,), as arrays.
+
+    Attributes:
+        x, y: footprint centres, net frame [m].
+        heading: headings [rad]; speed: speeds along them [m/s].
+        length, width: rectangle sides [m] (for a circle, width is the diameter).
+        circle: True where the footprint is a circle (pedestrian).
+    """
+
+    x: FloatArray
+    y: FloatArray
+    heading: FloatArray
+    speed: FloatArray
+    length: FloatArray
+    width: FloatArray
+    circle: BoolArray
+
+    def __len__(self) -> int:
+        return int(self.x.shape[0])
+
+    @classmethod
+    def from_states(cls, states: Sequence[RoadUserState]) -> Footprints:
+        """Footprints of a sequence of states."""
+        def col(name: str) -> FloatArray:
+            return np.array([float(getattr(s, name)) for s in states], dtype=np.float64)
+
+        return cls(col("x_m"), col("y_m"), col("heading_rad"), col("speed_mps"),
+                   col("length_m"), col("width_m"),
+                   np.array([s.circle for s in states], dtype=bool))
+
+    def take(self, index: ArrayLike) -> Footprints:
+        """The footprints at `index` (integer indices or a boolean mask)."""
+        i = np.asarray(index)
+        return Footprints(self.x[i], self.y[i], self.heading[i], self.speed[i],
+                          self.length[i], self.width[i], self.circle[i])
+
+    def velocity(self) -> tuple[FloatArray, FloatArray]:
+        """Velocity vectors (vx, vy) [m/s], net frame."""
+        return self.speed * np.cos(self.heading), self.speed * np.sin(self.heading)
+
+    def corners(self) -> FloatArray:
+        """Corners of the rectangles, shape (N, 4, 2), counter-clockwise [m]."""
+        return rectangle_corners(self.x, self.y, self.heading, self.length, self.width)
+
+    def reach(self) -> FloatArray:
+        """Radius of the smallest circle about each centre that holds the footprint [m]."""
+        return np.asarray(np.where(self.circle, 0.5 * self.width,
+                                   0.5 * np.hypot(self.length, self.width)), dtype=np.float64)
+
+
+PairFunction = Callable[[Footprints, Footprints], FloatArray]
+
+
+def by_shape(a: Footprints, b: Footprints, out: FloatArray, rect_rect: PairFunction,
+             rect_circle: PairFunction, circle_circle: PairFunction) -> FloatArray:
+    """`out` with each pair (a[i], b[i]) computed by the function for its two shapes (a
+    circle and a rectangle in either order go to `rect_circle`, rectangle first)."""
+    rr = ~a.circle & ~b.circle
+    rc = ~a.circle & b.circle
+    cr = a.circle & ~b.circle
+    cc = a.circle & b.circle
+    if rr.any():
+        out[rr] = rect_rect(a.take(rr), b.take(rr))
+    if rc.any():
+        out[rc] = rect_circle(a.take(rc), b.take(rc))
+    if cr.any():
+        out[cr] = rect_circle(b.take(cr), a.take(cr))
+    if cc.any():
+        out[cc] = circle_circle(a.take(cc), b.take(cc))
+    return out
+
+
+def _point_segment_distance(p: FloatArray, a: FloatArray, b: FloatArray) -> FloatArray:
+    """Distances from points p (..., 2) to segments [a, b] (..., 2), broadcast [m]."""
+    d = b - a
+    ap = p - a
+    dd = np.sum(d * d, axis=-1)
+    u = np.clip(np.sum(ap * d, axis=-1) / np.where(dd > 0, dd, 1.0), 0.0, 1.0)
+    foot = a + u[..., None] * d
+    return np.asarray(np.hypot(*np.moveaxis(p - foot, -1, 0)), dtype=np.float64)
+
+
+def _rect_rect_gap(a: Footprints, b: Footprints) -> FloatArray:
+    """0 where the rectangles overlap (separating axes), else the nearest corner-to-edge
+    distance of either to the other."""
+    ca, cb = a.corners(), b.corners()
+    ea, eb = np.roll(ca, -1, axis=1), np.roll(cb, -1, axis=1)
+    # corners of one against edges of the other: (N, 4 corners, 4 edges)
+    d1 = _point_segment_distance(ca[:, :, None, :], cb[:, None, :, :], eb[:, None, :, :])
+    d2 = _point_segment_distance(cb[:, :, None, :], ca[:, None, :, :], ea[:, None, :, :])
+    gap = np.minimum(d1.min(axis=(1, 2)), d2.min(axis=(1, 2)))
+    return np.asarray(np.where(rectangles_overlap(ca, cb), 0.0, gap), dtype=np.float64)
+
+
+def _rect_circle_gap(rect: Footprints, circ: Footprints) -> FloatArray:
+    """Distance from each circle to its rectangle, in the rectangle's frame."""
+    c, s = np.cos(rect.heading), np.sin(rect.heading)
+    dx, dy = circ.x - rect.x, circ.y - rect.y
+    px, py = c * dx + s * dy, -s * dx + c * dy
+    ox = np.maximum(np.abs(px) - 0.5 * rect.length, 0.0)
+    oy = np.maximum(np.abs(py) - 0.5 * rect.width, 0.0)
+    return np.asarray(np.maximum(np.hypot(ox, oy) - 0.5 * circ.width, 0.0), dtype=np.float64)
+
+
+def _circle_circle_gap(a: Footprints, b: Footprints) -> FloatArray:
+    return np.asarray(np.maximum(np.hypot(b.x - a.x, b.y - a.y) - 0.5 * (a.width + b.width),
+                                 0.0), dtype=np.float64)
+
+
+def footprint_gaps(a: Footprints, b: Footprints) -> FloatArray:
+    """Footprint-to-footprint distances of pairs (a[i], b[i]) [m], 0 where they overlap."""
+    n = len(a)
+    if len(b) != n:
+        raise ValueError("a and b must hold the same number of footprints")
+    return by_shape(a, b, np.zeros(n), _rect_rect_gap, _rect_circle_gap, _circle_circle_gap)
+
+
+def touching(a: Footprints, b: Footprints) -> BoolArray:
+    """Whether the footprints of each pair (a[i], b[i]) overlap or touch (see `TOUCH_M`)."""
+    return np.asarray(footprint_gaps(a, b) <= TOUCH_M)
+
+
+def signed_distances(fp: Footprints, px_m: float, py_m: float) -> FloatArray:
+    """Signed distance of a point to each footprint [m]: negative inside, 0 on the border."""
+    dx, dy = px_m - fp.x, py_m - fp.y
+    c, s = np.cos(fp.heading), np.sin(fp.heading)
+    ox = np.abs(c * dx + s * dy) - 0.5 * fp.length
+    oy = np.abs(-s * dx + c * dy) - 0.5 * fp.width
+    rect = np.where((ox > 0) | (oy > 0), np.hypot(np.maximum(ox, 0), np.maximum(oy, 0)),
+                    np.maximum(ox, oy))
+    circ = np.hypot(dx, dy) - 0.5 * fp.width
+    return np.asarray(np.where(fp.circle, circ, rect), dtype=np.float64)
