@@ -14,6 +14,11 @@ the kinds registered so far; the JSON schema and the generated reference list th
 unknown `type` is refused naming the kinds expected. Registering a kind rebuilds the models
 that use the registry (`used_by`), so a kind registered after the scenario was defined is
 one as well.
+
+Some kinds are implemented where the schema may not look (a localisation mode is onboard
+code, which the scenario must not load): a `Names` registry holds only their names, and
+validates a field as one of them; the code that implements a kind adds its name when it
+registers it (`cosim.onboard.localisation.register_mode` for `LOCALISATION_MODES`).
 """
 
 from __future__ import annotations
@@ -120,12 +125,95 @@ class Registry(Generic[K]):
         return handler.generate_schema(self.union())
 
 
+class Names:
+    """The names of the kinds of one scenario field, in the order they were added, when the
+    kinds themselves live where the schema must not look.
+
+    In a model, `Annotated[str, NAMES]` validates as the literal of the names added so far:
+    the JSON schema and the generated reference list them, and an unknown name is refused
+    naming the expected ones.
+
+    Args:
+        what: what a name names, for error messages (`localisation mode`).
+        names: the names the schema knows without loading their code (cosim's own).
+    """
+
+    def __init__(self, what: str, names: tuple[str, ...]) -> None:
+        self.what = what
+        self._names = list(names)
+        self._models: list[type[BaseModel]] = []
+
+    def add(self, name: str) -> None:
+        """Accept `name` from now on (a kind its code has just registered).
+
+        Raises:
+            ValueError: a name added already.
+        """
+        if name in self._names:
+            raise ValueError(f"{self.what} {name!r} is known already")
+        self._names.append(name)
+        self._rebuild()
+
+    def names(self) -> tuple[str, ...]:
+        """The names, in the order they were added."""
+        return tuple(self._names)
+
+    def __contains__(self, name: object) -> bool:
+        return name in self._names
+
+    def literal(self) -> object:
+        """The type a field validates as: the literal of the names."""
+        return Literal[tuple(self._names)]
+
+    def used_by(self, model: type[BaseModel]) -> None:
+        """Rebuild `model` whenever a name is added (a model with a field of these
+        names)."""
+        self._models.append(model)
+
+    @contextmanager
+    def scope(self) -> Iterator[None]:
+        """A block whose added names are forgotten at its end."""
+        before = list(self._names)
+        try:
+            yield
+        finally:
+            if self._names != before:
+                self._names = before
+                self._rebuild()
+
+    def _rebuild(self) -> None:
+        for model in self._models:
+            model.model_rebuild(force=True)
+
+    def __get_pydantic_core_schema__(self, source: Any, handler: GetCoreSchemaHandler
+                                     ) -> CoreSchema:
+        return handler.generate_schema(self.literal())
+
+
+LOCALISATION_MODES = Names("localisation mode", ("ekf", "gps_odometry", "odometry",
+                                                 "ground_truth"))
+"""The localisation modes a scenario can name: cosim's own, and those registered since
+with `cosim.onboard.localisation.register_mode`."""
+
+
 def expand(annotation: object) -> object:
     """`annotation` with the union of a registry's kinds in place of `Annotated[Base,
-    registry]`: what a field validates as, for code that reads annotations (the reference,
-    the "did you mean" hints)."""
+    registry]` (the literal of the names for a `Names`): what a field validates as, for
+    code that reads annotations (the reference, the "did you mean" hints)."""
     if typing.get_origin(annotation) is Annotated:
         for meta in typing.get_args(annotation)[1:]:
             if isinstance(meta, Registry):
                 return meta.union()
+            if isinstance(meta, Names):
+                return meta.literal()
     return annotation
+
+
+def field_type(annotation: object, metadata: list[Any]) -> object:
+    """What a model field validates as, given pydantic's split of it (`FieldInfo.annotation`
+    and `.metadata`): `expand(annotation)`, or the literal of the names of a `Names` the
+    field is annotated with."""
+    for meta in metadata:
+        if isinstance(meta, Names):
+            return meta.literal()
+    return expand(annotation)

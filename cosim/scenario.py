@@ -16,7 +16,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from pathlib import Path
-from typing import Any, Literal, Self
+from typing import Annotated, Any, Self
 
 from pydantic import Field, ValidationError, ValidationInfo, field_validator, model_validator
 
@@ -48,6 +48,7 @@ from cosim.fingerprint import file_sha256 as file_sha256
 from cosim.fingerprint import input_files as input_files
 from cosim.fingerprint import input_fingerprint as input_fingerprint
 from cosim.input_errors import input_error
+from cosim.registry import LOCALISATION_MODES
 from cosim.spec import EdgeId as EdgeId
 from cosim.spec import Identifier as Identifier
 from cosim.spec import InputFile as InputFile
@@ -84,7 +85,8 @@ class RouteSpec(StrictModel):
         return self
 
 
-LocalisationMode = Literal["ekf", "gps_odometry", "odometry", "ground_truth"]
+LocalisationMode = Annotated[str, LOCALISATION_MODES]
+"""A registered localisation mode, by name (`cosim.onboard.localisation.register_mode`)."""
 
 
 class FilterModelSpec(StrictModel):
@@ -572,6 +574,9 @@ class Scenario(StrictModel):
 
 
 FAULTS.used_by(Scenario)
+LOCALISATION_MODES.used_by(LocalisationSpec)  # innermost first: each embeds the one before
+LOCALISATION_MODES.used_by(CybercarSpec)
+LOCALISATION_MODES.used_by(Scenario)
 EVENTS.used_by(Scenario)
 
 

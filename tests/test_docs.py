@@ -7,11 +7,15 @@ fail on any warning, a broken link or anchor between the pages included.
 
 import re
 
+import numpy as np
 import pytest
-from pydantic import BaseModel
+from pydantic import BaseModel, TypeAdapter
 
+from cosim.faults import FAULTS, LayoutPoles
+from cosim.onboard.localisation import localisation_mode, mode_scope
 from cosim.schema_doc import anchor, embed, scenario_reference_markdown, sections
 from tests.conftest import ROOT
+from tests.specs import cybercar
 
 REFERENCE = ROOT / "docs" / "reference" / "scenario.md"
 README = ROOT / "README.md"
@@ -112,3 +116,28 @@ def test_the_site_pages_link_only_within_the_site() -> None:
             assert target.is_relative_to(docs.resolve()) or (
                 page.parent / link.partition("#")[0]).is_symlink(), (
                 f"{page.relative_to(ROOT)} links outside the site: {link}")
+
+
+def test_the_extension_examples_of_the_api_guide_work() -> None:
+    """The fault kind and the localisation mode of *Extending cosim*, run as written: a
+    scenario can then name them, and the fault moves the poles of its zone by 0.5 m."""
+
+
+    page = (ROOT / "docs" / "guide" / "api.md").read_text()
+    section = page[page.index("## Extending cosim"):]
+    blocks = re.findall(r"```python\n(.*?)```", section, flags=re.DOTALL)
+    assert len(blocks) == 2
+    with FAULTS.scope(), mode_scope():
+        namespace: dict[str, object] = {}
+        for block in blocks:
+            exec(compile(block, "api.md", "exec"), namespace)
+        kind = FAULTS.union()
+        fault = TypeAdapter(kind).validate_python(
+            {"type": "poles_knocked", "zone": {"x_m": 0.0, "y_m": 0.0, "radius_m": 5.0}})
+        poles = LayoutPoles(np.array([1.0, 10.0]), np.array([0.0, 0.0]), np.full(2, 0.05),
+                            np.ones(2, dtype=bool))
+        fault.on_layout(poles, np.random.default_rng(0))
+        assert poles.x_m.tolist() == [1.5, 10.0]
+        assert cybercar(localisation={"mode": "my_filter"}).localisation.mode == "my_filter"
+        assert localisation_mode("my_filter").pose_sensor is False
+    assert "poles_knocked" not in {k.kind for k in FAULTS.kinds()}

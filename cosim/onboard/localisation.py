@@ -28,7 +28,8 @@ from __future__ import annotations
 
 import math
 import statistics
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from typing import Protocol
 
@@ -52,6 +53,7 @@ from cosim.onboard.pole_matching import (
     match_poles,
 )
 from cosim.onboard.pose_filter import FilterModel, PoseFilter
+from cosim.registry import LOCALISATION_MODES
 from poles_gis.database import PoleDatabase
 
 MIN_COURSE_SPEED_MPS = 2.0
@@ -352,9 +354,24 @@ def register_mode(name: str, *, pose_sensor: bool = False, monitored: bool = Fal
         if name in MODES:
             raise ValueError(f"localisation mode {name!r} is registered already")
         MODES[name] = LocalisationMode(name, make, pose_sensor, monitored)
+        if name not in LOCALISATION_MODES:  # cosim's own modes the schema knows already
+            LOCALISATION_MODES.add(name)
         return make
 
     return add
+
+
+@contextmanager
+def mode_scope() -> Iterator[None]:
+    """A block whose registered modes are forgotten at its end (for tests and notebooks
+    that add a mode without leaving it to the rest of the process)."""
+    before = dict(MODES)
+    with LOCALISATION_MODES.scope():
+        try:
+            yield
+        finally:
+            MODES.clear()
+            MODES.update(before)
 
 
 def localisation_mode(name: str) -> LocalisationMode:
