@@ -17,6 +17,7 @@ from cosim.onboard.anticollision import AnticollisionConfig
 from cosim.onboard.cybercar import OnboardConfig
 from cosim.onboard.guidance import PlannerConfig
 from cosim.onboard.integrity import IntegrityConfig
+from cosim.onboard.laws import OFF, choose_law
 from cosim.onboard.localisation import LocalisationConfig, localisation_mode
 from cosim.onboard.obstacles import TrackerConfig
 from cosim.onboard.odometry import OdometryCalibration
@@ -53,11 +54,16 @@ def vehicle_params(spec: VehicleSpec) -> VehicleParams:
 
 def onboard_config(spec: CybercarSpec, clock: Clock, pole_diameter_m: float = 0.05
                    ) -> OnboardConfig:
-    """What the onboard software of a cybercar is configured with (nominal values only)."""
+    """What the onboard software of a cybercar is configured with (nominal values only).
+
+    Raises:
+        LawConfigError: its anticollision law cannot be loaded.
+    """
     vehicle = vehicle_params(spec.vehicle)
     g = spec.guidance
     loc = spec.localisation
     m = loc.model
+    anticollision = anticollision_config(spec)
     ladar = spec.sensors.ladar
     steering_response_s = vehicle.steer_time_constant_s + 1.0 / g.steer_kp_per_s
     model = FilterModel(
@@ -89,9 +95,9 @@ def onboard_config(spec: CybercarSpec, clock: Clock, pole_diameter_m: float = 0.
                                      spec.sensors.encoder.counts_per_rev),
         planner=PlannerConfig(g.lookahead_min_m, g.lookahead_time_s,
                               lead_time_s=0.5 * steering_response_s,
-                              anticollision=anticollision_config(spec)),
+                              anticollision=anticollision),
         tracker=(TrackerConfig(ladar.mount_x_m, ladar.mount_y_m)
-                 if spec.anticollision.enabled else None),
+                 if anticollision is not None else None),
         controller=ControllerConfig(
             k_xy=g.k_xy, k_psi=g.k_psi, steer_kp_per_s=g.steer_kp_per_s,
             steer_ki_per_s2=g.steer_ki_per_s2, speed_kp_per_s=g.speed_kp_per_s,
@@ -101,7 +107,7 @@ def onboard_config(spec: CybercarSpec, clock: Clock, pole_diameter_m: float = 0.
             steering_response_s=steering_response_s,
             lateral_accel_max_mps2=g.lateral_accel_max_mps2,
             max_accel_mps2=min(vehicle.max_accel_mps2, g.accel_comfort_mps2),
-            max_brake_mps2=vehicle.max_brake_mps2, anticollision=anticollision_config(spec),
+            max_brake_mps2=vehicle.max_brake_mps2, anticollision=anticollision,
             end_brake_mps2=0.8 * g.decel_comfort_mps2),
         base_rate_hz=clock.base_rate_hz,
         planning_divider=clock.divider("planning"),
@@ -120,13 +126,19 @@ def integrity_config(spec: LocalisationSpec) -> IntegrityConfig | None:
 
 
 def anticollision_config(spec: CybercarSpec) -> AnticollisionConfig | None:
-    """The anticollision law of a cybercar (None when it is off)."""
+    """The anticollision law of a cybercar (None when it is off).
+
+    Raises:
+        LawConfigError: a law that cannot be loaded (see `cosim.onboard.laws.resolve_law`).
+    """
     a = spec.anticollision
-    if not a.enabled:
+    if not a.enabled or a.law == OFF:
         return None
     vehicle = vehicle_params(spec.vehicle)
     return AnticollisionConfig(
-        enabled=True, outline=vehicle.outline, margin_m=a.corridor_margin_m,
+        enabled=True, law=choose_law(a.law, a.params), outline=vehicle.outline,
+        cruise_speed_mps=spec.cruise_speed_mps, max_braking_mps2=vehicle.max_brake_mps2,
+        margin_m=a.corridor_margin_m,
         min_distance_m=a.min_distance_m, reaction_time_s=a.reaction_time_s,
         braking_mps2=a.braking_mps2, range_m=a.range_m, prediction_s=a.prediction_s,
         restart_delay_s=a.restart_delay_s, scan_timeout_s=a.scan_timeout_s,

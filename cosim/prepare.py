@@ -24,6 +24,7 @@ from cosim.compile import body_config, onboard_config
 from cosim.errors import InputError
 from cosim.events import Actor
 from cosim.onboard.cybercar import OnboardConfig
+from cosim.onboard.laws import LawConfigError, check_law
 from cosim.scenario import Scenario
 from cosim.world.actors import actors_of
 from cosim.world.central import PlannedPath, plan_path
@@ -101,10 +102,16 @@ def prepare(scenario: Scenario, source: Path | None = None) -> PreparedRun:
     diameter = (float(np.median(database.diameter_m))
                 if database is not None and len(database) else 0.05)
     cars = []
-    for spec, plan in zip(scenario.cybercars, planned, strict=True):
+    for i, (spec, plan) in enumerate(zip(scenario.cybercars, planned, strict=True)):
         faults = sensor_faults(scenario.faults, spec.id, scenario.seed)
-        cars.append(PreparedCybercar(plan, body_config(spec, faults),
-                                     onboard_config(spec, clock, diameter), faults))
+        try:
+            onboard = onboard_config(spec, clock, diameter)
+            if onboard.planner.anticollision is not None:
+                check_law(onboard.planner.anticollision)
+        except LawConfigError as exc:
+            raise InputError(str(exc), source=source,
+                             field=f"cybercars[{i}].anticollision.{exc.field}") from None
+        cars.append(PreparedCybercar(plan, body_config(spec, faults), onboard, faults))
     return PreparedRun(scenario, source, clock, network, layout, database, world_poles,
                        tuple(cars), actors)
 

@@ -29,6 +29,7 @@ import operator
 import typing
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
+from importlib.metadata import entry_points
 from typing import Annotated, Any, ClassVar, Generic, Literal, TypeVar
 
 from pydantic import BaseModel, Field, GetCoreSchemaHandler
@@ -194,6 +195,39 @@ LOCALISATION_MODES = Names("localisation mode", ("ekf", "gps_odometry", "odometr
                                                  "ground_truth"))
 """The localisation modes a scenario can name: cosim's own, and those registered since
 with `cosim.onboard.localisation.register_mode`."""
+
+
+ANTICOLLISION_LAWS = Names("anticollision law", ("stop_in_corridor", "off"))
+"""The anticollision laws a scenario can name besides `package.module:Class` and installed
+packages' entry points: cosim's own, and those registered since with
+`cosim.onboard.laws.register_law`."""
+
+LAW_ENTRY_POINTS = "cosim.anticollision_laws"
+"""The entry-point group through which an installed package adds anticollision laws."""
+
+
+def check_law_name(name: str) -> str:
+    """`name` if a scenario may name it as an anticollision law: a known one, an installed
+    package's entry point, or `package.module:Class` (whether that imports is checked when
+    the run is prepared).
+
+    Raises:
+        ValueError: otherwise, listing the known laws.
+    """
+    if name in ANTICOLLISION_LAWS or _is_import_path(name):
+        return name
+    installed = [ep.name for ep in entry_points(group=LAW_ENTRY_POINTS)]
+    if name in installed:
+        return name
+    known = ", ".join(repr(n) for n in (*ANTICOLLISION_LAWS.names(), *installed))
+    raise ValueError(f"unknown anticollision law {name!r}: expected {known}, or "
+                     "'package.module:Class'")
+
+
+def _is_import_path(name: str) -> bool:
+    module, sep, attribute = name.partition(":")
+    return bool(sep) and all(part.isidentifier() for part in
+                             (*module.split("."), *attribute.split(".")))
 
 
 def expand(annotation: object) -> object:

@@ -48,7 +48,7 @@ from cosim.fingerprint import file_sha256 as file_sha256
 from cosim.fingerprint import input_files as input_files
 from cosim.fingerprint import input_fingerprint as input_fingerprint
 from cosim.input_errors import input_error
-from cosim.registry import LOCALISATION_MODES
+from cosim.registry import LOCALISATION_MODES, check_law_name
 from cosim.spec import EdgeId as EdgeId
 from cosim.spec import Identifier as Identifier
 from cosim.spec import InputFile as InputFile
@@ -375,7 +375,14 @@ class AnticollisionSpec(StrictModel):
     """The LADAR-based anticollision of the target planning (10 Hz)."""
 
     enabled: bool = True
-    """Slow down and stop for obstacles on the path."""
+    """Slow down and stop for obstacles on the path (`false`: as `law: off`)."""
+    law: str = "stop_in_corridor"
+    """The law that decides the speed the obstacles allow: `stop_in_corridor` (stop short
+    of anything in the corridor ahead, move off once it has stayed clear), `off` (no
+    anticollision), a law registered by a package (entry point
+    `cosim.anticollision_laws`), or `package.module:Class`."""
+    params: dict[str, float | int | bool | str | list[float]] = Field(default_factory=dict)
+    """Parameters passed to the law's constructor by name."""
     min_distance_m: float = Field(1.5, ge=0.2, le=20.0)
     """Gap kept from an obstacle when stopped (minimum collision distance) [m]."""
     corridor_margin_m: float = Field(0.4, ge=0.0, le=3.0)
@@ -399,6 +406,11 @@ class AnticollisionSpec(StrictModel):
     proximity_stop_m: float = Field(0.25, ge=0.0, le=3.0)
     """A moving cybercar stops when the ring reads anything nearer than this ahead of it
     [m]."""
+
+    @field_validator("law")
+    @classmethod
+    def _known_law(cls, name: str) -> str:
+        return check_law_name(name)
 
     @model_validator(mode="after")
     def _stop_within_hold(self) -> Self:

@@ -41,6 +41,7 @@ from numba import njit
 from cosim.footprints import Outline
 from cosim.geometry import FloatArray
 from cosim.messages import PathMessage, ProximityReading
+from cosim.onboard.law import FREE, Decision, LawChoice
 from cosim.onboard.obstacles import Obstacle, ScanPoints
 
 
@@ -51,6 +52,8 @@ class AnticollisionConfig:
     fields)."""
 
     enabled: bool
+    law: LawChoice
+    """The law that decides the speed the obstacles allow."""
     outline: Outline
     """The vehicle's footprint about M: the corridor starts at its front bumper (at its rear
     bumper when standing) and is as wide as it plus the margins."""
@@ -78,6 +81,10 @@ class AnticollisionConfig:
     beside it [m]."""
     proximity_stop_m: float
     """A moving vehicle stops when the ring reads nearer than this ahead of it [m]."""
+    cruise_speed_mps: float
+    """The vehicle's cruise speed: the most its path allows anywhere [m/s]."""
+    max_braking_mps2: float
+    """The vehicle's full braking, the emergency brake [m/s^2]."""
     moving_above_mps: float = 0.3
     """Tracks slower than this are taken as standing still."""
     min_hits: int = 2
@@ -90,19 +97,6 @@ EMERGENCY_FRACTION = 1.25
 """Above this multiple of the planned braking the emergency brake is applied."""
 
 
-@dataclass(frozen=True, slots=True)
-class Clearance:
-    """What the obstacles allow."""
-
-    speed_mps: float
-    """Largest speed the stopping-distance law allows [m/s] (inf with nothing in the way)."""
-    gap_m: float
-    """Gap from the front bumper to the nearest obstacle that counts [m] (inf if none)."""
-    obstacle_id: int | None
-    """The track that decides."""
-
-
-CLEAR = Clearance(math.inf, math.inf, None)
 
 
 def stopping_deceleration(gap_m: float, speed_mps: float, config: AnticollisionConfig
@@ -200,26 +194,26 @@ def _project_kernel(s: FloatArray, ax: FloatArray, ay: FloatArray, ex: FloatArra
 
 def clearance(path: PathMessage, progress_m: float, obstacles: list[Obstacle],
               points: ScanPoints | None, config: AnticollisionConfig,
-              standing: bool = False) -> Clearance:
+              standing: bool = False) -> Decision:
     """The speed the obstacles allow, for a vehicle `progress_m` along its path.
 
     The corridor starts at the front bumper of a moving vehicle (it does not close on what
     is beside it) and at the rear bumper of a `standing` one (it does not move off beside
     someone)."""
     if not config.enabled:
-        return CLEAR
+        return FREE
     body = config.outline
     front = progress_m + body.front_m
     rear = progress_m - body.rear_m if standing else front
     end = front + config.range_m
     half = body.half_width_m + config.margin_m
-    best = CLEAR
+    best = FREE
     if points is not None and len(points.x_m):
         along, across = _corridor_coordinates(path, rear, end, points.x_m, points.y_m, half)
         inside = (across <= half) & (along > rear) & (along < end)
         if inside.any():
             gap = max(float(along[inside].min()) - front, 0.0)
-            best = Clearance(allowed_speed(gap, config), gap, None)
+            best = Decision(allowed_speed(gap, config), gap, None)
     # every obstacle that counts, each at its predicted positions: one projection for all
     if not obstacles:
         return best
@@ -255,7 +249,7 @@ def clearance(path: PathMessage, progress_m: float, obstacles: list[Obstacle],
     k = int(np.argmin(gaps))
     gap = max(float(gaps[k]), 0.0)
     if gap < best.gap_m:
-        best = Clearance(allowed_speed(gap, config), gap, obstacles[k].id)
+        best = Decision(allowed_speed(gap, config), gap, obstacles[k].id)
     return best
 
 
@@ -282,8 +276,8 @@ def nearest_echo(reading: ProximityReading | None, config: AnticollisionConfig,
     return float(min(near)) if near else math.inf
 
 
-def proximity_guard(clear: Clearance, reading: ProximityReading | None, speed_mps: float,
-                    config: AnticollisionConfig) -> Clearance:
+def proximity_guard(clear: Decision, reading: ProximityReading | None, speed_mps: float,
+                    config: AnticollisionConfig) -> Decision:
     """The clearance once the proximity ring has had its say.
 
     A standing vehicle does not move off while an echo ahead or beside it is within the
@@ -293,9 +287,9 @@ def proximity_guard(clear: Clearance, reading: ProximityReading | None, speed_mp
     """
     if speed_mps < 0.05:
         if nearest_echo(reading, config) < config.proximity_hold_m:
-            return Clearance(0.0, 0.0, None)
+            return Decision(0.0, 0.0, None)
     elif nearest_echo(reading, config, ("front",)) < config.proximity_stop_m:
-        return Clearance(0.0, 0.0, None)
+        return Decision(0.0, 0.0, None)
     return clear
 
 

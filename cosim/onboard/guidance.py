@@ -28,12 +28,14 @@ import numpy as np
 
 from cosim.geometry import PolylineCursor
 from cosim.messages import PathMessage, ProximityReading
-from cosim.onboard.anticollision import (
-    CLEAR,
-    AnticollisionConfig,
-    Clearance,
-    clearance,
-    proximity_guard,
+from cosim.onboard.anticollision import AnticollisionConfig, proximity_guard
+from cosim.onboard.law import (
+    FREE,
+    AnticollisionLaw,
+    Decision,
+    LawError,
+    Situation,
+    VehicleLimits,
 )
 from cosim.onboard.localisation import PoseEstimate
 from cosim.onboard.obstacles import Obstacle, ScanPoints
@@ -70,7 +72,8 @@ class Target:
         lookahead_m: distance along the path from the vehicle's foot point [m].
         progress_m: arc length of the vehicle's foot point [m].
         finished: True once the end of an open path is reached.
-        clearance: what the obstacles allow (its speed is already in `speed_mps`).
+        clearance: what the anticollision law allows (its speed is already in
+            `speed_mps`).
         remaining_m: distance left to the end of an open path [m] (inf on a loop).
     """
 
@@ -82,7 +85,7 @@ class Target:
     lookahead_m: float
     progress_m: float
     finished: bool
-    clearance: Clearance = CLEAR
+    clearance: Decision = FREE
     remaining_m: float = math.inf
     """Distance left to the end of an open path [m] (inf on a loop)."""
 
@@ -95,7 +98,10 @@ class TargetPlanner:
         self.config = config
         self._cursor = PolylineCursor(path.x_m, path.y_m, path.s_m, path.loop)
         self._heading = np.unwrap(path.heading_rad)
-        self._blocked_s = -math.inf
+        ac = config.anticollision
+        self.law: AnticollisionLaw | None = ac.law.build(ac) if ac is not None else None
+        self.limits = VehicleLimits(ac.outline, ac.cruise_speed_mps, ac.max_braking_mps2
+                                    ) if ac is not None else None
         self.distance_m = 0.0
         """Distance along the path of the last foot point, counting laps [m]."""
         # plain floats: one interpolation per planning cycle does not pay numpy's overhead
@@ -139,19 +145,31 @@ class TargetPlanner:
             # Reading the profile half-way to the end makes the speed vanish exactly there.
             preview = min(cfg.speed_preview_s * speed_mps, 0.5 * max(remaining, 0.0))
             speed = 0.0 if finished else self._speed_ahead(s, preview)
-        clear = CLEAR
+        clear = FREE
         ac = cfg.anticollision
-        if ac is not None:
-            if obstacles or points is not None:
-                clear = clearance(path, s, obstacles or [], points, ac,
-                                  standing=speed_mps < 0.05)
+        if ac is not None and self.law is not None and self.limits is not None:
+            clear = self._decide(Situation(t_s, pose, speed_mps, path, s, speed,
+                                           obstacles or [], points, echoes, self.limits))
             clear = proximity_guard(clear, echoes, speed_mps, ac)
-            if speed_mps < 0.05 and clear.speed_mps < 0.05:
-                self._blocked_s = t_s
-            if t_s - self._blocked_s < ac.restart_delay_s and speed_mps < 0.05:
-                clear = Clearance(0.0, min(clear.gap_m, ac.min_distance_m), clear.obstacle_id)
         return Target(t_s, x, y, heading, min(speed, clear.speed_mps), lookahead, s, finished,
                       clear, max(remaining, 0.0))
+
+    def _decide(self, situation: Situation) -> Decision:
+        """The law's decision, checked: a law that raises or answers nonsense stops the
+        run, naming it."""
+        assert self.law is not None and self.config.anticollision is not None
+        name = self.config.anticollision.law.name
+        try:
+            decision = self.law.plan(situation)
+        except Exception as exc:
+            raise LawError(f"anticollision law {name!r} raised {type(exc).__name__} at "
+                           f"t = {situation.t_s:.2f} s: {exc}") from exc
+        problem = (decision.problem() if isinstance(decision, Decision)
+                   else f"returned a {type(decision).__name__}, not a Decision")
+        if problem is not None:
+            raise LawError(f"anticollision law {name!r} at t = {situation.t_s:.2f} s: "
+                           f"{problem}")
+        return decision
 
     def _pose_at(self, s_m: float) -> tuple[float, float, float]:
         path = self.path

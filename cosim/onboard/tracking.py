@@ -193,17 +193,20 @@ class Controller:
 
     def _obstacle_braking(self, t_s: float, target: Target, speed_mps: float) -> float:
         """Deceleration the nearest obstacle asks for now [m/s^2] (0: none; the vehicle's
-        full braking when the law cannot be met)."""
+        full braking when the law cannot be met), or the one the law asks for if more."""
         ac = self.config.anticollision
         gap = target.clearance.gap_m
-        if ac is None or not math.isfinite(gap):
+        if ac is None:
             return 0.0
+        asked = min(target.clearance.deceleration_mps2, self.config.max_brake_mps2)
+        if not math.isfinite(gap):
+            return asked
         gap_now = gap - speed_mps * max(t_s - target.t_s, 0.0)
         needed = stopping_deceleration(gap_now, speed_mps, ac)
         if needed > EMERGENCY_FRACTION * ac.braking_mps2:
             # creeping the last centimetres of a stop is no emergency
             return self.config.max_brake_mps2 if speed_mps > CREEP_MPS else ac.braking_mps2
-        return needed if needed >= BRAKE_START_FRACTION * ac.braking_mps2 else 0.0
+        return max(needed if needed >= BRAKE_START_FRACTION * ac.braking_mps2 else 0.0, asked)
 
     def stop(self, t_s: float) -> ActuatorCommand:
         """Hold still with the wheels as they are (no target yet, or path done)."""

@@ -12,7 +12,6 @@ from cosim.footprints import Outline
 from cosim.geometry import polyline_lengths
 from cosim.messages import PathMessage, ProximityReading
 from cosim.onboard.anticollision import (
-    CLEAR,
     AnticollisionConfig,
     allowed_speed,
     clearance,
@@ -20,6 +19,8 @@ from cosim.onboard.anticollision import (
     proximity_guard,
     stopping_deceleration,
 )
+from cosim.onboard.law import FREE as CLEAR
+from cosim.onboard.laws import choose_law
 from cosim.onboard.obstacles import Obstacle, ScanPoints
 from cosim.scenario import CybercarSpec
 from cosim.track import drive
@@ -28,7 +29,9 @@ from cosim.world.network import load_network
 from cosim.world.road_users import RoadUsers
 from tests.conftest import STRAIGHT_NET
 
-CONFIG = AnticollisionConfig(enabled=True, outline=Outline(2.4, 1.2, 0.35), margin_m=0.4,
+CONFIG = AnticollisionConfig(enabled=True, law=choose_law("stop_in_corridor", {}),
+                             outline=Outline(2.4, 1.2, 0.35), cruise_speed_mps=4.0,
+                             max_braking_mps2=5.0, margin_m=0.4,
                              min_distance_m=1.5, reaction_time_s=0.3, braking_mps2=2.5,
                              range_m=20.0, prediction_s=3.0, restart_delay_s=1.0,
                              scan_timeout_s=0.35, proximity_groups=(), proximity_hold_m=0.4,
