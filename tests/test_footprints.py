@@ -256,8 +256,6 @@ def test_a_pedestrian_tangent_to_the_side_touches() -> None:
     assert not live_contact(state, PARAMS, further)
 
 
-@pytest.mark.xfail(strict=True, reason="bug: cosim/world/contacts.py pre-selects road users "
-                   "by bounding circles without the TOUCH_M allowance")
 @pytest.mark.parametrize("radius", [None, 0.3])
 def test_a_road_user_touching_a_corner_along_the_diagonal_is_a_contact(
         radius: float | None) -> None:
@@ -277,8 +275,6 @@ def test_a_road_user_touching_a_corner_along_the_diagonal_is_a_contact(
     assert live_contact(state, PARAMS, other)
 
 
-@pytest.mark.xfail(strict=True, reason="bug: cosim/metrics/ttc.py has no TOUCH_M allowance: "
-                   "footprints that touch by rounding have an infinite TTC")
 @pytest.mark.parametrize(("heading", "radius"), [(0.1, None), (0.3, 0.25)])
 def test_footprints_that_touch_have_a_ttc_of_zero(heading: float, radius: float | None
                                                    ) -> None:

@@ -17,7 +17,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from cosim.footprints import Footprints, RoadUserState, by_shape
+from cosim.footprints import TOUCH_M, Footprints, RoadUserState, by_shape
 from cosim.geometry import FloatArray
 from cosim.metrics.truth import (
     EgoTrack,
@@ -32,7 +32,9 @@ _EPS_SPEED = 1e-12
 
 
 def _slab(d: FloatArray, s: FloatArray, r: FloatArray) -> tuple[FloatArray, FloatArray]:
-    """Interval of times t where |d + s t| <= r: (lo, hi); empty as (inf, -inf)."""
+    """Interval of times t where |d + s t| <= r (+ TOUCH_M): (lo, hi); empty as (inf,
+    -inf)."""
+    r = r + TOUCH_M
     moving = np.abs(s) > _EPS_SPEED
     rate = np.where(moving, s, 1.0)
     t1 = (-r - d) / rate
@@ -45,7 +47,9 @@ def _slab(d: FloatArray, s: FloatArray, r: FloatArray) -> tuple[FloatArray, Floa
 
 def _disc(px: FloatArray, py: FloatArray, wx: FloatArray, wy: FloatArray, r: FloatArray
           ) -> tuple[FloatArray, FloatArray]:
-    """Interval of times t where |p + w t| <= r: (lo, hi); empty as (inf, -inf)."""
+    """Interval of times t where |p + w t| <= r (+ TOUCH_M): (lo, hi); empty as (inf,
+    -inf)."""
+    r = r + TOUCH_M
     a = wx * wx + wy * wy
     b = px * wx + py * wy
     c = px * px + py * py - r * r

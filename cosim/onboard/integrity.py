@@ -188,8 +188,10 @@ class IntegrityMonitor:
             return
         std = position_std_m
         trust = self._level.trust
-        stop = cfg.stop_position_std_m * (HYSTERESIS if trust is Trust.NONE else 1.0)
-        caution = cfg.caution_position_std_m * (HYSTERESIS if trust is not Trust.FULL else 1.0)
+        held = self._kind == "uncertain"  # the hysteresis holds levels the uncertainty set
+        stop = cfg.stop_position_std_m * (HYSTERESIS if held and trust is Trust.NONE else 1.0)
+        caution = cfg.caution_position_std_m * (
+            HYSTERESIS if held and trust is not Trust.FULL else 1.0)
         because = f" ({self._lost_because})" if self._lost_because else ""
         if self._agreeing is not None and len(self._agreeing) >= REACQUIRE_POLES:
             self._agreeing = None
@@ -211,7 +213,10 @@ class IntegrityMonitor:
             self._lost_because = None
             self._kind = ""
             return
-        if level is not trust or kind != self._kind:  # a new state: a new reason
+        # a new state, or a new count of agreeing poles: a new reason (an uncertainty
+        # keeps the reason it was first given, not one per value)
+        if (level is not trust or kind != self._kind
+                or (kind == "re-acquiring" and self._level.reason != why + because)):
             self._level = Integrity(level, why + because)
             self._kind = kind
 

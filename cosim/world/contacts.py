@@ -71,7 +71,8 @@ class ContactMonitor:
         cy = state.y_m + c * math.sin(state.heading_rad)
         reach = 0.5 * math.hypot(outline.length_m, outline.width_m)
         others = users.footprints()
-        near = np.flatnonzero(np.hypot(others.x - cx, others.y - cy) <= reach + others.reach())
+        near = np.flatnonzero(np.hypot(others.x - cx, others.y - cy)
+                              <= reach + others.reach() + footprints.TOUCH_M)
         if len(near) == 0:
             self.touching = set()
             return []

@@ -333,8 +333,6 @@ def test_a_large_uncertainty_stops_a_re_acquiring_vehicle() -> None:
     assert "disagreed with the pose" in reason(m)
 
 
-@pytest.mark.xfail(strict=True, reason="bug: integrity.py assess() keeps the reason of a "
-                   "level when only the count of agreeing poles changes")
 def test_the_reason_counts_the_poles_that_agree() -> None:
     m = lost()
     m.moved(1.0, 0.0)  # too large a jump: one agreeing pole leaves no trust
@@ -344,8 +342,6 @@ def test_the_reason_counts_the_poles_that_agree() -> None:
     assert f"re-acquiring: 1 of {REACQUIRE_POLES} poles agree" in reason(m)
 
 
-@pytest.mark.xfail(strict=True, reason="bug: integrity.py assess() applies the uncertainty "
-                   "hysteresis to a level re-acquisition set, and says 0.250 m > 0.3 m")
 def test_re_acquired_trust_is_full_below_the_caution_threshold() -> None:
     m = lost()
     scan(m, (1, M))
