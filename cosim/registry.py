@@ -197,7 +197,7 @@ LOCALISATION_MODES = Names("localisation mode", ("ekf", "gps_odometry", "odometr
 with `cosim.onboard.localisation.register_mode`."""
 
 
-ANTICOLLISION_LAWS = Names("anticollision law", ("stop_in_corridor", "off"))
+ANTICOLLISION_LAWS = Names("anticollision law", ("stop_in_corridor", "careful", "off"))
 """The anticollision laws a scenario can name besides `package.module:Class` and installed
 packages' entry points: cosim's own, and those registered since with
 `cosim.onboard.laws.register_law`."""

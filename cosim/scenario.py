@@ -378,9 +378,10 @@ class AnticollisionSpec(StrictModel):
     """Slow down and stop for obstacles on the path (`false`: as `law: off`)."""
     law: str = "stop_in_corridor"
     """The law that decides the speed the obstacles allow: `stop_in_corridor` (stop short
-    of anything in the corridor ahead, move off once it has stayed clear), `off` (no
-    anticollision), a law registered by a package (entry point
-    `cosim.anticollision_laws`), or `package.module:Class`."""
+    of anything in the corridor ahead, move off once it has stayed clear), `careful`
+    (anticipate: predicted paths of the road users, passing speed from the lateral
+    clearance, following, comfortable braking), `off` (no anticollision), a law registered
+    by a package (entry point `cosim.anticollision_laws`), or `package.module:Class`."""
     params: dict[str, float | int | bool | str | list[float]] = Field(default_factory=dict)
     """Parameters passed to the law's constructor by name."""
     min_distance_m: float = Field(1.5, ge=0.2, le=20.0)

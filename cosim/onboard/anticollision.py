@@ -209,7 +209,7 @@ def clearance(path: PathMessage, progress_m: float, obstacles: list[Obstacle],
     half = body.half_width_m + config.margin_m
     best = FREE
     if points is not None and len(points.x_m):
-        along, across = _corridor_coordinates(path, rear, end, points.x_m, points.y_m, half)
+        along, across = corridor_coordinates(path, rear, end, points.x_m, points.y_m, half)
         inside = (across <= half) & (along > rear) & (along < end)
         if inside.any():
             gap = max(float(along[inside].min()) - front, 0.0)
@@ -240,7 +240,7 @@ def clearance(path: PathMessage, progress_m: float, obstacles: list[Obstacle],
     x = (x0[:, None] + vx[:, None] * steps[None, :])[use]
     y = (y0[:, None] + vy[:, None] * steps[None, :])[use]
     r = radius[which]
-    along, across = _corridor_coordinates(path, rear, end, x, y, half + float(r.max()))
+    along, across = corridor_coordinates(path, rear, end, x, y, half + float(r.max()))
     inside = (across - r <= half) & (along + r > rear) & (along < end)
     if not inside.any():
         return best
@@ -293,7 +293,7 @@ def proximity_guard(clear: Decision, reading: ProximityReading | None, speed_mps
     return clear
 
 
-def _corridor_coordinates(path: PathMessage, start_m: float, end_m: float, x: FloatArray,
+def corridor_coordinates(path: PathMessage, start_m: float, end_m: float, x: FloatArray,
                           y: FloatArray, reach_m: float = math.inf
                           ) -> tuple[FloatArray, FloatArray]:
     """Arc length and distance from the path of points, over the corridor's stretch (inf

@@ -142,7 +142,7 @@ def test_what_counts_as_nonsense(decision: Decision, problem: str | None) -> Non
 
 
 def test_an_unknown_name_lists_the_laws_and_the_import_form() -> None:
-    with pytest.raises(LawConfigError, match="known: off, stop_in_corridor, or package"):
+    with pytest.raises(LawConfigError, match="known: careful, off, stop_in_corridor, or package"):
         resolve_law("careless")
 
 

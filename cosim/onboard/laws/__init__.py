@@ -9,6 +9,9 @@
 
 The laws of cosim:
 
+- `careful`: anticipates: predicted paths of the tracked road users with their
+  uncertainty, passing speed from the lateral clearance, following a road user walking
+  ahead, comfortable jerk-limited braking (`careful.py`);
 - `stop_in_corridor`: the seed's law: the stopping-distance law on the corridor ahead, stop
   short of what is, or will be, in it, move off once it has stayed clear
   (`stop_in_corridor.py`);
@@ -36,6 +39,7 @@ from cosim.onboard.law import (
     Situation,
     VehicleLimits,
 )
+from cosim.onboard.laws.careful import Careful
 from cosim.onboard.laws.stop_in_corridor import StopInCorridor
 from cosim.registry import ANTICOLLISION_LAWS
 from cosim.registry import LAW_ENTRY_POINTS as ENTRY_POINTS
@@ -154,8 +158,26 @@ def check_law(config: Any) -> None:
 
 
 register_law("stop_in_corridor")(StopInCorridor)
+register_law("careful")(Careful)
 
-__all__ = ["ENTRY_POINTS", "FREE", "LAWS", "OFF", "AnticollisionLaw", "Decision", "LawChoice",
-           "LawConfigError", "LawError", "LawFactory", "Situation", "StopInCorridor",
-           "VehicleLimits", "check_law", "choose_law", "law_scope", "register_law",
-           "resolve_law"]
+__all__ = [
+    "ENTRY_POINTS",
+    "FREE",
+    "LAWS",
+    "OFF",
+    "AnticollisionLaw",
+    "Careful",
+    "Decision",
+    "LawChoice",
+    "LawConfigError",
+    "LawError",
+    "LawFactory",
+    "Situation",
+    "StopInCorridor",
+    "VehicleLimits",
+    "check_law",
+    "choose_law",
+    "law_scope",
+    "register_law",
+    "resolve_law",
+]

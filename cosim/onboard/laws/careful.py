@@ -1,0 +1,235 @@
+"""`careful`: anticipate as a careful driver does.
+
+Where the seed's law (`stop_in_corridor`) brakes for anything that will be in a straight
+corridor ahead and stops until it has cleared, this law asks of every tracked road user
+*when* it will be in the vehicle's way, and plans a speed that is comfortable to follow:
+
+- **Predicted paths with their uncertainty.** Each track is continued at its estimated
+  velocity for `prediction_s`, every 0.25 s, its radius grown by `spread_mps` per second
+  of prediction (a pedestrian may change pace or direction). The vehicle's own pose
+  uncertainty is left to integrity monitoring, which slows the vehicle above 0.2 m and
+  stops it above 0.3 m: widening the corridor by it would close narrow passages (a car
+  parked 0.1 m outside the corridor).
+- **In the way now** (points of the scan, or a track, inside the corridor ahead): stop
+  `min_distance_m` short of it, planning `braking_mps2`; standing, move off once the
+  corridor has stayed clear for `restart_delay_s` (the seed's rule).
+- **Walking ahead along the path**: follow it, at its speed along the path plus
+  `follow_gain_per_s` times the excess of the gap over `min_distance_m` + `headway_s` x its
+  speed (a following law with no limit cycle).
+- **About to cross** (heading for the path at 0.2 m/s or more, and in the corridor at some
+  predicted instant, not now): the vehicle may
+  arrive once the road user has left the corridor (`gap / t_out`), or drive at the speed
+  from which it can still stop short of the crossing point; it takes the higher of the two,
+  so it slows early and passes behind a crossing pedestrian rather than stopping for it, and
+  can still stop if the pedestrian stops in its way.
+- **Beside the path** (a moving pedestrian-sized track, not in the corridor, ahead; what
+  stands is known by its points, as walls and parked cars are): pass at a speed
+  that grows with the lateral clearance when the vehicle draws level (less the spread of
+  the prediction by then), from `pass_speed_mps` at the corridor's edge to the cruise speed
+  at `full_speed_clearance_m` from the vehicle's side, reached by braking at
+  `braking_mps2` before it.
+
+The speed it allows falls at most at `braking_mps2`, the fall itself ramped at `jerk_mps3`,
+so that the vehicle slows down comfortably; what the prediction could not foresee (a road
+user stepping into the corridor close ahead) is left to the controller, which brakes to stop
+short of the gap this law reports, with the emergency brake when the planned braking cannot.
+
+The defaults: planned braking 2.0 m/s^2 (comfortable braking of road vehicles is 1.5-2.5
+m/s^2; bus drivers brake at up to 2 m/s^2 in service); a jerk of 2 m/s^3 (the comfort limit
+of public transport, 1.5-3 m/s^3); a passing speed of 1.5 m/s at the corridor's edge (about
+a brisk walking pace, that of shuttles in shared space) rising to the cruise speed 2 m clear
+of the vehicle's side; a headway of 1 s behind a walking road user.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from cosim.onboard.anticollision import AnticollisionConfig, corridor_coordinates
+from cosim.onboard.law import STANDING_MPS, Decision, Situation
+from cosim.onboard.obstacles import Obstacle
+
+STEP_S = 0.25
+"""Interval of the predicted instants [s]."""
+FALL_MPS = 0.3
+"""The allowed speed must fall this far below the vehicle's before the law plans the fall
+and asks for its deceleration [m/s]; smaller corrections are left to the speed loop."""
+CATCH_UP_S = 1.0
+"""A vehicle faster than its planned fall brakes harder to regain it in this time [s]."""
+PEDESTRIAN_RADIUS_M = 0.6
+"""Tracks up to this radius are taken for people, whom the vehicle passes with care [m]."""
+
+
+class Careful:
+    """The anticipating law (see the module's docstring)."""
+
+    def __init__(self, config: AnticollisionConfig, *, braking_mps2: float = 2.0,
+                 jerk_mps3: float = 2.0, pass_speed_mps: float = 1.5,
+                 full_speed_clearance_m: float = 2.0, headway_s: float = 1.0,
+                 follow_gain_per_s: float = 0.5, spread_mps: float = 0.3) -> None:
+        if not 0.0 < braking_mps2 <= config.max_braking_mps2:
+            raise ValueError(f"braking_mps2 must be in (0, {config.max_braking_mps2:g}] "
+                             "(the vehicle's full braking)")
+        if jerk_mps3 <= 0.0 or pass_speed_mps < 0.0 or headway_s < 0.0 or spread_mps < 0.0:
+            raise ValueError("jerk_mps3 must be > 0; pass_speed_mps, headway_s and "
+                             "spread_mps >= 0")
+        if full_speed_clearance_m <= config.margin_m:
+            raise ValueError("full_speed_clearance_m must exceed the corridor margin "
+                             f"({config.margin_m:g} m)")
+        if follow_gain_per_s <= 0.0:
+            raise ValueError("follow_gain_per_s must be > 0")
+        self.config = config
+        self.braking_mps2 = braking_mps2
+        self.jerk_mps3 = jerk_mps3
+        self.pass_speed_mps = pass_speed_mps
+        self.full_speed_clearance_m = full_speed_clearance_m
+        self.headway_s = headway_s
+        self.follow_gain_per_s = follow_gain_per_s
+        self.spread_mps = spread_mps
+        self.steps_s = np.arange(0.0, config.prediction_s + 1e-9, STEP_S)
+        self._planned: float | None = None
+        """The speed allowed at the last decision, while falling [m/s] (None: not)."""
+        self._decel = 0.0
+        """The deceleration of the planned fall, ramped at the jerk limit [m/s^2]."""
+        self._t_s: float | None = None
+        self._blocked_s = -math.inf
+
+    def stop_speed(self, gap_m: float) -> float:
+        """The speed from which the vehicle stops `min_distance_m` short of a gap, braking
+        at `braking_mps2` after the reaction time and the time the jerk limit takes to
+        build half of it [m/s]."""
+        room = gap_m - self.config.min_distance_m
+        if room <= 0.0:
+            return 0.0
+        a = self.braking_mps2
+        tr = self.config.reaction_time_s + 0.5 * a / self.jerk_mps3
+        return math.sqrt((a * tr) ** 2 + 2.0 * a * room) - a * tr
+
+    def plan(self, situation: Situation) -> Decision:
+        now, cfg = situation, self.config
+        body = cfg.outline
+        front = now.progress_m + body.front_m
+        end = front + cfg.range_m
+        margin = cfg.margin_m
+        half = body.half_width_m + margin
+        limit, gap, decider = math.inf, math.inf, None
+        if now.points is not None and len(now.points.x_m):
+            along, across = corridor_coordinates(now.path, front, end, now.points.x_m,
+                                                 now.points.y_m, half)
+            inside = (across <= half) & (along > front) & (along < end)
+            if inside.any():
+                gap = max(float(along[inside].min()) - front, 0.0)
+                limit = self.stop_speed(gap)
+        tracks = [ob for ob in now.obstacles if ob.hits >= cfg.min_hits]
+        if tracks:
+            track_limit, track_gap, decider = self._tracks(now, tracks, front, end, half,
+                                                           margin)
+            limit = min(limit, track_limit)
+            if track_gap < gap:
+                gap = track_gap
+        if now.standing and gap <= cfg.range_m and self.stop_speed(gap) < STANDING_MPS:
+            self._blocked_s = now.t_s
+        if now.standing and now.t_s - self._blocked_s < cfg.restart_delay_s:
+            limit = 0.0
+        speed, decel = self._comfortable(now, limit)
+        return Decision(speed, gap, decider, decel)
+
+    def _tracks(self, now: Situation, tracks: list[Obstacle], front: float, end: float,
+                half: float, margin: float) -> tuple[float, float, int | None]:
+        """The speed the tracks allow, the gap to the nearest one in the corridor now, and
+        the track that decides the speed."""
+        cfg, body, t = self.config, self.config.outline, self.steps_s
+        x0 = np.array([ob.x_m for ob in tracks])
+        y0 = np.array([ob.y_m for ob in tracks])
+        vx = np.array([ob.vx_mps for ob in tracks])
+        vy = np.array([ob.vy_mps for ob in tracks])
+        radius = np.array([ob.radius_m for ob in tracks])
+        moving = np.hypot(vx, vy) > cfg.moving_above_mps
+        vx, vy = np.where(moving, vx, 0.0), np.where(moving, vy, 0.0)
+        x = x0[:, None] + vx[:, None] * t[None, :]
+        y = y0[:, None] + vy[:, None] * t[None, :]
+        grown = radius[:, None] + self.spread_mps * t[None, :] * moving[:, None]
+        reach = half + float(grown.max()) + self.full_speed_clearance_m
+        along, across = corridor_coordinates(now.path, front - body.length_m, end,
+                                             x.ravel(), y.ravel(), reach)
+        along, across = along.reshape(x.shape), across.reshape(x.shape)
+        side_gap = across - grown - body.half_width_m  # from the vehicle's side [m]
+        ahead = (along + grown > front) & (along - grown < end)
+        in_way = ahead & (side_gap <= margin)
+        # heading for the path (not walking beside it, whose spread alone would reach it)
+        near, next_ = across[:, 0], across[:, min(1, len(t) - 1)]
+        approaching = np.isfinite(near) & np.isfinite(next_)
+        approaching[approaching] = near[approaching] - next_[approaching] > 0.2 * STEP_S
+        v = max(now.speed_mps, 0.0)
+        limit, gap, decider = math.inf, math.inf, None
+        for k, ob in enumerate(tracks):
+            if not moving[k] and ob.seen:
+                continue  # the points of this scan speak for it
+            g0 = float(along[k, 0] - grown[k, 0]) - front
+            if in_way[k, 0]:  # in the way now
+                u = self._speed_along(now, ob, float(along[k, 0]))
+                if moving[k] and u > cfg.moving_above_mps:
+                    allowed = max(u + self.follow_gain_per_s * (
+                        g0 - cfg.min_distance_m - self.headway_s * u), 0.0)
+                    allowed = min(allowed, max(self.stop_speed(g0), u))
+                else:
+                    allowed = self.stop_speed(g0)
+                    gap = min(gap, max(g0, 0.0))
+            elif in_way[k].any() and approaching[k]:  # about to cross
+                first = int(np.argmax(in_way[k]))
+                after = np.flatnonzero(~in_way[k, first:])
+                t_out = math.inf if len(after) == 0 else float(t[first + after[0]])
+                g = float(along[k, first] - grown[k, first]) - front
+                passes_by = (g + body.length_m + 2.0 * float(grown[k, first])) / max(v, 0.1)
+                if v > 0.5 and passes_by + 1.0 < float(t[first]):
+                    continue  # the vehicle is past long before it comes
+                arrive_after = g / t_out if math.isfinite(t_out) else 0.0
+                allowed = max(arrive_after, self.stop_speed(g))
+            elif (moving[k] and radius[k] <= PEDESTRIAN_RADIUS_M and ahead[k, 0]
+                  and g0 > -body.length_m):
+                # the clearance when the vehicle draws level, with the spread by then
+                u = self._speed_along(now, ob, float(along[k, 0]))
+                meet_s = min(max(g0, 0.0) / max(v - u, 0.5), cfg.prediction_s)
+                clearance = (float(across[k, 0] - radius[k]) - body.half_width_m
+                             - self.spread_mps * meet_s)
+                share = (clearance - margin) / (self.full_speed_clearance_m - margin)
+                passing = self.pass_speed_mps + (
+                    cfg.cruise_speed_mps - self.pass_speed_mps) * min(max(share, 0.0), 1.0)
+                allowed = math.sqrt(passing**2 + 2.0 * self.braking_mps2 * max(g0, 0.0))
+            else:
+                continue
+            if allowed < limit:
+                limit, decider = allowed, ob.id
+        return limit, gap, decider
+
+    def _speed_along(self, now: Situation, ob: Obstacle, along_m: float) -> float:
+        """The track's speed along the path where it is [m/s] (negative: towards the
+        vehicle)."""
+        path = now.path
+        s = along_m % path.length_m if path.loop else along_m
+        i = min(max(int(np.searchsorted(path.s_m, s)) - 1, 0), len(path.s_m) - 1)
+        h = float(path.heading_rad[i])
+        return ob.vx_mps * math.cos(h) + ob.vy_mps * math.sin(h)
+
+    def _comfortable(self, now: Situation, limit: float) -> tuple[float, float]:
+        """The allowed speed, falling at most at the planned braking with its rise ramped
+        at the jerk limit (it rises at once: the speed loop limits the acceleration), and
+        the deceleration that keeps the vehicle on that fall [m/s, m/s^2]: the speed loop
+        alone lags a falling command by a second."""
+        dt = 0.1 if self._t_s is None else max(now.t_s - self._t_s, 0.0)
+        self._t_s = now.t_s
+        v = max(now.speed_mps, 0.0)
+        start = v if self._planned is None else min(self._planned, v + 0.2)
+        if limit >= start - FALL_MPS and self._planned is None:
+            return limit, 0.0  # small corrections are the speed loop's
+        if limit >= start:
+            self._planned, self._decel = None, 0.0
+            return limit, 0.0
+        self._decel = min(self._decel + self.jerk_mps3 * dt, self.braking_mps2)
+        self._planned = max(limit, start - self._decel * dt)
+        if self._planned <= 0.0:
+            return 0.0, 0.0  # standing still is the speed loop's (and the hold brake's)
+        behind = max(v - self._planned, 0.0)
+        return self._planned, min(self._decel + behind / CATCH_UP_S, self.config.braking_mps2)
