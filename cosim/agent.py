@@ -22,6 +22,8 @@ from enum import Enum
 import numpy as np
 
 from cosim.clock import Clock
+from cosim.footprints import PEDESTRIAN
+from cosim.metrics.collisions import classify
 from cosim.onboard.cybercar import OnboardComputer
 from cosim.onboard.localisation import PoleObservation
 from cosim.prepare import PreparedCybercar
@@ -36,8 +38,11 @@ from cosim.results.records import (
 )
 from cosim.scenario import CybercarSpec
 from cosim.world.central import PathFollower, PlannedPath
-from cosim.world.contacts import ContactMonitor
+from cosim.world.contact_sites import UNKNOWN_SITE, SiteLookup
+from cosim.world.contacts import Contact, ContactMonitor
 from cosim.world.faults import SensorFaults
+from cosim.world.jams import JamWatch
+from cosim.world.physics import VehicleState
 from cosim.world.road_users import RoadUsers
 from cosim.world.sensors.ladar import ScanScene, TruePoles, build_scene
 from cosim.world.vehicle import CybercarBody, placed_at_start
@@ -77,6 +82,7 @@ class CybercarAgent:
     depart_time_s: float | None = None
     arrival_time_s: float | None = None
     contacts: ContactMonitor = field(default_factory=ContactMonitor)
+    jams: JamWatch = field(default_factory=JamWatch)
     users: RoadUsers = EMPTY_ROAD
 
     def __post_init__(self) -> None:
@@ -110,16 +116,32 @@ class CybercarAgent:
         self.onboard.receive(replace(path, t_s=t_s))
         return Departure(t_s, self.id, start.x_m, start.y_m, list(self.planned.route_edges))
 
-    def observe(self, t_s: float, users: RoadUsers) -> list[Collision]:
+    def observe(self, t_s: float, users: RoadUsers, sites: SiteLookup | None = None
+                ) -> list[Collision]:
         """The road users around the cybercar now (truth): what its sensors will see, and
-        the true footprint contacts that began."""
+        the true footprint contacts that began, each with its site (where the other road
+        user was, from `sites`; unknown without) and its class."""
         self.users = users
+        self.jams.update(t_s, users)
         body = self.body
         assert body is not None
         state = body.state
-        return [Collision(t_s, self.id, c.other_id, c.kind, c.cybercar_speed_mps,
-                          c.other_speed_mps, c.cybercar_closing_mps, state.x_m, state.y_m)
+        return [self._collision(t_s, c, state, sites)
                 for c in self.contacts.update(state, body.params, users)]
+
+    def _collision(self, t_s: float, contact: Contact, state: VehicleState,
+                   sites: SiteLookup | None) -> Collision:
+        """The event of a contact that began at `t_s`, its site looked up and classified."""
+        site = UNKNOWN_SITE if sites is None else sites.site(
+            contact.other_id, pedestrian=contact.kind == PEDESTRIAN,
+            stood_s=self.jams.stood_s(contact.other_id), speed_mps=contact.other_speed_mps)
+        facts = {"kind": contact.kind, "cybercar_speed_mps": contact.cybercar_speed_mps,
+                 "cybercar_closing_mps": contact.cybercar_closing_mps,
+                 "lane_type": site.lane_type, "jammed": site.jammed}
+        return Collision(t_s, self.id, contact.other_id, contact.kind,
+                         contact.cybercar_speed_mps, contact.other_speed_mps,
+                         contact.cybercar_closing_mps, state.x_m, state.y_m, site.lane,
+                         site.lane_type, site.jammed, site.stood_s, classify(facts))
 
     def pole_events(self) -> list[PoleSeen]:
         """What its localisation made of the poles it saw since the last call."""

@@ -30,6 +30,7 @@ from cosim.metrics.ttc import conflicts
 from cosim.onboard.cybercar import STALLED
 from cosim.results.records import Conflict, read_events
 from cosim.results.summary import (
+    CollisionClasses,
     CybercarSummary,
     LocalisationSummary,
     SafetySummary,
@@ -144,7 +145,7 @@ def _cybercar(spec: CybercarSpec, table: Any, around: Any, events: list[dict[str
         stall=_stall(mine),
         localisation=LocalisationSummary(**localisation_metrics(
             table, events, spec.id, spec.localisation.mode)),
-        safety=SafetySummary(**safety)), episodes
+        safety=_safety_summary(safety)), episodes
 
 
 def _safety(spec: CybercarSpec, rows: Any, around: Any, contacts: list[dict[str, Any]],
@@ -160,6 +161,12 @@ def _safety(spec: CybercarSpec, rows: Any, around: Any, contacts: list[dict[str,
                          c.t_min_ttc_s, c.cybercar_speed_mps, c.other_speed_mps)
                 for c in conflicts(ego, users)]
     return safety_block(ego, users, contacts, depart_s, arrival_s), episodes
+
+
+def _safety_summary(safety: dict[str, Any]) -> SafetySummary:
+    classes = safety["collisions_by_class"]
+    return SafetySummary(**{**safety, "collisions_by_class": None if classes is None
+                            else CollisionClasses(**classes)})
 
 
 def _stop_reason(mine: list[dict[str, Any]], rows: Any, departure: dict[str, Any] | None,

@@ -51,6 +51,7 @@ from cosim.results.summary import SumoCounts
 from cosim.results.writer import ColumnWriter, write_json
 from cosim.scenario import Scenario, input_fingerprint
 from cosim.world.actors import with_truth
+from cosim.world.contact_sites import SumoSites
 from cosim.world.demand import generate_demand
 from cosim.world.live_view import CarBelief, GuiOptions, LiveView
 from cosim.world.scripted import ScriptedActors
@@ -170,6 +171,7 @@ class Simulation:
         self.actors = ScriptedActors(run.actors)
         self.gui = gui
         self.bridge = SumoBridge(GuiLaunch(gui.delay_ms) if gui is not None else None)
+        self.sites = SumoSites(self.bridge, run.network)
         self.observers: list[StepObserver] = []
         self.max_persons = 0
         self.max_vehicles = 0
@@ -294,7 +296,7 @@ class Simulation:
         if car.status is not Status.DRIVING:
             return False
         for contact in car.observe(t, with_truth(self.bridge.neighbours(car.id),
-                                                 self.actors.states)):
+                                                 self.actors.states), self.sites):
             self.log.write(contact)
         for row in car.neighbour_rows(t):
             self.neighbours.append(row)

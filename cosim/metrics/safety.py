@@ -12,6 +12,7 @@ Metrics:
 - footprint-to-footprint minimum distances (`minimum_distances`);
 - time to collision, its conflict episodes and the run's minimum (`cosim.metrics.ttc`);
 - post-encroachment times where paths cross (`cosim.metrics.encroachment`);
+- what each collision was, counted by class (`cosim.metrics.collisions`);
 - emergency braking episodes (`emergency_stops`) and time at standstill (`time_stopped_s`);
 - the ``safety`` block itself (`safety_metrics`).
 
@@ -29,6 +30,7 @@ from numpy.typing import ArrayLike
 
 from cosim.footprints import PEDESTRIAN, footprint_gaps
 from cosim.geometry import FloatArray
+from cosim.metrics.collisions import at_fault, class_counts
 from cosim.metrics.encroachment import post_encroachment_times
 from cosim.metrics.truth import EgoTrack, as_neighbour_arrays, within_track
 from cosim.metrics.ttc import conflicts, min_ttc_s, ttc_samples
@@ -112,25 +114,13 @@ def time_stopped_s(t: ArrayLike, speed: ArrayLike, below_mps: float = 0.1) -> fl
     return float(np.sum(np.diff(tt) * 0.5 * (stopped[:-1] + stopped[1:])))
 
 
-SAFETY_KEYS = ("collisions", "collisions_at_fault", "min_distance_pedestrian_m",
-               "min_distance_vehicle_m", "min_ttc_s", "conflicts_ttc_below_1_5s",
-               "post_encroachment_time_min_s", "emergency_stops", "time_stopped_s",
-               "mean_speed_mps", "travel_time_s")
+SAFETY_KEYS = ("collisions", "collisions_at_fault", "collisions_by_class",
+               "min_distance_pedestrian_m", "min_distance_vehicle_m", "min_ttc_s",
+               "conflicts_ttc_below_1_5s", "post_encroachment_time_min_s", "emergency_stops",
+               "time_stopped_s", "mean_speed_mps", "travel_time_s")
 """Keys of the dict returned by `safety_metrics`, in order."""
-
-AT_FAULT_SPEED_MPS = 0.1
-"""A contact counts against the cybercar when it was moving towards the other road user
-faster than this [m/s] (``cybercar_closing_mps`` of the contact event; its speed, for events
-that do not carry it)."""
-
-
-def at_fault(event: Mapping[str, Any]) -> bool:
-    """Whether a contact event counts against the cybercar: it drove into the other road
-    user, rather than standing or being walked or driven into from the side."""
-    closing = event.get("cybercar_closing_mps")
-    if closing is None:
-        closing = event.get("cybercar_speed_mps")
-    return float(closing or 0.0) > AT_FAULT_SPEED_MPS
+SafetyValue = float | int | dict[str, int] | None
+"""A value of the dict returned by `safety_metrics` (the counts by class are a dict)."""
 
 
 def _json_float(value: float | None) -> float | None:
@@ -142,7 +132,7 @@ def _json_float(value: float | None) -> float | None:
 def safety_metrics(ego: EgoTrack, neighbours: object, contacts: Iterable[Mapping[str, Any]],
                    depart_s: float | None, arrival_s: float | None, *,
                    ttc_threshold_s: float = 1.5, horizon_s: float = 10.0
-                   ) -> dict[str, float | int | None]:
+                   ) -> dict[str, SafetyValue]:
     """The ``safety`` block of a cybercar in summary.json.
 
     Measured over the trip, from departure to arrival (or to the last sample if the cybercar
@@ -152,13 +142,15 @@ def safety_metrics(ego: EgoTrack, neighbours: object, contacts: Iterable[Mapping
         ego: the cybercar's true trajectory.
         neighbours: the road users around it (see `as_neighbour_arrays`).
         contacts: contact events of this cybercar, ``{"t", "other", "kind",
-            "cybercar_speed_mps", "other_speed_mps", "cybercar_closing_mps"}``, one per
-            contact onset.
+            "cybercar_speed_mps", "other_speed_mps", "cybercar_closing_mps", "lane_type",
+            "jammed"}`` (the last two may be missing), one per contact onset.
         depart_s, arrival_s: departure and arrival times [s].
 
     Returns:
         A dict with exactly the keys `SAFETY_KEYS`: plain int, float or None (no numpy
-        type, no inf or NaN), so it goes through ``json.dumps`` as it is.
+        type, no inf or NaN), so it goes through ``json.dumps`` as it is;
+        ``collisions_by_class`` is the count of each collision class
+        (`cosim.metrics.collisions.class_counts`).
     """
     events = list(contacts)
     faults = sum(at_fault(e) for e in events)
@@ -166,9 +158,10 @@ def safety_metrics(ego: EgoTrack, neighbours: object, contacts: Iterable[Mapping
     end = float(ego.t[-1]) if arrival_s is None else float(arrival_s)
     travel = end - start
     trip = ego.between(start, end)
-    out: dict[str, float | int | None] = dict.fromkeys(SAFETY_KEYS)
+    out: dict[str, SafetyValue] = dict.fromkeys(SAFETY_KEYS)
     out["collisions"] = len(events)
     out["collisions_at_fault"] = int(faults)
+    out["collisions_by_class"] = class_counts(events)
     out["travel_time_s"] = _json_float(travel) if travel >= 0 else None
     out["conflicts_ttc_below_1_5s"] = 0
     out["emergency_stops"] = 0

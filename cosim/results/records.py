@@ -159,6 +159,21 @@ class Collision(Event):
     """The cybercar's own velocity along the contact normal [m/s]."""
     x: float
     y: float
+    """Where the cybercar's M stood [m]."""
+    lane: str | None
+    """The SUMO lane the other road user was on (None: off the lanes, or no SUMO)."""
+    lane_type: str | None
+    """Its type: ``lane`` (vehicles only), ``shared_lane`` (pedestrians and vehicles),
+    ``sidewalk`` (pedestrians only), ``walking_area`` or ``crossing`` (None: unknown)."""
+    jammed: bool | None
+    """Whether SUMO had the pedestrian jammed, squeezing through everything (None: a
+    vehicle, or no SUMO); see `cosim.world.jams`."""
+    other_stood_s: float | None
+    """The longest the pedestrian had stood still (below 0.1 m/s) since it last walked
+    freely, the evidence for `jammed` [s] (None: a vehicle, a person SUMO does not walk,
+    or no SUMO)."""
+    collision_class: str
+    """What the collision was (`cosim.metrics.collisions.classify`)."""
 
 
 @dataclass(frozen=True)

@@ -4,10 +4,12 @@ A run's page: the run (scenario, seed, versions, input hashes), one table row pe
 the map (planned, true and estimated paths, the poles of the database and the reflectors of
 the world, the events where they happened), per cybercar the position and heading errors
 with their 3-sigma bounds, then speed, nearest road user, obstacle seen onboard and time to
-collision over time, and the table of events. A sweep's page: per variant the statistics of
-the headline metrics over its seeds (mean, 95 % interval, min, max), and the comparison
-plots. Plots are PNG embedded as base64: the page is one file that can be mailed or
-archived without its directory. It is written under a temporary name and renamed.
+collision over time, the collisions (counted by class, then each with its class, the type
+of lane where it happened and the speeds) and the table of events. A sweep's page: per
+variant the statistics of the headline metrics over its seeds (mean, 95 % interval, min,
+max), and the comparison plots. Plots are PNG embedded as base64: the page is one file that
+can be mailed or archived without its directory. It is written under a temporary name and
+renamed.
 """
 
 from __future__ import annotations
@@ -30,6 +32,7 @@ from matplotlib.figure import Figure
 
 from cosim.errors import InputError
 from cosim.footprints import Outline
+from cosim.metrics.collisions import COLLISION_CLASSES, class_counts, classify
 from cosim.metrics.localisation import pose_errors
 from cosim.metrics.tracking import cybercar_rows
 from cosim.metrics.truth import EgoTrack
@@ -163,6 +166,7 @@ def run_page(run_dir: Path) -> str:
                   _image(_error_figure(rows, car), f"{car} localisation errors"),
                   _image(_safety_figure(rows, neighbours, car, bodies[car],
                                         degraded_spans(events, car)), f"{car} safety")]
+    parts += ["<h2>Collisions</h2>", collisions_table(events, cars)]
     parts += ["<h2>Events</h2>", _events_table(events)]
     return _page(f"cosim run: {summary.get('scenario')} seed {summary.get('seed')}",
                  "".join(parts))
@@ -386,6 +390,41 @@ def _ttc_series(rows: pa.Table, neighbours: pa.Table, car: str, body: Outline
     smallest = np.full(len(times), np.inf)
     np.minimum.at(smallest, np.searchsorted(times, samples.users.t), samples.ttc)
     return times, smallest
+
+
+def collisions_table(events: Sequence[dict[str, Any]], cars: Sequence[str]) -> str:
+    """The HTML of a run's collisions: each cybercar's counted by class, then every one
+    (up to `EVENT_ROWS_MAX`): when, with whom, its class, where (the lane the other road
+    user was on and its type, SUMO's jam) and the speeds at its onset."""
+    contacts = sorted((e for e in events if e.get("type") == "collision"),
+                      key=lambda e: (e.get("t", 0.0), e.get("cybercar", "")))
+    if not contacts:
+        return "<p>No collisions.</p>"
+    classes = {car: class_counts(e for e in contacts if e.get("cybercar") == car)
+               for car in cars}
+    counts = _table(["cybercar", *(c.replace("_", " ") for c in COLLISION_CLASSES)],
+                    [[_esc(car), *(_fmt(n) for n in by_class.values())]
+                     for car, by_class in classes.items()])
+    rows = [_collision_row(e) for e in contacts[:EVENT_ROWS_MAX]]
+    more = len(contacts) - EVENT_ROWS_MAX
+    note = (f'<p class="note">{more} more collisions in events.jsonl.</p>' if more > 0
+            else "")
+    return counts + _table(
+        ["t (s)", "cybercar", "other", "kind", "class", "lane type", "lane", "jammed",
+         "cybercar m/s", "closing m/s", "other m/s", "other stood s"], rows,
+        text_columns=8) + note
+
+
+def _collision_row(event: dict[str, Any]) -> list[str]:
+    kind = classify(event)
+    return [_fmt(event.get("t"), 1), _esc(event.get("cybercar", "")),
+            _esc(event.get("other", "")), _esc(event.get("kind", "")),
+            f'<span class="bad">{_esc(kind)}</span>' if kind == "cybercar_at_fault"
+            else _esc(kind),
+            _fmt(event.get("lane_type")), _fmt(event.get("lane")),
+            _fmt(event.get("jammed")),
+            _fmt(event.get("cybercar_speed_mps"), 2), _fmt(event.get("cybercar_closing_mps"), 2),
+            _fmt(event.get("other_speed_mps"), 2), _fmt(event.get("other_stood_s"), 1)]
 
 
 def _events_table(events: list[dict[str, Any]]) -> str:

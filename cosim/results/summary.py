@@ -52,11 +52,25 @@ class LocalisationSummary:
 
 
 @dataclass(frozen=True)
+class CollisionClasses:
+    """A cybercar's collisions counted by class (`cosim.metrics.collisions`)."""
+
+    cybercar_at_fault: int = field(metadata=metric("count", "sum"))
+    vehicle_into_cybercar: int = field(metadata=metric("count", "sum"))
+    jammed_pedestrian: int = field(metadata=metric("count", "sum"))
+    on_crossing: int = field(metadata=metric("count", "sum"))
+    pedestrian_into_standing: int = field(metadata=metric("count", "sum"))
+    pedestrian_into_moving: int = field(metadata=metric("count", "sum"))
+
+
+@dataclass(frozen=True)
 class SafetySummary:
     """How a cybercar fared among the road users, from ground truth."""
 
     collisions: int = field(metadata=metric("count", "sum"))
     collisions_at_fault: int = field(metadata=metric("count", "sum"))
+    collisions_by_class: CollisionClasses | None = field(metadata=metric("", "none"))
+    """None for a cybercar that never drove (or a run of an older version)."""
     min_distance_pedestrian_m: float | None = field(metadata=metric("m", "min"))
     min_distance_vehicle_m: float | None = field(metadata=metric("m", "min"))
     min_ttc_s: float | None = field(metadata=metric("s", "min"))

@@ -16,7 +16,7 @@ import xml.sax
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import Any, Literal
 
 import sumolib
 
@@ -29,6 +29,13 @@ CYBERCAR_VCLASS = "custom1"
 
 Connection = tuple[str, str]
 """A turn from one normal edge into the next: (from edge id, to edge id)."""
+
+LaneType = Literal["lane", "shared_lane", "sidewalk", "walking_area", "crossing"]
+"""What a lane is for road users: ``crossing`` and ``walking_area`` (the junction's
+pedestrian areas), ``sidewalk`` (pedestrians only), ``shared_lane`` (pedestrians and
+vehicles: a pedestrian zone), ``lane`` (vehicles only)."""
+_JUNCTION_LANE_TYPES: dict[str, LaneType] = {"crossing": "crossing",
+                                             "walkingarea": "walking_area"}
 
 
 @dataclass(frozen=True)
@@ -149,6 +156,11 @@ class RoadNetwork:
                     source=source, field=f"{field}.{at}",
                 )
 
+    def lane_type(self, lane_id: str) -> LaneType | None:
+        """The type of the lane `lane_id` (normal or internal); None for an id the network
+        does not have (an empty one included)."""
+        return _lane_type(self.net, lane_id) if lane_id else None
+
     def nearest_edge(self, x_m: float, y_m: float, vclass: str) -> str:
         """The normal edge allowing `vclass` nearest to (x, y) (within 200 m).
 
@@ -162,6 +174,20 @@ class RoadNetwork:
                 return str(min(near)[1])
         raise InputError(f"no edge for class {vclass!r} within 200 m of ({x_m:.0f}, {y_m:.0f})",
                          source=self.path)
+
+
+def _lane_type(net: Any, lane_id: str) -> LaneType | None:
+    try:
+        lane = net.getLane(lane_id)
+    except (KeyError, ValueError, IndexError):
+        return None
+    junction = _JUNCTION_LANE_TYPES.get(lane.getEdge().getFunction())
+    if junction is not None:
+        return junction
+    allowed = lane.getPermissions()
+    if "pedestrian" not in allowed:
+        return "lane"
+    return "sidewalk" if len(allowed) == 1 else "shared_lane"
 
 
 def load_network(path: Path) -> RoadNetwork:

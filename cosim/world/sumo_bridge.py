@@ -22,6 +22,7 @@ One step of the co-simulation, as the simulation loop drives the bridge:
 from __future__ import annotations
 
 import contextlib
+import math
 import os
 import sys
 from collections.abc import Iterator, Sequence
@@ -513,6 +514,31 @@ class SumoBridge:
                          person_x_m=p[:, 0], person_y_m=p[:, 1], person_heading_rad=p[:, 2],
                          person_radius_m=p[:, 3], person_speed_mps=p[:, 4])
 
+    def lane_of(self, road_user_id: str, *, person: bool) -> tuple[str, float | None]:
+        """Where SUMO has a road user now, for the contacts: the id of its lane ('' when it
+        is on none) and, for a person SUMO walks, its waiting time: how long it has stood
+        still (below 0.1 m/s) without a break [s] (None for a vehicle, a scripted person, a
+        person not walking, or a road user SUMO no longer has)."""
+        api = self.api
+        try:
+            if not person:
+                return str(api.vehicle.getLaneID(road_user_id)), None
+            lane = str(api.person.getLaneID(road_user_id))
+            if (road_user_id in self._ours
+                    or api.person.getStage(road_user_id, 0).type != tc.STAGE_WALKING):
+                return lane, None
+            return lane, float(api.person.getWaitingTime(road_user_id))
+        except api.TraCIException:
+            return "", None
+
+    def jam_times_s(self) -> tuple[float, float]:
+        """SUMO's jam times for pedestrians (the striping model): (anywhere, on a crossing)
+        [s]; a pedestrian that has stood still longer is jammed. Infinite when squeezing is
+        off (a time of 0 or less)."""
+        return (_jam_time(self.api.simulation.getOption("pedestrian.striping.jamtime")),
+                _jam_time(self.api.simulation.getOption(
+                    "pedestrian.striping.jamtime.crossing")))
+
     def _radius_of_person_type(self, type_id: str) -> float:
         radius = self._person_radius.get(type_id)
         if radius is None:
@@ -531,6 +557,11 @@ def _move_vehicle(api: Any, vehicle_id: str, edge: str, lane_index: int, x_m: fl
     except api.TraCIException:
         api.vehicle.moveToXY(vehicle_id, edge, lane_index, x_m, y_m, angle_deg,
                              keepRoute=_KEEP_ROUTE_EXACT)
+
+
+def _jam_time(option: str) -> float:
+    seconds = float(option)
+    return seconds if seconds > 0.0 else math.inf
 
 
 def _one_line(exc: BaseException) -> str:

@@ -480,8 +480,14 @@ def test_safety_metrics_small_run() -> None:
                 "emergency_stops"):
         assert type(out[key]) is int
     for key, value in out.items():
-        assert value is None or type(value) in (int, float), key
+        if key != "collisions_by_class":
+            assert value is None or type(value) in (int, float), key
     assert out["collisions"] == 2 and out["collisions_at_fault"] == 1
+    # a car into the standing cybercar; an older event (no closing speed) with the cybercar
+    # at 1.5 m/s: at fault
+    assert out["collisions_by_class"] == {
+        "cybercar_at_fault": 1, "vehicle_into_cybercar": 1, "jammed_pedestrian": 0,
+        "on_crossing": 0, "pedestrian_into_standing": 0, "pedestrian_into_moving": 0}
     assert out["travel_time_s"] == pytest.approx(20.0)
     assert out["mean_speed_mps"] == pytest.approx(2.0)
     assert out["time_stopped_s"] == 0.0 and out["emergency_stops"] == 0
