@@ -1,7 +1,7 @@
 """Smoke runs of the benchmark scripts (short; the real runs are not part of the suite).
 
-The ones that start several SUMO processes are marked slow: `.ci/run` runs them after the
-default suite."""
+The ones that start SUMO or take more than a few seconds are marked slow: `.ci/run` runs
+them after the default suite."""
 
 import json
 import subprocess
@@ -13,6 +13,7 @@ import pytest
 from tests.conftest import ROOT
 
 
+@pytest.mark.slow
 def test_localisation_benchmark_smoke(tmp_path: Path) -> None:
     out = tmp_path / "loc.json"
     done = subprocess.run(
@@ -84,6 +85,7 @@ def test_scaling_benchmark_smoke(tmp_path: Path) -> None:
     assert out.with_suffix(".png").stat().st_size > 10_000
 
 
+@pytest.mark.slow
 def test_kernels_benchmark_smoke(tmp_path: Path) -> None:
     out = tmp_path / "kernels.json"
     done = _bench("kernels.py", "--warmup", "5", "--steps", "10", "--repeats", "2",
