@@ -48,7 +48,49 @@ class Kind(StrictModel):
 K = TypeVar("K", bound=Kind)
 
 
-class Registry(Generic[K]):
+class _SchemaPart:
+    """What a registry and a names list share: the models whose fields use it, rebuilt when
+    it changes, and a scope that forgets what was added in it."""
+
+    def __init__(self) -> None:
+        self._models: list[type[BaseModel]] = []
+
+    def used_by(self, model: type[BaseModel]) -> None:
+        """Rebuild `model` whenever a kind or name is added (a model with a field of this
+        registry's type)."""
+        self._models.append(model)
+
+    @contextmanager
+    def scope(self) -> Iterator[None]:
+        """A block whose additions are forgotten at its end (for tests and notebooks that
+        add a kind without leaving it to the rest of the process)."""
+        before = self._state()
+        try:
+            yield
+        finally:
+            if self._state() != before:
+                self._restore(before)
+                self._rebuild()
+
+    def _state(self) -> Any:
+        raise NotImplementedError
+
+    def _restore(self, state: Any) -> None:
+        raise NotImplementedError
+
+    def _type(self) -> object:
+        raise NotImplementedError
+
+    def _rebuild(self) -> None:
+        for model in self._models:
+            model.model_rebuild(force=True)
+
+    def __get_pydantic_core_schema__(self, source: Any, handler: GetCoreSchemaHandler
+                                     ) -> CoreSchema:
+        return handler.generate_schema(self._type())
+
+
+class Registry(_SchemaPart, Generic[K]):
     """The kinds of one list of a scenario, by name, in the order they were registered.
 
     Args:
@@ -57,10 +99,10 @@ class Registry(Generic[K]):
     """
 
     def __init__(self, base: type[Kind], what: str) -> None:
+        super().__init__()
         self.base = base
         self.what = what
         self._kinds: dict[str, type[K]] = {}
-        self._models: list[type[BaseModel]] = []
 
     def register(self, name: str) -> Callable[[type[K]], type[K]]:
         """Decorator registering a kind under `name`.
@@ -100,33 +142,17 @@ class Registry(Generic[K]):
         members = functools.reduce(operator.or_, self.kinds())
         return Annotated[members, Field(discriminator="type")]
 
-    def used_by(self, model: type[BaseModel]) -> None:
-        """Rebuild `model` whenever a kind is registered (a model with a field of this
-        registry's union)."""
-        self._models.append(model)
+    def _state(self) -> dict[str, type[K]]:
+        return dict(self._kinds)
 
-    @contextmanager
-    def scope(self) -> Iterator[None]:
-        """A block whose registrations are forgotten at its end (for tests and notebooks
-        that add a kind without leaving it to the rest of the process)."""
-        before = dict(self._kinds)
-        try:
-            yield
-        finally:
-            if self._kinds != before:
-                self._kinds = before
-                self._rebuild()
+    def _restore(self, state: dict[str, type[K]]) -> None:
+        self._kinds = state
 
-    def _rebuild(self) -> None:
-        for model in self._models:
-            model.model_rebuild(force=True)
-
-    def __get_pydantic_core_schema__(self, source: Any, handler: GetCoreSchemaHandler
-                                     ) -> CoreSchema:
-        return handler.generate_schema(self.union())
+    def _type(self) -> object:
+        return self.union()
 
 
-class Names:
+class Names(_SchemaPart):
     """The names of the kinds of one scenario field, in the order they were added, when the
     kinds themselves live where the schema must not look.
 
@@ -140,9 +166,9 @@ class Names:
     """
 
     def __init__(self, what: str, names: tuple[str, ...]) -> None:
+        super().__init__()
         self.what = what
         self._names = list(names)
-        self._models: list[type[BaseModel]] = []
 
     def add(self, name: str) -> None:
         """Accept `name` from now on (a kind its code has just registered).
@@ -166,29 +192,26 @@ class Names:
         """The type a field validates as: the literal of the names."""
         return Literal[tuple(self._names)]
 
-    def used_by(self, model: type[BaseModel]) -> None:
-        """Rebuild `model` whenever a name is added (a model with a field of these
-        names)."""
-        self._models.append(model)
+    def _state(self) -> list[str]:
+        return list(self._names)
+
+    def _restore(self, state: list[str]) -> None:
+        self._names = state
+
+    def _type(self) -> object:
+        return self.literal()
 
     @contextmanager
-    def scope(self) -> Iterator[None]:
-        """A block whose added names are forgotten at its end."""
-        before = list(self._names)
-        try:
-            yield
-        finally:
-            if self._names != before:
-                self._names = before
-                self._rebuild()
-
-    def _rebuild(self) -> None:
-        for model in self._models:
-            model.model_rebuild(force=True)
-
-    def __get_pydantic_core_schema__(self, source: Any, handler: GetCoreSchemaHandler
-                                     ) -> CoreSchema:
-        return handler.generate_schema(self.literal())
+    def scope_with(self, table: dict[str, Any]) -> Iterator[None]:
+        """`scope`, restoring too the `table` of what implements the names (a localisation
+        mode's factory, a law's class) at its end."""
+        before = dict(table)
+        with self.scope():
+            try:
+                yield
+            finally:
+                table.clear()
+                table.update(before)
 
 
 LOCALISATION_MODES = Names("localisation mode", ("ekf", "gps_odometry", "odometry",

@@ -24,9 +24,10 @@ from cosim.onboard.localisation import (
     LocalisationConfig,
     localisation_mode,
     make_localiser,
+    mode_scope,
     register_mode,
 )
-from cosim.registry import Registry
+from cosim.registry import LOCALISATION_MODES, Registry
 from cosim.scenario import Scenario, load_scenario, scenario_json_schema
 from cosim.spec import StrictModel
 from cosim.world.actors import actors_of
@@ -293,7 +294,6 @@ def test_a_localisation_mode_name_is_registered_once(name: str) -> None:
 
 
 def test_a_registered_localisation_mode_is_made_by_name() -> None:
-    before = dict(MODES)
     made: list[float] = []
 
     def make(config: LocalisationConfig, database: object, dt_s: float
@@ -301,7 +301,7 @@ def test_a_registered_localisation_mode_is_made_by_name() -> None:
         made.append(dt_s)
         return GroundTruthLocaliser()
 
-    try:
+    with mode_scope():
         register_mode("test_oracle", pose_sensor=True)(make)
         mode = localisation_mode("test_oracle")
         assert (mode.name, mode.pose_sensor, mode.monitored) == ("test_oracle", True, False)
@@ -312,8 +312,6 @@ def test_a_registered_localisation_mode_is_made_by_name() -> None:
         assert made == [pytest.approx(1 / 30)]
         with pytest.raises(ValueError, match="'test_oracle' is registered already"):
             register_mode("test_oracle")(make)
-    finally:
-        MODES.clear()
-        MODES.update(before)
+    assert "test_oracle" not in MODES and "test_oracle" not in LOCALISATION_MODES
     with pytest.raises(KeyError, match="test_oracle"):
         localisation_mode("test_oracle")

@@ -365,13 +365,8 @@ def register_mode(name: str, *, pose_sensor: bool = False, monitored: bool = Fal
 def mode_scope() -> Iterator[None]:
     """A block whose registered modes are forgotten at its end (for tests and notebooks
     that add a mode without leaving it to the rest of the process)."""
-    before = dict(MODES)
-    with LOCALISATION_MODES.scope():
-        try:
-            yield
-        finally:
-            MODES.clear()
-            MODES.update(before)
+    with LOCALISATION_MODES.scope_with(MODES):
+        yield
 
 
 def localisation_mode(name: str) -> LocalisationMode:

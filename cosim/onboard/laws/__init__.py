@@ -73,13 +73,8 @@ def register_law(name: str) -> Callable[[LawFactory], LawFactory]:
 @contextmanager
 def law_scope() -> Iterator[None]:
     """A block whose registered laws are forgotten at its end."""
-    before = dict(LAWS)
-    with ANTICOLLISION_LAWS.scope():
-        try:
-            yield
-        finally:
-            LAWS.clear()
-            LAWS.update(before)
+    with ANTICOLLISION_LAWS.scope_with(LAWS):
+        yield
 
 
 class LawConfigError(ValueError):
