@@ -187,6 +187,7 @@ def test_a_stalled_cybercar_says_where_and_why_and_never_looks_like_driving(tmp_
     assert "a stalled at t = 8." in done.stdout
 
 
+@pytest.mark.slow
 def test_validate_refuses_a_route_that_needs_a_turnaround_the_vehicle_cannot_make(
         tmp_path: Path) -> None:
     """Kotka's edge 4732994#4 ends at a dead end: the only way on is SUMO's turnaround

@@ -50,6 +50,7 @@ def test_generate_says_when_the_network_has_no_projection(tmp_path: Path) -> Non
                                     layout["features"][0]["properties"]["y_net"]))
 
 
+@pytest.mark.slow
 def test_generate_is_deterministic_for_a_seed_and_jitter_moves_poles(tmp_path: Path) -> None:
     _, a = generate(tmp_path / "a", STRAIGHT_NET, "--jitter", "0.3", "--seed", "4")
     _, b = generate(tmp_path / "b", STRAIGHT_NET, "--jitter", "0.3", "--seed", "4")
@@ -121,6 +122,7 @@ def test_generate_bad_input(tmp_path: Path, args: tuple[str, ...], expected: str
     assert expected in one_error_line(cosim("poles", *args, cwd=tmp_path))
 
 
+@pytest.mark.slow
 def test_coverage_bad_layouts(tmp_path: Path) -> None:
     lines = tmp_path / "lines.geojson"
     lines.write_text(json.dumps({"type": "FeatureCollection", "features": [

@@ -77,6 +77,7 @@ def test_an_incomplete_run_says_so(run_dir: Path, tmp_path: Path) -> None:
     assert not (copy / "report.html").exists()
 
 
+@pytest.mark.slow
 def test_the_sweep_page_has_a_table_per_variant_and_the_plots(tmp_path: Path) -> None:
     path = scenario(tmp_path)
     path.write_text(path.read_text().replace("duration_s: 20", "duration_s: 6"))

@@ -377,6 +377,7 @@ def read_csv_text(text: str, drop: tuple[str, ...]) -> list[dict[str, str]]:
             for row in csv.DictReader(io.StringIO(text))]
 
 
+@pytest.mark.slow
 def test_dask_cluster_gives_the_same_results_as_the_pool(
         pool_sweep: Swept, scenario: Path, tmp_path: Path,
         monkeypatch: pytest.MonkeyPatch) -> None:
@@ -435,6 +436,7 @@ def run_cli(*argv: str) -> tuple[int, str]:
     return code, stream.getvalue()
 
 
+@pytest.mark.slow
 def test_a_failing_run_is_recorded_and_the_others_complete(tmp_path: Path) -> None:
     (tmp_path / "good.rou.xml").write_text("<routes/>\n")
     (tmp_path / "bad.rou.xml").write_text(
@@ -566,6 +568,7 @@ def crash_on_seed_2(spec: sweep.RunSpec) -> sweep.RunOutcome:
     return sweep.RunOutcome(spec, sweep.OK, None, 0.0, {"cybercars": {}})
 
 
+@pytest.mark.slow
 def test_a_dying_worker_fails_its_own_run_only(scenario: Path, tmp_path: Path) -> None:
     specs = sweep.plan_runs(scenario, [1, 2, 3, 4, 5], [], tmp_path)
     outcomes: list[sweep.RunOutcome] = []

@@ -22,6 +22,8 @@ RUNS = 30
 LOOP = {"edges": ["n2p", "p2q", "q2r", "r2n"], "loop": True}
 POLES = TINY_NET.parent / "poles.geojson"
 
+pytestmark = pytest.mark.slow  # 30 Monte Carlo runs: run by .ci/run after the default suite
+
 
 def spec(mode: str = "ekf") -> CybercarSpec:
     return CybercarSpec.model_validate({"id": "cc", "route": LOOP, "cruise_speed_mps": 4.0,
