@@ -39,6 +39,9 @@ pi/4."""
 ARC_SPREAD = math.hypot(1.0, ARC_MEAN_OFFSET)
 """The largest distance of those returns from their mean, as a fraction of the radius (the
 two tangent points)."""
+OUTLINE_STEP_M = 0.5
+"""Spacing of the points kept as the outline of a larger cluster (a car, a wall) [m]: a
+circle round such a cluster would reach far beyond its visible faces."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -49,6 +52,9 @@ class Cluster:
     y_m: float
     radius_m: float
     points: int
+    outline: tuple[FloatArray, FloatArray] | None = field(default=None, compare=False)
+    """For a cluster of `ROUND_BELOW_M` or more, its returns every `OUTLINE_STEP_M` along
+    it, as offsets from its centre (x, y) [m]; None for a small, round body."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -65,6 +71,10 @@ class Obstacle:
     """Scans that have seen it."""
     seen: bool = True
     """Seen in the latest scan (False: coasting on its last velocity)."""
+    outline: tuple[FloatArray, FloatArray] | None = field(default=None, compare=False)
+    """What the scanner saw of a larger obstacle (a car, a wall): its returns of the last
+    scan that saw it, every `OUTLINE_STEP_M`, as offsets (x, y) from its centre [m]; the
+    obstacle is those points, moving with it. None: a round body of `radius_m`."""
 
     @property
     def speed_mps(self) -> float:
@@ -146,8 +156,40 @@ def clusters(points: ScanPoints) -> list[Cluster]:
         cx, cy = cx + shift * dx / d, cy + shift * dy / d
         radius = np.where(round_, body, radius)
     radius = np.maximum(radius, MIN_RADIUS_M)
-    return [Cluster(x, y, rad, k) for x, y, rad, k in
-            zip(cx.tolist(), cy.tolist(), radius.tolist(), count.tolist(), strict=True)]
+    outlines = _outlines(gx, gy, label, cx, cy, radius >= ROUND_BELOW_M)
+    return [Cluster(x, y, rad, k, outlines.get(c)) for c, (x, y, rad, k) in
+            enumerate(zip(cx.tolist(), cy.tolist(), radius.tolist(), count.tolist(),
+                          strict=True))]
+
+
+def _outlines(gx: FloatArray, gy: FloatArray, label: NDArray[np.intp], cx: FloatArray,
+              cy: FloatArray, large: NDArray[np.bool_]
+              ) -> dict[int, tuple[FloatArray, FloatArray]]:
+    """The outline of each `large` cluster: its first and last returns and one every
+    `OUTLINE_STEP_M` of the chain of returns between, as offsets from its centre."""
+    if not large.any():
+        return {}
+    step = np.hypot(np.diff(gx), np.diff(gy))
+    step[np.diff(label) != 0] = 0.0
+    along = np.concatenate([[0.0], np.cumsum(step)])
+    first = np.concatenate([[True], np.diff(label) != 0])
+    along -= np.maximum.accumulate(np.where(first, along, 0.0))  # from each cluster's start
+    bucket = np.floor(along / OUTLINE_STEP_M)
+    last = np.concatenate([np.diff(label) != 0, [True]])
+    keep = first | last | np.concatenate([[True], np.diff(bucket) != 0])
+    keep &= large[label]
+    out: dict[int, tuple[FloatArray, FloatArray]] = {}
+    idx = np.flatnonzero(keep)
+    for c, members in zip(*_groups(label[idx], idx), strict=True):
+        out[c] = (gx[members] - cx[c], gy[members] - cy[c])
+    return out
+
+
+def _groups(labels: NDArray[np.intp], idx: NDArray[np.intp]
+            ) -> tuple[list[int], list[NDArray[np.intp]]]:
+    """`idx` cut where its (sorted) `labels` change: the labels and their indices."""
+    starts = np.concatenate([[0], np.flatnonzero(np.diff(labels)) + 1])
+    return labels[starts].tolist(), np.split(idx, starts[1:])
 
 
 @dataclass(slots=True)
@@ -169,6 +211,7 @@ class _Track:
     vv: float
     radius: float
     t_s: float
+    outline: tuple[FloatArray, FloatArray] | None = None
     hits: int = 1
     missed: int = 0
 
@@ -212,8 +255,8 @@ class ObstacleTracker:
         for k, cluster in enumerate(found):
             if k not in used_clusters:
                 self._start(t_s, cluster)
-        return [Obstacle(t.id, t.x, t.y, t.vx, t.vy, t.radius, t.hits, t.missed == 0)
-                for t in self._tracks]
+        return [Obstacle(t.id, t.x, t.y, t.vx, t.vy, t.radius, t.hits, t.missed == 0,
+                         t.outline) for t in self._tracks]
 
     def _patience(self, track: _Track, pose: PoseEstimate) -> int:
         """Scans a track may go unseen: longer beside the vehicle, behind the scanner."""
@@ -226,7 +269,7 @@ class ObstacleTracker:
     def _start(self, t_s: float, cluster: Cluster) -> None:
         sigma2 = self.config.measurement_std_m**2
         self._tracks.append(_Track(self._next_id, cluster.x_m, cluster.y_m, 0.0, 0.0, sigma2,
-                                   0.0, 2.0**2, cluster.radius_m, t_s))
+                                   0.0, 2.0**2, cluster.radius_m, t_s, cluster.outline))
         self._next_id += 1
 
     def _predict(self, track: _Track, t_s: float) -> None:
@@ -258,5 +301,6 @@ class ObstacleTracker:
         track.pv = pv * r / S
         track.vv = vv - pv * pv / S
         track.radius = 0.7 * track.radius + 0.3 * cluster.radius_m
+        track.outline = cluster.outline
         track.hits += 1
         track.missed = 0

@@ -120,6 +120,50 @@ def test_a_pedestrian_standing_in_the_way_is_stopped_for() -> None:
     assert decision.speed_mps == pytest.approx(expected, rel=1e-3)
 
 
+@pytest.mark.parametrize("towards_mps", [0.8, 1.4])
+def test_a_pedestrian_walking_towards_the_vehicle_is_stopped_for_short_of_where_it_will_be(
+        towards_mps: float) -> None:
+    """Walking on the path towards the vehicle, 10 m ahead: it comes w T nearer in the time
+    T = t_r + v / a the vehicle takes to stop, so the speed allowed is the v with
+    v t_r + v^2 / (2 a) + w (t_r + v / a) = gap - 1.5 m, lower than for a standing one."""
+    gap = 22.3 - 0.25 - 12.05
+    tr, a, w = 0.3 + 0.5 * 2.0 / 2.0, 2.0, towards_mps
+    decision = decide(law(), walker(22.3, 0.0, vx=-w), speed=1.0)  # no fall to plan
+    v = decision.speed_mps
+    assert v * tr + v * v / (2 * a) + w * (tr + v / a) == pytest.approx(gap - 1.5, rel=1e-6)
+    standing = decide(law(), replace(walker(22.3, 0.0), seen=False), speed=1.0)
+    assert v < standing.speed_mps - 0.5
+    assert decision.gap_m == pytest.approx(gap, abs=1e-6)
+
+
+def car_beside(y: float, vx: float, x: float = 25.0) -> Obstacle:
+    """A car's near side seen along the path: returns every 0.5 m over 4.5 m at `y`, its
+    centre on that side, its circle (radius 2.25 m) reaching into the corridor."""
+    dx = np.linspace(-2.25, 2.25, 10)
+    return Obstacle(3, x, y, vx, 0.0, 2.25, hits=10, outline=(dx, np.zeros_like(dx)))
+
+
+@pytest.mark.parametrize("vx", [-6.0, 6.0])
+def test_a_car_passing_in_the_next_lane_is_not_braked_for(vx: float) -> None:
+    """A car passing or overtaking in the next lane, its near side 2.3 m from the path
+    (1.1 m from the vehicle's side): its outline is out of the corridor now and at every
+    predicted instant, and its clearance needs no slowing; the circle round its centre
+    alone would cross the corridor and stop the vehicle."""
+    decision = decide(law(), car_beside(2.3, vx))
+    assert decision.speed_mps == math.inf and decision.gap_m == math.inf
+    round_car = decide(law(), replace(car_beside(2.3, vx), outline=None))
+    assert round_car.obstacle_id == 3
+
+
+def test_a_car_whose_outline_reaches_into_the_corridor_is_stopped_for() -> None:
+    """The same car standing, unseen in this scan, with its near side 0.5 m from the path:
+    in the way, stopped for short of its rear end (its outline's nearest point)."""
+    decision = decide(law(), replace(car_beside(0.5, 0.0, x=20.0), seen=False), speed=1.0)
+    gap = 20.0 - 2.25 - 0.15 - 12.05
+    assert decision.gap_m == pytest.approx(gap, abs=1e-6)
+    assert decision.speed_mps == pytest.approx(law().stop_speed(gap), rel=1e-9)
+
+
 def test_a_pedestrian_walking_ahead_is_followed_at_its_speed_plus_a_gap_term() -> None:
     """Walking the same way at 1.2 m/s, 6 m ahead of the front bumper: followed at 1.2 +
     0.5 x (6 - 1.5 - 1.0 x 1.2) m/s, bounded by the stopping speed."""

@@ -41,6 +41,16 @@ def test_two_objects_give_two_clusters_where_they_stand() -> None:
     # a car broadside: its near side x = 14 - 0.9, across 4 m
     assert car.x_m == pytest.approx(13.1, abs=0.1)
     assert car.radius_m == pytest.approx(2.0, abs=0.3)
+    # the car is also its outline: its near side every 0.5 m (or a little more, the
+    # spacing of the returns), not a circle 2 m round its centre
+    assert person.outline is None
+    assert car.outline is not None
+    ox, oy = car.x_m + car.outline[0], car.y_m + car.outline[1]
+    assert np.median(np.abs(ox - 13.1)) < 0.05 and np.all(np.abs(ox - 13.1) < 0.35)
+    assert oy.min() == pytest.approx(-5.0, abs=0.2) and oy.max() == pytest.approx(-1.0, abs=0.2)
+    spacing = np.diff(np.sort(oy))
+    assert spacing.min() > 0.35 and spacing.max() < 0.75
+    assert 7 <= len(oy) <= 11
 
 
 @pytest.mark.parametrize(("x", "y"), [(4.0, 0.0), (7.0, 1.5), (10.0, -3.0), (14.0, 4.0),

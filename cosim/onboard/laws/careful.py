@@ -12,7 +12,9 @@ corridor ahead and stops until it has cleared, this law asks of every tracked ro
   parked 0.1 m outside the corridor).
 - **In the way now** (points of the scan, or a track, inside the corridor ahead): stop
   `min_distance_m` short of it, planning `braking_mps2`; standing, move off once the
-  corridor has stayed clear for `restart_delay_s` (the seed's rule).
+  corridor has stayed clear for `restart_delay_s` (the seed's rule). A road user walking
+  towards the vehicle comes nearer while it brakes: the stop is planned short of where it
+  will be when the vehicle stands.
 - **Walking ahead along the path**: follow it, at its speed along the path plus
   `follow_gain_per_s` times the excess of the gap over `min_distance_m` + `headway_s` x its
   speed (a following law with no limit cycle).
@@ -46,7 +48,9 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from numpy.typing import NDArray
 
+from cosim.geometry import FloatArray
 from cosim.onboard.anticollision import AnticollisionConfig, corridor_coordinates
 from cosim.onboard.law import STANDING_MPS, Decision, Situation
 from cosim.onboard.obstacles import Obstacle
@@ -60,6 +64,50 @@ CATCH_UP_S = 1.0
 """A vehicle faster than its planned fall brakes harder to regain it in this time [s]."""
 PEDESTRIAN_RADIUS_M = 0.6
 """Tracks up to this radius are taken for people, whom the vehicle passes with care [m]."""
+
+
+OUTLINE_POINT_M = 0.15
+"""Radius given to each point of a larger obstacle's outline [m]."""
+
+
+def _parts(tracks: list[Obstacle]) -> tuple[NDArray[np.intp], FloatArray, FloatArray,
+                                             FloatArray]:
+    """The tracks as parts: the index of the track each part is of, its position and its
+    radius (one part per round body, one per point of an outline) [m]."""
+    owner: list[int] = []
+    xs: list[FloatArray] = []
+    ys: list[FloatArray] = []
+    rs: list[FloatArray] = []
+    for k, ob in enumerate(tracks):
+        if ob.outline is None:
+            owner.append(k)
+            xs.append(np.array([ob.x_m]))
+            ys.append(np.array([ob.y_m]))
+            rs.append(np.array([ob.radius_m]))
+        else:
+            dx, dy = ob.outline
+            owner.extend([k] * len(dx))
+            xs.append(ob.x_m + dx)
+            ys.append(ob.y_m + dy)
+            rs.append(np.full(len(dx), OUTLINE_POINT_M))
+    return (np.array(owner, dtype=np.intp), np.concatenate(xs), np.concatenate(ys),
+            np.concatenate(rs))
+
+
+def _most_in_way(owner: NDArray[np.intp], n: int, along: FloatArray, across: FloatArray,
+                 grown: FloatArray, front: float, end: float
+                 ) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """Per track and predicted instant, the coordinates and grown radius of its part
+    nearest the path among those ahead (of all its parts if none is)."""
+    ahead = (along + grown > front) & (along - grown < end)
+    key = np.where(np.isfinite(across), across - grown, np.inf) + np.where(ahead, 0.0, 1e6)
+    out = np.empty((3, n, along.shape[1]))
+    cols = np.arange(along.shape[1])
+    starts = np.flatnonzero(np.r_[True, np.diff(owner) != 0])
+    for k, (a, b) in enumerate(zip(starts, np.r_[starts[1:], len(owner)], strict=True)):
+        j = a + np.argmin(key[a:b], axis=0)
+        out[0, k], out[1, k], out[2, k] = along[j, cols], across[j, cols], grown[j, cols]
+    return out[0], out[1], out[2]
 
 
 class Careful:
@@ -96,16 +144,21 @@ class Careful:
         self._t_s: float | None = None
         self._blocked_s = -math.inf
 
-    def stop_speed(self, gap_m: float) -> float:
-        """The speed from which the vehicle stops `min_distance_m` short of a gap, braking
-        at `braking_mps2` after the reaction time and the time the jerk limit takes to
-        build half of it [m/s]."""
-        room = gap_m - self.config.min_distance_m
+    def stop_speed(self, gap_m: float, closing_mps: float = 0.0) -> float:
+        """The speed from which the vehicle stops `min_distance_m` short of a road user
+        `gap_m` ahead that comes towards it at `closing_mps`, braking at `braking_mps2`
+        after the reaction time and the time the jerk limit takes to build half of it
+        [m/s]. With the stopping time T = t_r + v / a the road user comes w T nearer:
+
+            v t_r + v^2 / (2 a) + w (t_r + v / a) = d - d_min
+            ->  v = sqrt((a t_r + w)^2 + 2 a (d - d_min - w t_r)) - (a t_r + w)
+        """
+        a, w = self.braking_mps2, closing_mps
+        tr = self.config.reaction_time_s + 0.5 * a / self.jerk_mps3
+        room = gap_m - self.config.min_distance_m - w * tr
         if room <= 0.0:
             return 0.0
-        a = self.braking_mps2
-        tr = self.config.reaction_time_s + 0.5 * a / self.jerk_mps3
-        return math.sqrt((a * tr) ** 2 + 2.0 * a * room) - a * tr
+        return math.sqrt((a * tr + w) ** 2 + 2.0 * a * room) - (a * tr + w)
 
     def plan(self, situation: Situation) -> Decision:
         now, cfg = situation, self.config
@@ -122,7 +175,9 @@ class Careful:
             if inside.any():
                 gap = max(float(along[inside].min()) - front, 0.0)
                 limit = self.stop_speed(gap)
-        tracks = [ob for ob in now.obstacles if ob.hits >= cfg.min_hits]
+        # a standing obstacle seen in this scan is known by its points
+        tracks = [ob for ob in now.obstacles if ob.hits >= cfg.min_hits
+                  and (not ob.seen or ob.speed_mps > cfg.moving_above_mps)]
         if tracks:
             track_limit, track_gap, decider = self._tracks(now, tracks, front, end, half,
                                                            margin)
@@ -141,20 +196,23 @@ class Careful:
         """The speed the tracks allow, the gap to the nearest one in the corridor now, and
         the track that decides the speed."""
         cfg, body, t = self.config, self.config.outline, self.steps_s
-        x0 = np.array([ob.x_m for ob in tracks])
-        y0 = np.array([ob.y_m for ob in tracks])
         vx = np.array([ob.vx_mps for ob in tracks])
         vy = np.array([ob.vy_mps for ob in tracks])
         radius = np.array([ob.radius_m for ob in tracks])
         moving = np.hypot(vx, vy) > cfg.moving_above_mps
         vx, vy = np.where(moving, vx, 0.0), np.where(moving, vy, 0.0)
-        x = x0[:, None] + vx[:, None] * t[None, :]
-        y = y0[:, None] + vy[:, None] * t[None, :]
-        grown = radius[:, None] + self.spread_mps * t[None, :] * moving[:, None]
+        # a round body is its centre and radius; a larger one the points of its outline
+        owner, px, py, pr = _parts(tracks)
+        x = px[:, None] + vx[owner, None] * t[None, :]
+        y = py[:, None] + vy[owner, None] * t[None, :]
+        grown = pr[:, None] + self.spread_mps * t[None, :] * moving[owner, None]
         reach = half + float(grown.max()) + self.full_speed_clearance_m
         along, across = corridor_coordinates(now.path, front - body.length_m, end,
                                              x.ravel(), y.ravel(), reach)
         along, across = along.reshape(x.shape), across.reshape(x.shape)
+        if len(owner) > len(tracks):  # each track at each instant: its part most in the way
+            along, across, grown = _most_in_way(owner, len(tracks), along, across, grown,
+                                                front, end)
         side_gap = across - grown - body.half_width_m  # from the vehicle's side [m]
         ahead = (along + grown > front) & (along - grown < end)
         in_way = ahead & (side_gap <= margin)
@@ -165,8 +223,6 @@ class Careful:
         v = max(now.speed_mps, 0.0)
         limit, gap, decider = math.inf, math.inf, None
         for k, ob in enumerate(tracks):
-            if not moving[k] and ob.seen:
-                continue  # the points of this scan speak for it
             g0 = float(along[k, 0] - grown[k, 0]) - front
             if in_way[k, 0]:  # in the way now
                 u = self._speed_along(now, ob, float(along[k, 0]))
@@ -174,8 +230,8 @@ class Careful:
                     allowed = max(u + self.follow_gain_per_s * (
                         g0 - cfg.min_distance_m - self.headway_s * u), 0.0)
                     allowed = min(allowed, max(self.stop_speed(g0), u))
-                else:
-                    allowed = self.stop_speed(g0)
+                else:  # standing, or coming towards the vehicle
+                    allowed = self.stop_speed(g0, max(-u, 0.0) if moving[k] else 0.0)
                     gap = min(gap, max(g0, 0.0))
             elif in_way[k].any() and approaching[k]:  # about to cross
                 first = int(np.argmax(in_way[k]))
