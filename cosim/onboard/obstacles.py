@@ -23,7 +23,13 @@ from cosim.messages import LadarScan
 from cosim.onboard.localisation import PoseEstimate
 
 RANGE_JUMP_M = 0.35
-"""Range difference between neighbouring beams that separates two objects [m]."""
+"""Range difference between neighbouring beams that separates two objects [m]..."""
+RAMP_TOLERANCE = 0.25
+"""...unless it is one step of a ramp: a surface seen at a grazing angle (the side of a car
+beside the path) moves away from beam to beam by about as much as each neighbouring step,
+within this fraction of it (plus the range noise), where a gap between two objects stands
+out from the steps on either side of it."""
+RAMP_NOISE_M = 0.05
 POINT_GAP_M = 0.6
 """Largest distance between consecutive points of one object [m]."""
 MIN_RADIUS_M = 0.15
@@ -135,7 +141,14 @@ def clusters(points: ScanPoints) -> list[Cluster]:
     if len(points.beam) == 0:
         return []
     gx, gy, r = points.x_m, points.y_m, points.range_m
-    jump = np.abs(np.diff(r)) > RANGE_JUMP_M
+    dr = np.diff(r)
+    jump = np.abs(dr) > RANGE_JUMP_M
+    if jump.any():
+        slack = RAMP_TOLERANCE * np.abs(dr) + RAMP_NOISE_M
+        before = np.concatenate([[np.inf], dr[:-1]])
+        after = np.concatenate([dr[1:], [np.inf]])
+        ramp = (np.abs(dr - before) <= slack) | (np.abs(dr - after) <= slack)
+        jump &= ~ramp
     gap = np.hypot(np.diff(gx), np.diff(gy)) > POINT_GAP_M
     split = jump | gap | (np.diff(points.beam) > 2)
     label = np.concatenate([[0], np.cumsum(split)])

@@ -155,6 +155,17 @@ def test_a_car_passing_in_the_next_lane_is_not_braked_for(vx: float) -> None:
     assert round_car.obstacle_id == 3
 
 
+def test_a_car_coming_out_of_a_side_street_is_taken_as_long_as_a_car() -> None:
+    """Only the front of a car coming at 4 m/s from a side street is seen, 4 m to the side
+    of the path and 8 m ahead of the front bumper: that face alone would leave the corridor
+    soon enough for the vehicle to drive on at 4.45 m/s, above its cruise speed; continued
+    behind to a car's 5 m, the car stays in the corridor longer and the vehicle slows to
+    3.2 m/s."""
+    face = np.linspace(-0.9, 0.9, 5)
+    car = Obstacle(4, 20.0, -4.0, 0.0, 4.0, 0.9, hits=10, outline=(face, np.zeros(5)))
+    assert 3.0 < decide(law(), car, speed=1.0).speed_mps < 3.5
+
+
 def test_a_car_whose_outline_reaches_into_the_corridor_is_stopped_for() -> None:
     """The same car standing, unseen in this scan, with its near side 0.5 m from the path:
     in the way, stopped for short of its rear end (its outline's nearest point)."""

@@ -53,6 +53,27 @@ def test_two_objects_give_two_clusters_where_they_stand() -> None:
     assert 7 <= len(oy) <= 11
 
 
+@pytest.mark.parametrize("car", [(14.0, 2.5, 0.0, 4.5, 1.8), (12.0, 1.9, 0.0, 4.5, 1.8)])
+def test_a_car_seen_at_a_grazing_angle_is_one_object(car: tuple[float, ...]) -> None:
+    """A car beside the path ahead, its side seen at 4-8 deg: the range steps by 0.35-0.5 m
+    from beam to beam along it, as much as between two objects, but step after step (a
+    ramp); it is one cluster, not eight single returns (the rule of the range jump alone
+    cut it so, and its track was lost)."""
+    found = clusters(obstacle_points(scan_of(0.0, users([], [car]), 0), POSE, 2.0, 0.0))
+    big = max(found, key=lambda c: c.points)
+    assert sum(c.points for c in found) - big.points <= 3  # stray returns at its far end
+    assert big.radius_m > 1.5
+
+
+def test_a_pedestrian_before_a_car_is_cut_from_it() -> None:
+    """A pedestrian 0.6 m in front of a car broadside: one range jump, standing out from the
+    steps on either side of it: two objects."""
+    scan = scan_of(0.0, users([(12.3, -3.0, 0.24)], [(14.0, -3.0, math.pi / 2, 4.0, 1.8)]), 0)
+    found = clusters(obstacle_points(scan, POSE, 2.0, 0.0))
+    person = [c for c in found if math.hypot(c.x_m - 12.3, c.y_m + 3.0) < 0.15]
+    assert len(person) == 1 and person[0].radius_m == pytest.approx(0.24, abs=0.06)
+
+
 @pytest.mark.parametrize(("x", "y"), [(4.0, 0.0), (7.0, 1.5), (10.0, -3.0), (14.0, 4.0),
                                       (20.0, -2.0)])
 def test_a_pedestrian_is_placed_at_its_centre_not_at_its_near_face(x: float,

@@ -53,7 +53,7 @@ from numpy.typing import NDArray
 from cosim.geometry import FloatArray
 from cosim.onboard.anticollision import AnticollisionConfig, corridor_coordinates
 from cosim.onboard.law import STANDING_MPS, Decision, Situation
-from cosim.onboard.obstacles import Obstacle
+from cosim.onboard.obstacles import OUTLINE_STEP_M, Obstacle
 
 STEP_S = 0.25
 """Interval of the predicted instants [s]."""
@@ -68,6 +68,11 @@ PEDESTRIAN_RADIUS_M = 0.6
 
 OUTLINE_POINT_M = 0.15
 """Radius given to each point of a larger obstacle's outline [m]."""
+VEHICLE_ABOVE_MPS = 2.0
+"""A larger obstacle moving faster than this is taken for a vehicle [m/s]."""
+VEHICLE_LENGTH_M = 5.0
+"""A vehicle is taken to be at least this long along its motion: what the scanner saw of it
+(the front of a car coming out of a side street) is continued behind to that length [m]."""
 
 
 def _parts(tracks: list[Obstacle]) -> tuple[NDArray[np.intp], FloatArray, FloatArray,
@@ -86,12 +91,35 @@ def _parts(tracks: list[Obstacle]) -> tuple[NDArray[np.intp], FloatArray, FloatA
             rs.append(np.array([ob.radius_m]))
         else:
             dx, dy = ob.outline
+            if ob.speed_mps > VEHICLE_ABOVE_MPS:
+                dx, dy = _with_body_behind(dx, dy, ob.vx_mps / ob.speed_mps,
+                                           ob.vy_mps / ob.speed_mps)
             owner.extend([k] * len(dx))
             xs.append(ob.x_m + dx)
             ys.append(ob.y_m + dy)
             rs.append(np.full(len(dx), OUTLINE_POINT_M))
     return (np.array(owner, dtype=np.intp), np.concatenate(xs), np.concatenate(ys),
             np.concatenate(rs))
+
+
+def _with_body_behind(dx: FloatArray, dy: FloatArray, ux: float, uy: float
+                      ) -> tuple[FloatArray, FloatArray]:
+    """A vehicle's outline continued behind it, along its direction of motion (ux, uy),
+    to `VEHICLE_LENGTH_M`: the two sides and the rear of the rectangle it then covers,
+    every `OUTLINE_STEP_M`."""
+    ahead = dx * ux + dy * uy
+    side = -dx * uy + dy * ux
+    missing = VEHICLE_LENGTH_M - float(ahead.max() - ahead.min())
+    if missing <= 0.0:
+        return dx, dy
+    rear = float(ahead.min())
+    steps = math.ceil(missing / OUTLINE_STEP_M)
+    back = rear - np.arange(1, steps + 1) * (missing / steps)
+    lo, hi = float(side.min()), float(side.max())
+    across = np.linspace(lo, hi, max(math.ceil((hi - lo) / OUTLINE_STEP_M), 1) + 1)
+    a = np.concatenate([back, back, np.full(len(across), back[-1])])
+    b = np.concatenate([np.full(len(back), lo), np.full(len(back), hi), across])
+    return (np.concatenate([dx, a * ux - b * uy]), np.concatenate([dy, a * uy + b * ux]))
 
 
 def _most_in_way(owner: NDArray[np.intp], n: int, along: FloatArray, across: FloatArray,
