@@ -102,6 +102,17 @@ def test_a_pedestrian_about_to_cross_is_passed_behind_not_stopped_for() -> None:
     assert decision.gap_m == math.inf  # not in the way yet: no stop planned
 
 
+def test_a_pedestrian_running_across_from_far_to_the_side_is_yielded_to_early() -> None:
+    """Crossing at 2.2 m/s (8 km/h), 5.8 m to the side and 15 m ahead of the vehicle at
+    6 m/s: in the corridor in 2 s, when the vehicle would be there. The vehicle takes the
+    speed from which it could stop short braking at half the planned 2 m/s^2 (4.7 m/s),
+    higher than the one that brings it there 1 s after the pedestrian has left."""
+    decision = decide(law(), walker(27.2, 5.8, vy=-2.2), speed=1.0)
+    assert decision.speed_mps == pytest.approx(law().stop_speed(
+        27.2 - 0.25 - 12.05 - 0.3 * 2.0, braking_mps2=1.0), abs=0.1)
+    assert decision.speed_mps < 5.0
+
+
 def test_a_pedestrian_far_to_the_side_with_the_vehicle_long_past_is_ignored() -> None:
     """Walking towards the path from 12 m to its side: in the corridor after 8 s, when the
     vehicle, 12 m away at 4 m/s, is long past."""
@@ -157,13 +168,13 @@ def test_a_car_passing_in_the_next_lane_is_not_braked_for(vx: float) -> None:
 
 def test_a_car_coming_out_of_a_side_street_is_taken_as_long_as_a_car() -> None:
     """Only the front of a car coming at 4 m/s from a side street is seen, 4 m to the side
-    of the path and 8 m ahead of the front bumper: that face alone would leave the corridor
-    soon enough for the vehicle to drive on at 4.45 m/s, above its cruise speed; continued
-    behind to a car's 5 m, the car stays in the corridor longer and the vehicle slows to
-    3.2 m/s."""
+    of the path and 12 m ahead of the front bumper: that face alone would leave the
+    corridor soon enough for the vehicle to drive on at 4.3 m/s, above its cruise speed;
+    continued behind to a car's 5 m, the car stays in the corridor longer and the vehicle
+    slows to 3.8 m/s."""
     face = np.linspace(-0.9, 0.9, 5)
-    car = Obstacle(4, 20.0, -4.0, 0.0, 4.0, 0.9, hits=10, outline=(face, np.zeros(5)))
-    assert 3.0 < decide(law(), car, speed=1.0).speed_mps < 3.5
+    car = Obstacle(4, 24.0, -4.0, 0.0, 4.0, 0.9, hits=10, outline=(face, np.zeros(5)))
+    assert 3.5 < decide(law(), car, speed=1.0).speed_mps < 3.95
 
 
 def test_a_car_whose_outline_reaches_into_the_corridor_is_stopped_for() -> None:
@@ -202,7 +213,8 @@ def test_the_allowed_speed_falls_at_most_at_the_planned_braking_and_is_ramped() 
 
 @pytest.mark.parametrize(("params", "field"), [({"braking_mps2": 9.0}, "braking_mps2"),
                                                 ({"full_speed_clearance_m": 0.2}, "clearance"),
-                                                ({"headway": 1.0}, "headway")])
+                                                ({"headway": 1.0}, "headway"),
+                                                ({"behind_s": -1.0}, "behind_s")])
 def test_bad_params_are_refused_before_the_run(params: dict[str, object], field: str) -> None:
     scenario = Scenario.model_validate({
         "name": "p", "network": STRAIGHT_NET, "poles": STRAIGHT_NET.parent / "poles.geojson",

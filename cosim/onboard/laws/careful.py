@@ -20,8 +20,11 @@ corridor ahead and stops until it has cleared, this law asks of every tracked ro
   speed (a following law with no limit cycle).
 - **About to cross** (heading for the path at 0.2 m/s or more, and in the corridor at some
   predicted instant, not now): the vehicle may
-  arrive once the road user has left the corridor (`gap / t_out`), or drive at the speed
-  from which it can still stop short of the crossing point; it takes the higher of the two,
+  arrive `behind_s` after the road user has left the corridor (`gap / (t_out + behind_s)`:
+  a post-encroachment time of at least 1 s, below which traffic-conflict studies count a
+  serious conflict), or drive at the speed
+  from which it could stop short of the crossing point braking at half the planned braking;
+  it takes the higher of the two,
   so it slows early and passes behind a crossing pedestrian rather than stopping for it, and
   can still stop if the pedestrian stops in its way.
 - **Beside the path** (a moving pedestrian-sized track, not in the corridor, ahead; what
@@ -62,6 +65,11 @@ FALL_MPS = 0.3
 and asks for its deceleration [m/s]; smaller corrections are left to the speed loop."""
 CATCH_UP_S = 1.0
 """A vehicle faster than its planned fall brakes harder to regain it in this time [s]."""
+YIELD_FRACTION = 0.5
+"""Approaching a road user about to cross, the vehicle keeps to the speed from which it
+could stop short of it braking at this fraction of the planned braking: it yields early and
+gently, and still has the full planned braking in hand should the road user stop in its
+way."""
 PEDESTRIAN_RADIUS_M = 0.6
 """Tracks up to this radius are taken for people, whom the vehicle passes with care [m]."""
 
@@ -144,13 +152,15 @@ class Careful:
     def __init__(self, config: AnticollisionConfig, *, braking_mps2: float = 2.0,
                  jerk_mps3: float = 2.0, pass_speed_mps: float = 1.5,
                  full_speed_clearance_m: float = 2.0, headway_s: float = 1.0,
-                 follow_gain_per_s: float = 0.5, spread_mps: float = 0.3) -> None:
+                 follow_gain_per_s: float = 0.5, spread_mps: float = 0.3,
+                 behind_s: float = 1.0) -> None:
         if not 0.0 < braking_mps2 <= config.max_braking_mps2:
             raise ValueError(f"braking_mps2 must be in (0, {config.max_braking_mps2:g}] "
                              "(the vehicle's full braking)")
-        if jerk_mps3 <= 0.0 or pass_speed_mps < 0.0 or headway_s < 0.0 or spread_mps < 0.0:
-            raise ValueError("jerk_mps3 must be > 0; pass_speed_mps, headway_s and "
-                             "spread_mps >= 0")
+        if (jerk_mps3 <= 0.0 or pass_speed_mps < 0.0 or headway_s < 0.0 or spread_mps < 0.0
+                or behind_s < 0.0):
+            raise ValueError("jerk_mps3 must be > 0; pass_speed_mps, headway_s, spread_mps "
+                             "and behind_s >= 0")
         if full_speed_clearance_m <= config.margin_m:
             raise ValueError("full_speed_clearance_m must exceed the corridor margin "
                              f"({config.margin_m:g} m)")
@@ -164,6 +174,7 @@ class Careful:
         self.headway_s = headway_s
         self.follow_gain_per_s = follow_gain_per_s
         self.spread_mps = spread_mps
+        self.behind_s = behind_s
         self.steps_s = np.arange(0.0, config.prediction_s + 1e-9, STEP_S)
         self._planned: float | None = None
         """The speed allowed at the last decision, while falling [m/s] (None: not)."""
@@ -172,16 +183,19 @@ class Careful:
         self._t_s: float | None = None
         self._blocked_s = -math.inf
 
-    def stop_speed(self, gap_m: float, closing_mps: float = 0.0) -> float:
+    def stop_speed(self, gap_m: float, closing_mps: float = 0.0,
+                   braking_mps2: float | None = None) -> float:
         """The speed from which the vehicle stops `min_distance_m` short of a road user
         `gap_m` ahead that comes towards it at `closing_mps`, braking at `braking_mps2`
         after the reaction time and the time the jerk limit takes to build half of it
-        [m/s]. With the stopping time T = t_r + v / a the road user comes w T nearer:
+        [m/s] (or at `braking_mps2`). With the stopping time T = t_r + v / a the road user
+        comes w T nearer:
 
             v t_r + v^2 / (2 a) + w (t_r + v / a) = d - d_min
             ->  v = sqrt((a t_r + w)^2 + 2 a (d - d_min - w t_r)) - (a t_r + w)
         """
-        a, w = self.braking_mps2, closing_mps
+        a = self.braking_mps2 if braking_mps2 is None else braking_mps2
+        w = closing_mps
         tr = self.config.reaction_time_s + 0.5 * a / self.jerk_mps3
         room = gap_m - self.config.min_distance_m - w * tr
         if room <= 0.0:
@@ -234,7 +248,9 @@ class Careful:
         x = px[:, None] + vx[owner, None] * t[None, :]
         y = py[:, None] + vy[owner, None] * t[None, :]
         grown = pr[:, None] + self.spread_mps * t[None, :] * moving[owner, None]
-        reach = half + float(grown.max()) + self.full_speed_clearance_m
+        # all that is near enough now to be in the corridor, or beside it, by the horizon
+        travel = float(np.hypot(vx, vy).max()) * float(t[-1])
+        reach = half + float(grown.max()) + max(self.full_speed_clearance_m, travel)
         along, across = corridor_coordinates(now.path, front - body.length_m, end,
                                              x.ravel(), y.ravel(), reach)
         along, across = along.reshape(x.shape), across.reshape(x.shape)
@@ -264,13 +280,18 @@ class Careful:
             elif in_way[k].any() and approaching[k]:  # about to cross
                 first = int(np.argmax(in_way[k]))
                 after = np.flatnonzero(~in_way[k, first:])
-                t_out = math.inf if len(after) == 0 else float(t[first + after[0]])
                 g = float(along[k, first] - grown[k, first]) - front
+                if len(after):
+                    t_out = float(t[first + after[0]])
+                else:  # still in the corridor at the horizon: across it at its pace
+                    across_mps = max((near[k] - next_[k]) / STEP_S, 0.2)
+                    t_out = float(t[first]) + 2.0 * (half + float(grown[k, first])) / across_mps
                 passes_by = (g + body.length_m + 2.0 * float(grown[k, first])) / max(v, 0.1)
                 if v > 0.5 and passes_by + 1.0 < float(t[first]):
                     continue  # the vehicle is past long before it comes
-                arrive_after = g / t_out if math.isfinite(t_out) else 0.0
-                allowed = max(arrive_after, self.stop_speed(g))
+                arrive_after = g / (t_out + self.behind_s)
+                allowed = max(arrive_after,
+                              self.stop_speed(g, braking_mps2=YIELD_FRACTION * self.braking_mps2))
             elif (moving[k] and radius[k] <= PEDESTRIAN_RADIUS_M and ahead[k, 0]
                   and g0 > -body.length_m):
                 # the clearance when the vehicle draws level, with the spread by then
