@@ -40,6 +40,7 @@ from cosim.errors import RunError
 from cosim.events import Actor
 from cosim.events.arrival import speed_plan, time_to_reach
 from cosim.footprints import Footprints
+from cosim.locks import DirectoryLock
 from cosim.prepare import PreparedRun, prepare
 from cosim.results.plots import plot_run
 from cosim.results.records import (
@@ -197,10 +198,14 @@ class Simulation:
         with the reason. A second signal stops at once, without a summary.
 
         Raises:
-            InputError: the demand cannot be generated on this network.
+            InputError: the demand cannot be generated on this network, or another
+                process is writing the run directory (`cosim.locks.DirectoryLock`).
             RunError: SUMO failed during the run.
         """
-        self.run_dir.mkdir(parents=True, exist_ok=True)
+        with DirectoryLock(self.run_dir):
+            return self._run()
+
+    def _run(self) -> dict[str, Any]:
         stale = self.run_dir / "summary.json"
         if stale.exists():
             stale.unlink()

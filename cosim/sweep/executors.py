@@ -20,7 +20,12 @@ included.
 
 from __future__ import annotations
 
+import ctypes
 import multiprocessing
+import os
+import signal
+import sys
+import time
 from collections.abc import Callable, Sequence
 from concurrent.futures import Future, ProcessPoolExecutor, as_completed
 from concurrent.futures.process import BrokenProcessPool
@@ -39,6 +44,11 @@ DASK_WORKER_WAIT_S = 60.0
 """How long to wait for a first Dask worker to join the scheduler [s]."""
 DEATHS_BEFORE_GIVING_UP = 3
 """Worker processes dying in a row, without finishing a run, that end a local sweep."""
+STOP_GRACE_S = 10.0
+"""How long an interrupted sweep's workers have to end their runs before they are killed
+[s]."""
+PR_SET_PDEATHSIG = 1
+"""prctl option: the signal a process gets when its parent dies (linux/prctl.h)."""
 
 Report = Callable[[RunOutcome], None]
 """Called with the outcome of each run as it finishes."""
@@ -103,7 +113,8 @@ class ProcessPool:
         the number of runs reported)."""
         pool = ProcessPoolExecutor(max_workers=max(1, min(workers, len(specs))),
                                    mp_context=multiprocessing.get_context("spawn"),
-                                   max_tasks_per_child=MAX_TASKS_PER_CHILD)
+                                   max_tasks_per_child=MAX_TASKS_PER_CHILD,
+                                   initializer=_die_with_parent)
         broken: list[RunSpec] = []
         finished = 0
         try:
@@ -132,11 +143,32 @@ def _stop(pool: ProcessPoolExecutor) -> None:
 
     A run cut short has no summary.json (it is written last), so the next sweep redoes it.
     """
+    # the pool forgets its processes on shutdown: take them first
+    processes = list((getattr(pool, "_processes", None) or {}).values())
     pool.shutdown(wait=False, cancel_futures=True)
-    processes: dict[int, Any] = getattr(pool, "_processes", None) or {}
-    for process in list(processes.values()):
+    for process in processes:
         if process.is_alive():
             process.terminate()
+    deadline = time.monotonic() + STOP_GRACE_S
+    for process in processes:
+        process.join(max(deadline - time.monotonic(), 0.0))
+        if process.is_alive():
+            process.kill()
+            process.join()
+
+
+def _die_with_parent() -> None:
+    """Worker initializer: the worker is killed when the sweep process dies, however it
+    dies (Linux `PR_SET_PDEATHSIG`), so that no worker outlives its sweep and goes on
+    writing into its directory. Its run is left without a summary.json, so resuming the
+    sweep runs it again. (A sweep that is interrupted, not killed, ends its workers itself:
+    `_stop`.)"""
+    if not sys.platform.startswith("linux"):
+        return
+    libc = ctypes.CDLL(None, use_errno=True)
+    libc.prctl(PR_SET_PDEATHSIG, signal.SIGKILL)
+    if os.getppid() == 1:  # the parent died before the call
+        os._exit(1)
 
 
 @dataclass(frozen=True)

@@ -9,6 +9,7 @@ from pathlib import Path
 from typing import Any
 
 from cosim.errors import InputError
+from cosim.locks import DirectoryLock
 from cosim.paths import check_output_dir
 from cosim.sweep.executors import executor_for
 from cosim.sweep.outputs import write_outputs, write_variants
@@ -78,8 +79,15 @@ def run_sweep(scenario_path: str | Path, seeds: Sequence[int],
         raise InputError(f"expected at least 1 worker, got {workers}", field="--workers")
     out = check_output_dir(Path(out_dir), "--out").resolve()
     specs = plan_runs(scenario_path, seeds, sets, out, stop_at_s)
+    with DirectoryLock(out, "--out"):
+        return _sweep(specs, out, sets, workers, scheduler, progress, start)
+
+
+def _sweep(specs: list[RunSpec], out: Path, sets: Sequence[tuple[str, Sequence[Any]]],
+           workers: int, scheduler: str | None, progress: ProgressCallback | None,
+           start: float) -> SweepResult:
+    """The sweep, its directory locked."""
     try:
-        out.mkdir(parents=True, exist_ok=True)
         write_variants(specs)
     except OSError as exc:
         raise InputError(f"cannot create {out}: {exc.strerror or exc}", field="--out") from None

@@ -1,0 +1,135 @@
+"""One writer per output directory, and no sweep worker that outlives its sweep."""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import psutil
+import pytest
+
+from cosim.errors import InputError
+from cosim.locks import LOCK_NAME, DirectoryLock
+from tests.conftest import TINY_NET
+from tests.stepping import start_run, wait_until_stepping
+
+
+def _scenario(tmp_path: Path, duration_s: float = 3000.0, name: str = "long") -> Path:
+    path = tmp_path / f"{name}.yaml"
+    path.write_text(f"""\
+name: {name}
+network: {TINY_NET}
+poles: {TINY_NET.parent / "poles.geojson"}
+duration_s: {duration_s}
+seed: 2
+demand: {{pedestrians_per_hour: 600, vehicles_per_hour: 200}}
+cybercars:
+  - id: loop
+    route: {{edges: [n2p, p2q, q2r, r2n], loop: true}}
+    depart_s: 1
+""")
+    return path
+
+
+def _cosim(*args: str) -> subprocess.CompletedProcess[str]:
+    return subprocess.run([sys.executable, "-m", "cosim.cli", *args], capture_output=True,
+                          text=True, timeout=300)
+
+
+def test_a_second_run_into_a_directory_in_use_is_refused_naming_the_writer(
+        tmp_path: Path) -> None:
+    """While one run writes D, a second `cosim run --out D` is refused in one line with
+    exit 2, naming the first one's pid, and writes nothing; the first goes on to its end;
+    once it has ended, D can be written again."""
+    run_dir = tmp_path / "run"
+    first = start_run(_scenario(tmp_path), "--out", str(run_dir))
+    try:
+        wait_until_stepping(first, past_s=2.0)
+        before = sorted(p.name for p in run_dir.iterdir())
+        second = _cosim("run", str(_scenario(tmp_path, 5.0, "short")), "--out", str(run_dir))
+        after = sorted(p.name for p in run_dir.iterdir())
+    finally:
+        first.send_signal(signal.SIGINT)
+        _, err = first.communicate(timeout=120)
+    assert second.returncode == 2, second.stderr
+    assert second.stderr.count("\n") == 1 and "Traceback" not in second.stderr
+    assert f"being written by another cosim (pid {first.pid})" in second.stderr
+    assert after == before  # the second run wrote nothing
+    assert first.returncode == 130, err
+    assert json.loads((run_dir / "summary.json").read_text())["scenario"] == "long"
+    third = _cosim("run", str(_scenario(tmp_path, 5.0, "short")), "--out", str(run_dir),
+                   "--quiet")
+    assert third.returncode == 0, third.stderr
+    assert json.loads((run_dir / "summary.json").read_text())["scenario"] == "short"
+
+
+def test_the_lock_file_of_a_dead_writer_is_taken_over(tmp_path: Path) -> None:
+    """A lock file left by a killed run (its pid written, nobody holding it) does not
+    stand in the way: the operating system released the lock with the process."""
+    (tmp_path / LOCK_NAME).write_text("999999\n")
+    with DirectoryLock(tmp_path):
+        assert (tmp_path / LOCK_NAME).read_text() == f"{os.getpid()}\n"
+    with DirectoryLock(tmp_path):  # released on leaving
+        pass
+
+
+def test_a_lock_file_planted_as_a_symlink_is_refused(tmp_path: Path) -> None:
+    """The lock file is never opened through a symlink (which could point anywhere)."""
+    victim = tmp_path / "victim"
+    victim.write_text("keep\n")
+    run_dir = tmp_path / "run"
+    run_dir.mkdir()
+    (run_dir / LOCK_NAME).symlink_to(victim)
+    with pytest.raises(InputError, match="cannot be opened as a lock file"):
+        DirectoryLock(run_dir).acquire()
+    assert victim.read_text() == "keep\n"
+
+
+def test_a_second_sweep_into_a_directory_in_use_is_refused(tmp_path: Path) -> None:
+    out = tmp_path / "sweep"
+    with DirectoryLock(out):
+        second = _cosim("sweep", str(_scenario(tmp_path, 5.0, "short")), "--seeds", "1",
+                        "--out", str(out))
+    assert second.returncode == 2, second.stderr
+    assert f"(pid {os.getpid()})" in second.stderr and second.stderr.count("\n") == 1
+    assert not (out / "runs").exists()
+
+
+def test_the_workers_of_a_killed_sweep_do_not_outlive_it(tmp_path: Path) -> None:
+    """kill -9 of a sweep with two workers running: both workers end within seconds
+    (each asked the kernel to be killed when its parent dies), instead of going on with
+    the queued runs into the sweep's directory."""
+    sweep = subprocess.Popen([sys.executable, "-m", "cosim.cli", "sweep",
+                              str(_scenario(tmp_path)), "--seeds", "1-4", "--workers", "2",
+                              "--out", str(tmp_path / "sweep")],
+                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    parent = psutil.Process(sweep.pid)
+    deadline = time.monotonic() + 120.0
+    workers: list[psutil.Process] = []
+    while time.monotonic() < deadline:
+        workers = [p for p in parent.children(recursive=True)
+                   if "spawn_main" in " ".join(p.cmdline())]
+        runs = list((tmp_path / "sweep" / "runs").glob("*/seed-*/trajectories.parquet.tmp"))
+        if len(workers) == 2 and len(runs) == 2:  # both are running a run
+            break
+        time.sleep(0.5)
+    assert len(workers) == 2, "the sweep did not start its two workers in 120 s"
+    sweep.kill()
+    sweep.wait()
+    _, alive = psutil.wait_procs(workers, timeout=30.0)
+    alive = [p for p in alive if _running(p)]  # a zombie has ended, its parent gone
+    for process in alive:
+        process.kill()
+    assert not alive, f"{len(alive)} worker(s) still running 30 s after the sweep died"
+
+
+def _running(process: psutil.Process) -> bool:
+    try:
+        return process.status() != psutil.STATUS_ZOMBIE
+    except psutil.NoSuchProcess:
+        return False
