@@ -23,6 +23,7 @@ derived from them alone (`cosim.analysis`).
 from __future__ import annotations
 
 import contextlib
+import os
 import signal
 import threading
 import time
@@ -53,7 +54,7 @@ from cosim.results.records import (
     write_conflicts,
 )
 from cosim.results.summary import SumoCounts
-from cosim.results.writer import ColumnWriter, write_json
+from cosim.results.writer import ColumnWriter, finish, private_tmp, write_json
 from cosim.scenario import Scenario, input_fingerprint
 from cosim.world.actors import with_truth
 from cosim.world.contact_sites import SumoSites
@@ -64,6 +65,31 @@ from cosim.world.road_users import RoadUsers
 from cosim.world.scripted import ScriptedActors
 from cosim.world.sumo_bridge import GuiLaunch, SumoBridge, sumo_version
 from cosim.world.sumo_tools import SumoError
+
+RUN_OUTPUTS = ("summary.json", "scenario.json", "trajectories.parquet", "neighbours.parquet",
+               "paths.parquet", "poles.parquet", "events.jsonl", "conflicts.jsonl",
+               "sumo.log", "map.png", "localisation.png", "safety.png", "report.html")
+"""What a run (and `cosim report`) writes in its directory, besides ``demand/*.rou.xml``."""
+
+
+def clear_outputs(run_dir: Path) -> None:
+    """Remove what an earlier run left in `run_dir` (its outputs, the temporary files of
+    one that was killed, and anything planted at their names, symlinks included, which
+    are removed and never followed), so that no stale file sits beside the new run's.
+    Files of other names are left alone."""
+    for name in RUN_OUTPUTS:
+        path = run_dir / name
+        if path.is_symlink() or path.is_file():
+            path.unlink()
+        for tmp in run_dir.glob(f".{name}.*.tmp"):
+            tmp.unlink()
+    demand = run_dir / "demand"
+    if demand.is_symlink():
+        demand.unlink()
+    elif demand.is_dir():
+        for path in [*demand.glob("*.rou.xml"), *demand.glob(".*.tmp")]:
+            path.unlink()
+
 
 SENSING_RADIUS_M = 30.0
 """Radius of the context subscriptions around each cybercar [m]."""
@@ -206,9 +232,7 @@ class Simulation:
             return self._run()
 
     def _run(self) -> dict[str, Any]:
-        stale = self.run_dir / "summary.json"
-        if stale.exists():
-            stale.unlink()
+        clear_outputs(self.run_dir)
         scenario = self.scenario
         wall_start = time.perf_counter()
         self._announce("generating demand")
@@ -222,11 +246,13 @@ class Simulation:
         self.neighbours = ColumnWriter(self.run_dir / "neighbours.parquet", NEIGHBOUR_SCHEMA)
         self.log = EventLog(self.run_dir / "events.jsonl")
         steps = round(scenario.end_s / scenario.step_length_s)
+        fd, sumo_log = private_tmp(self.run_dir / "sumo.log")  # SUMO writes it there
+        os.close(fd)
         done = 0
         stop: list[str] = []
         try:
             self._announce("starting SUMO")
-            self._start(routes, steps)
+            self._start(routes, steps, sumo_log)
             self._announce("running")
             with _stop_requests() as stop:
                 for step in range(steps):
@@ -244,6 +270,10 @@ class Simulation:
             raise RunError(f"SUMO failed: {exc}") from None
         finally:
             self.bridge.close()
+            if sumo_log.exists() and sumo_log.stat().st_size:
+                finish(sumo_log, self.run_dir / "sumo.log")
+            else:
+                sumo_log.unlink(missing_ok=True)
             self.trajectories.close()
             self.neighbours.close()
             self.log.close()
@@ -259,11 +289,11 @@ class Simulation:
         write_json(self.run_dir / "summary.json", summary)
         return summary
 
-    def _start(self, routes: list[Path], steps: int) -> None:
+    def _start(self, routes: list[Path], steps: int, sumo_log: Path) -> None:
         """SUMO started with the demand, the scripted actors in it, the observers on."""
         scenario = self.scenario
         self.bridge.start(scenario.network, routes, step_length_s=scenario.step_length_s,
-                          seed=scenario.seed, log_file=self.run_dir / "sumo.log",
+                          seed=scenario.seed, log_file=sumo_log,
                           extra_args=("--pedestrian.striping.jamtime",
                                       repr(scenario.demand.pedestrian_jam_time_s)))
         self.actors.insert(self.bridge, self.prepared.network)

@@ -1,4 +1,5 @@
-"""One writer per output directory, and no sweep worker that outlives its sweep."""
+"""One writer per output directory, nothing written outside it, and no sweep worker that
+outlives its sweep."""
 
 from __future__ import annotations
 
@@ -114,7 +115,7 @@ def test_the_workers_of_a_killed_sweep_do_not_outlive_it(tmp_path: Path) -> None
     while time.monotonic() < deadline:
         workers = [p for p in parent.children(recursive=True)
                    if "spawn_main" in " ".join(p.cmdline())]
-        runs = list((tmp_path / "sweep" / "runs").glob("*/seed-*/trajectories.parquet.tmp"))
+        runs = list((tmp_path / "sweep" / "runs").glob("*/seed-*/.trajectories.parquet.*.tmp"))
         if len(workers) == 2 and len(runs) == 2:  # both are running a run
             break
         time.sleep(0.5)
@@ -133,3 +134,60 @@ def _running(process: psutil.Process) -> bool:
         return process.status() != psutil.STATUS_ZOMBIE
     except psutil.NoSuchProcess:
         return False
+
+
+OUTPUTS = ("scenario.json", "summary.json", "trajectories.parquet", "neighbours.parquet",
+           "paths.parquet", "poles.parquet", "events.jsonl", "conflicts.jsonl", "sumo.log",
+           "map.png", "localisation.png", "safety.png", "demand")
+
+
+def test_symlinks_planted_at_every_output_name_are_replaced_not_written_through(
+        tmp_path: Path) -> None:
+    """A symlink at the name of each output (and of the demand directory), pointing outside
+    `--out`: the run writes its outputs as files of their own in `--out`, and what the
+    links point to is left as it was."""
+    victims = tmp_path / "victims"
+    victims.mkdir()
+    run_dir = tmp_path / "run"
+    run_dir.mkdir()
+    for name in OUTPUTS:
+        target = victims / name
+        if name == "demand":
+            target.mkdir()
+        else:
+            target.write_text("keep\n")
+        (run_dir / name).symlink_to(target)
+    done = _cosim("run", str(_scenario(tmp_path, 5.0, "short")), "--out", str(run_dir),
+                  "--quiet")
+    assert done.returncode == 0, done.stderr
+    for name in OUTPUTS:
+        assert not (run_dir / name).is_symlink(), name
+    assert (run_dir / "demand").is_dir() and list((run_dir / "demand").glob("*.rou.xml"))
+    assert sorted(p.name for p in victims.iterdir()) == sorted(OUTPUTS)
+    assert list((victims / "demand").iterdir()) == []
+    for name in OUTPUTS:
+        if name != "demand":
+            assert (victims / name).read_text() == "keep\n", name
+    assert json.loads((run_dir / "summary.json").read_text())["complete"] is True
+    assert not list(run_dir.rglob("*.tmp"))
+
+
+def test_a_rerun_leaves_no_output_of_the_earlier_run(tmp_path: Path) -> None:
+    """Into a directory an earlier run (and `cosim report`) wrote: its outputs and the
+    temporary files of a killed run are gone before the new run writes; a file of the
+    user's own is left alone."""
+    run_dir = tmp_path / "run"
+    (run_dir / "demand").mkdir(parents=True)
+    stale = [run_dir / "report.html", run_dir / "map.png", run_dir / ".events.jsonl.ab12.tmp",
+             run_dir / "demand" / "buses.rou.xml"]
+    for path in stale:
+        path.write_text("old\n")
+    (run_dir / "notes.txt").write_text("mine\n")
+    done = _cosim("run", str(_scenario(tmp_path, 5.0, "short")), "--out", str(run_dir),
+                  "--quiet")
+    assert done.returncode == 0, done.stderr
+    assert not (run_dir / "report.html").exists()
+    assert not (run_dir / ".events.jsonl.ab12.tmp").exists()
+    assert not (run_dir / "demand" / "buses.rou.xml").exists()
+    assert (run_dir / "map.png").read_bytes()[:4] == b"\x89PNG"  # the new run's
+    assert (run_dir / "notes.txt").read_text() == "mine\n"

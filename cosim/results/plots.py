@@ -2,10 +2,11 @@
 
 from __future__ import annotations
 
+import io
 import json
-import os
 from collections.abc import Mapping, Sequence
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pyarrow as pa
@@ -19,14 +20,21 @@ from cosim.footprints import Outline, footprint_gaps
 from cosim.metrics.localisation import pose_errors
 from cosim.metrics.tracking import cybercar_rows
 from cosim.metrics.truth import EgoTrack, as_neighbour_arrays
+from cosim.results.writer import write_bytes
 from cosim.scenario import CybercarSpec
 
 
 def save_png(figure: Figure, path: Path) -> None:
     """Write `figure` as a PNG under its final name only once it is complete."""
-    tmp = path.with_name(path.name + ".tmp")
-    figure.savefig(tmp, format="png", dpi=110, bbox_inches="tight")
-    os.replace(tmp, path)
+    save_figure(figure, path, dpi=110, bbox_inches="tight")
+
+
+def save_figure(figure: Figure, path: Path, **savefig: Any) -> None:
+    """Write `figure` as a PNG atomically (`cosim.results.writer`), `savefig` options
+    passed on."""
+    buffer = io.BytesIO()
+    figure.savefig(buffer, format="png", **savefig)
+    write_bytes(path, buffer.getvalue())
 
 
 def plot_run(run_dir: Path) -> None:

@@ -35,6 +35,7 @@ from matplotlib.patches import Circle, Polygon, Wedge
 from cosim.compile import ladar_params, vehicle_params
 from cosim.errors import InputError
 from cosim.geometry import rectangle_corners
+from cosim.results.writer import private_tmp
 from cosim.scenario import CybercarSpec
 from cosim.world.road_users import RoadUsers
 from cosim.world.sensors.ladar import Ladar, TruePoles, build_scene
@@ -187,7 +188,8 @@ def replay(run_dir: Path, out: Path, options: ReplayOptions = ReplayOptions(),
         writer = animation.FFMpegWriter(fps=options.fps, codec="libx264",
                                         extra_args=["-pix_fmt", "yuv420p"])
     out.parent.mkdir(parents=True, exist_ok=True)
-    tmp = out.with_name(out.stem + ".tmp" + out.suffix)
+    fd, tmp = private_tmp(out, suffix=".tmp" + out.suffix)  # ffmpeg goes by the suffix
+    os.close(fd)
     try:
         with writer.saving(scene.figure, str(tmp), dpi=100):
             for k, t in enumerate(times):

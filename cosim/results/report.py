@@ -19,7 +19,6 @@ import csv
 import html
 import io
 import json
-import os
 from collections.abc import Iterable, Sequence
 from pathlib import Path
 from typing import Any
@@ -40,6 +39,7 @@ from cosim.metrics.ttc import ttc_samples
 from cosim.results.formatting import format_value
 from cosim.results.plots import body_outlines, nearest_gaps
 from cosim.results.records import read_events
+from cosim.results.writer import write_text
 
 EVENT_ROWS_MAX = 300
 """Events listed in a run's table (pole detections are never listed: they are thousands)."""
@@ -81,9 +81,7 @@ def write_report(directory: Path, out: Path | None = None) -> Path:
     else:
         raise InputError("neither a run directory (summary.json) nor a sweep directory "
                          "(results.csv)", source=directory)
-    tmp = target.with_name(target.name + ".tmp")
-    tmp.write_text(page, encoding="utf-8")
-    os.replace(tmp, target)
+    write_text(target, page)
     return target
 
 

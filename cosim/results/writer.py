@@ -1,7 +1,10 @@
-"""Writers that never leave a corrupt file looking complete.
+"""Writers that never leave a corrupt file looking complete, nor write where they should not.
 
-Every output is written to ``NAME.tmp`` beside its final place and renamed over it only once
-it is whole, so a run killed half-way leaves ``.tmp`` files and no finished-looking output.
+Every output is written to a new file of its own beside its final place, ``.NAME.XXXXXXXX.tmp``
+(a name no one can guess, created exclusively and never through a symlink: `private_tmp`),
+and renamed over ``NAME`` only once it is whole; the rename replaces whatever is at NAME,
+a planted symlink included, and never writes through it. A run killed half-way leaves
+``.tmp`` files and no finished-looking output.
 """
 
 from __future__ import annotations
@@ -9,6 +12,7 @@ from __future__ import annotations
 import json
 import math
 import os
+import tempfile
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any, TextIO
@@ -17,12 +21,33 @@ import pyarrow as pa
 import pyarrow.parquet as pq
 
 
-def _tmp(path: Path) -> Path:
-    return path.with_name(path.name + ".tmp")
+def _umask() -> int:
+    mask = os.umask(0o022)
+    os.umask(mask)
+    return mask
 
 
-def _finish(tmp: Path, path: Path) -> None:
+_MODE = 0o666 & ~_umask()
+"""The mode an output file gets (as `open` would give it under the process's umask)."""
+
+
+def private_tmp(path: Path, suffix: str = ".tmp") -> tuple[int, Path]:
+    """A new, empty file beside `path` to write it in: (its open descriptor, its name).
+
+    The name is unpredictable and the file created exclusively (``O_EXCL``), so nothing
+    planted in the directory (a symlink at a guessable name) is ever opened or written
+    through. Give it its final name with `finish`.
+    """
+    fd, name = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=suffix)
+    os.fchmod(fd, _MODE)
+    return fd, Path(name)
+
+
+def finish(tmp: Path, path: Path) -> None:
+    """Rename a whole temporary file over its final name."""
     os.replace(tmp, path)
+
+
 
 
 def _jsonable(value: Any) -> Any:
@@ -37,17 +62,24 @@ def _jsonable(value: Any) -> Any:
 
 def write_json(path: Path, data: Mapping[str, Any]) -> None:
     """Write a JSON document atomically (non-finite numbers become null)."""
-    tmp = _tmp(path)
-    tmp.write_text(json.dumps(_jsonable(data), indent=2, sort_keys=False) + "\n",
-                   encoding="utf-8")
-    _finish(tmp, path)
+    write_text(path, json.dumps(_jsonable(data), indent=2, sort_keys=False) + "\n")
 
 
 def write_text(path: Path, text: str) -> None:
     """Write a text file atomically."""
-    tmp = _tmp(path)
-    tmp.write_text(text, encoding="utf-8")
-    _finish(tmp, path)
+    write_bytes(path, text.encode("utf-8"))
+
+
+def write_bytes(path: Path, data: bytes) -> None:
+    """Write a file atomically."""
+    fd, tmp = private_tmp(path)
+    try:
+        with os.fdopen(fd, "wb") as stream:
+            stream.write(data)
+        finish(tmp, path)
+    except BaseException:
+        tmp.unlink(missing_ok=True)
+        raise
 
 
 def read_jsonl(path: Path) -> list[dict[str, Any]]:
@@ -61,8 +93,8 @@ class JsonlWriter:
 
     def __init__(self, path: Path) -> None:
         self.path = path
-        self._tmp = _tmp(path)
-        self._stream: TextIO | None = self._tmp.open("w", encoding="utf-8")
+        fd, self._tmp = private_tmp(path)
+        self._stream: TextIO | None = os.fdopen(fd, "w", encoding="utf-8")
         self.count = 0
 
     def write(self, record: Mapping[str, Any]) -> None:
@@ -76,7 +108,7 @@ class JsonlWriter:
         if self._stream is not None:
             self._stream.close()
             self._stream = None
-            _finish(self._tmp, self.path)
+            finish(self._tmp, self.path)
 
 
 class ColumnWriter:
@@ -89,9 +121,10 @@ class ColumnWriter:
     def __init__(self, path: Path, schema: pa.Schema, row_group_rows: int = 65_536) -> None:
         self.path = path
         self.schema = schema
-        self._tmp = _tmp(path)
+        fd, self._tmp = private_tmp(path)
+        self._file = os.fdopen(fd, "wb")
         self._writer: pq.ParquetWriter | None = pq.ParquetWriter(
-            self._tmp, schema, compression="zstd")
+            self._file, schema, compression="zstd")
         self._rows: list[Sequence[Any]] = []
         self._width = len(schema.names)
         self._row_group_rows = row_group_rows
@@ -125,4 +158,5 @@ class ColumnWriter:
             self._flush()
             self._writer.close()
             self._writer = None
-            _finish(self._tmp, self.path)
+            self._file.close()
+            finish(self._tmp, self.path)

@@ -1,6 +1,7 @@
 """The files of a sweep: results.csv, summary.md, plots/ and each variant's variant.json.
 
-Outputs in ``OUT``, each written atomically (``NAME.tmp`` renamed over ``NAME``):
+Outputs in ``OUT``, each written atomically (a private temporary file renamed over ``NAME``,
+`cosim.results.writer`):
 
 - ``results.csv``: one row per run, in plan order (variant, then seed): ``variant`` (its
   readable name), one column per ``--set`` field path (its value), ``seed``, ``status``
@@ -23,11 +24,11 @@ import csv
 import io
 import itertools
 import math
-import os
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
+from cosim.results.plots import save_figure
 from cosim.results.writer import write_json, write_text
 from cosim.sweep.aggregate import Aggregate, Variant, aggregate
 from cosim.sweep.plan import RunSpec
@@ -222,8 +223,6 @@ def write_plots(plot_dir: Path, numbers: Aggregate) -> list[Path]:
         ax.set_title(f"{metric}: mean and 95 % CI over seeds", fontsize=10)
         ax.grid(axis="y", alpha=0.3)
         path = plot_dir / f"{metric}.png"
-        tmp = path.with_name(path.name + ".tmp")
-        figure.savefig(tmp, format="png", dpi=100)
-        os.replace(tmp, path)
+        save_figure(figure, path, dpi=100)
         written.append(path)
     return written
