@@ -12,38 +12,59 @@ import yaml
 
 from cosim.errors import InputError
 
+MAX_FILE_BYTES = 10 * 1024 * 1024
+"""Largest scenario file read (10 MB; the largest shipped is a few kB)."""
 
-class _UniqueKeyLoader(yaml.SafeLoader):
-    """Safe YAML loader that refuses a key given twice in one mapping."""
+_BaseLoader: Any = getattr(yaml, "CSafeLoader", yaml.SafeLoader)  # the C parser if built
+
+
+class _UniqueKeyLoader(_BaseLoader):  # type: ignore[misc]
+    """Safe YAML loader that refuses a key given twice in one mapping, and a key that is
+    not a plain value; merge keys (``<<: *defaults``) work as in YAML 1.1."""
 
     def construct_mapping(self, node: yaml.MappingNode, deep: bool = False) -> dict[Any, Any]:
         seen: set[object] = set()
         for key_node, _ in node.value:
+            if key_node.tag == "tag:yaml.org,2002:merge":
+                continue
             key = self.construct_object(key_node, deep=deep)
-            if key in seen:
+            try:
+                given_twice = key in seen
+            except TypeError:
+                raise yaml.constructor.ConstructorError(
+                    None, None, "a key must be a plain value (a name or a number), not a "
+                    "list or a mapping", key_node.start_mark) from None
+            if given_twice:
                 raise yaml.constructor.ConstructorError(
                     None, None, f"key {key!r} is given twice", key_node.start_mark
                 )
             seen.add(key)
-        return super().construct_mapping(node, deep=deep)
+        return super().construct_mapping(node, deep=deep)  # type: ignore[no-any-return]
 
 
 def read_yaml(path: Path) -> tuple[Any, yaml.Node | None]:
     """The data of a YAML file, and its node tree (which knows the line of every value).
 
     Raises:
-        InputError: a file that cannot be read, a syntax error (with its line), a key given
-            twice in one mapping.
+        InputError: a file that cannot be read, is not a regular file, or is larger than
+            `MAX_FILE_BYTES`; a syntax error (with its line); a key given twice in one
+            mapping, or one that is not a plain value; nesting too deep to read.
     """
     try:
+        if not path.is_file():
+            raise InputError("file not found" if not path.exists() else
+                             "not a regular file", source=path)
+        size = path.stat().st_size
+        if size > MAX_FILE_BYTES:
+            raise InputError(f"{size / 1e6:.1f} MB: larger than the {MAX_FILE_BYTES >> 20} MB "
+                             "a scenario file may be", source=path)
         text = path.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise InputError("file not found", source=path) from None
     except (OSError, UnicodeDecodeError) as exc:
         raise InputError(f"cannot read the file ({exc})", source=path) from None
+    loader = _UniqueKeyLoader(text)
     try:
-        data = yaml.load(text, Loader=_UniqueKeyLoader)
-        node = yaml.compose(text, Loader=yaml.SafeLoader)
+        node = loader.get_single_node()
+        data = loader.construct_document(node) if node is not None else None
     except yaml.MarkedYAMLError as exc:
         mark = exc.problem_mark or exc.context_mark
         line = mark.line + 1 if mark is not None else None
@@ -51,6 +72,10 @@ def read_yaml(path: Path) -> tuple[Any, yaml.Node | None]:
                          line=line) from None
     except yaml.YAMLError as exc:
         raise InputError(f"YAML error: {exc}", source=path) from None
+    except RecursionError:
+        raise InputError("nested too deep to read", source=path) from None
+    finally:
+        loader.dispose()
     return data, node
 
 

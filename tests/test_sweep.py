@@ -92,6 +92,15 @@ def test_parse_seeds() -> None:
             sweep.parse_seeds(bad)
 
 
+def test_the_seeds_in_all_are_capped_before_they_are_built() -> None:
+    """6,000 disjoint ranges of 100,000 seeds each (6e8 seeds) are refused at the second
+    range, not after a set of them has filled the memory; overlapping ranges count once."""
+    many = ",".join(f"{k * 100_000}-{k * 100_000 + 99_999}" for k in range(6000))
+    with pytest.raises(InputError, match="more than 100000 seeds"):
+        sweep.parse_seeds(many)
+    assert len(sweep.parse_seeds("0-99999,0-99999,50000-60000")) == 100_000
+
+
 def test_plan_is_the_cartesian_product_in_order(scenario: Path, tmp_path: Path) -> None:
     sets = sweep.parse_sets([f"{CRUISE}=3,4.5", "cybercars.*.localisation.mode=ekf,odometry"])
     specs = sweep.plan_runs(scenario, [3, 1, 2], sets, tmp_path)

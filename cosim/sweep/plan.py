@@ -156,6 +156,9 @@ def parse_seeds(text: str) -> list[int]:
         if last - first + 1 > MAX_RUNS:
             raise InputError(f"range {piece.strip()!r} has more than {MAX_RUNS} seeds",
                              field="--seeds")
+        if len(seeds) + last - first + 1 > MAX_RUNS and len(
+                seeds | set(range(first, last + 1))) > MAX_RUNS:
+            raise InputError(f"{text!r} names more than {MAX_RUNS} seeds", field="--seeds")
         seeds.update(range(first, last + 1))
     return sorted(seeds)
 
