@@ -64,7 +64,8 @@ def build_parser() -> argparse.ArgumentParser:
                      help="run in sumo-gui (through traci) and draw what the cybercars believe")
     run.add_argument("--follow", metavar="ID",
                      help="with --gui: the cybercar the view follows (default: the first)")
-    run.add_argument("--delay", type=argtypes.non_negative, default=0.0, metavar="MS",
+    run.add_argument("--delay", type=argtypes.between(0.0, 60_000.0, "ms"), default=0.0,
+                     metavar="MS",
                      help="with --gui: sumo-gui's delay between steps [ms] (default 0)")
     run.add_argument("--screenshot", type=Path, metavar="FILE.png",
                      help="with --gui: a picture of the view at the last step")
@@ -96,11 +97,12 @@ def build_parser() -> argparse.ArgumentParser:
                         help="from this time [s] (default: its departure)")
     replay.add_argument("--end", type=argtypes.positive, metavar="S",
                         help="to this time [s] (default: the end of the records)")
-    replay.add_argument("--speed", type=argtypes.positive, default=10.0,
+    replay.add_argument("--speed", type=argtypes.between(0.01, 10_000.0), default=10.0,
                         help="simulated seconds per second of video (default 10)")
-    replay.add_argument("--fps", type=argtypes.positive_int, default=10,
+    replay.add_argument("--fps", type=argtypes.int_between(1, 120), default=10,
                         help="frames per second (default 10)")
-    replay.add_argument("--view", type=argtypes.non_negative, default=60.0, metavar="M",
+    replay.add_argument("--view", type=argtypes.between(0.0, 100_000.0, "m"),
+                        default=60.0, metavar="M",
                         help="width of the view around the cybercar [m]; 0: the whole map "
                              "(default 60)")
     replay.set_defaults(handler=_cmd_replay)

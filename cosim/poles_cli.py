@@ -52,9 +52,11 @@ def add_parser(sub: Any) -> None:
     gen = commands.add_parser("generate", help="plant poles along the roads of a network")
     gen.add_argument("net", type=Path, help="SUMO network (.net.xml)")
     gen.add_argument("--out", type=Path, required=True, help="GeoJSON layout to write")
-    gen.add_argument("--spacing", type=argtypes.positive, default=50.0, metavar="M",
+    gen.add_argument("--spacing", type=argtypes.between(0.5, 10_000.0, "m"), default=50.0,
+                     metavar="M",
                      help="distance between poles along a kerb [m] (default 50)")
-    gen.add_argument("--offset", type=argtypes.positive, default=1.0, metavar="M",
+    gen.add_argument("--offset", type=argtypes.between(0.05, 50.0, "m"), default=1.0,
+                     metavar="M",
                      help="distance beyond the outermost drivable lane [m] (default 1)")
     gen.add_argument("--sides", choices=("right", "left", "both"), default="right",
                      help="kerb(s) of each direction of travel (default right)")
@@ -64,17 +66,19 @@ def add_parser(sub: Any) -> None:
                      help="only the edges of the cybercar routes of this scenario")
     gen.add_argument("--sumo-poi", type=Path, metavar="FILE",
                      help="also write a SUMO additional file of POIs (for sumo-gui)")
-    gen.add_argument("--seed", type=int, default=0, help="seed of the planting jitter")
-    gen.add_argument("--jitter", type=argtypes.non_negative, default=0.0, metavar="M",
+    gen.add_argument("--seed", type=argtypes.seed, default=0, help="seed of the planting jitter")
+    gen.add_argument("--jitter", type=argtypes.between(0.0, 10.0, "m"), default=0.0, metavar="M",
                      help="standard deviation of the planting error [m] (default 0)")
     gen.set_defaults(handler=_generate)
 
     cov = commands.add_parser("coverage", help="where the scanner sees at least one pole")
     cov.add_argument("net", type=Path, help="SUMO network (.net.xml)")
     cov.add_argument("poles", type=Path, help="pole layout (GeoJSON or CSV)")
-    cov.add_argument("--range", type=argtypes.positive, default=12.0, metavar="M", dest="range_m",
+    cov.add_argument("--range", type=argtypes.between(0.5, 200.0, "m"), default=12.0,
+                     metavar="M", dest="range_m",
                      help="pole detection range [m] (default 12)")
-    cov.add_argument("--fov", type=argtypes.positive, default=180.0, metavar="DEG",
+    cov.add_argument("--fov", type=argtypes.between(1.0, 360.0, "deg"), default=180.0,
+                     metavar="DEG",
                      help="scanner field of view [deg] (default 180)")
     cov.add_argument("--vclass", default=DEFAULT_VCLASS,
                      help=f"vehicle class whose lanes are analysed (default {DEFAULT_VCLASS})")

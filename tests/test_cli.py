@@ -88,6 +88,19 @@ def test_a_network_that_is_not_xml(tmp_path: Path) -> None:
     (("run", "x.yaml", "--seed", "abc"), "expected an integer seed"),
     (("frobnicate",), "invalid choice"),
     ((), "required"),
+    # numbers out of what a command can work with are refused before anything is done
+    (("poles", "generate", "n.net.xml", "--out", "p.geojson", "--spacing", "1e-6"),
+     "--spacing: expected a number from 0.5 to 10000 m"),
+    (("poles", "generate", "n.net.xml", "--out", "p.geojson", "--seed", "-1"),
+     "seed must be in [0, 2^31)"),
+    (("poles", "generate", "n.net.xml", "--out", "p.geojson", "--jitter", "1e308"),
+     "--jitter: expected a number from 0 to 10 m"),
+    (("poles", "generate", "n.net.xml", "--out", "p.geojson", "--offset", "1e9"),
+     "--offset: expected a number from 0.05 to 50 m"),
+    (("replay", "run", "--out", "r.mp4", "--speed", "1e-9"),
+     "--speed: expected a number from 0.01 to 10000"),
+    (("replay", "run", "--out", "r.mp4", "--fps", "1000000000"),
+     "--fps: expected an integer from 1 to 120"),
 ])
 def test_bad_command_lines(tmp_path: Path, args: tuple[str, ...], expected: str) -> None:
     assert expected in one_error_line(cosim(*args, cwd=tmp_path))

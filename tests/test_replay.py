@@ -24,6 +24,18 @@ def run_dir(tmp_path_factory: pytest.TempPathFactory) -> Path:
     return directory / "run"
 
 
+def test_a_film_of_too_many_frames_is_refused_before_a_frame_is_drawn(run_dir: Path
+                                                                       ) -> None:
+    """20 s at 0.01 simulated seconds per second of video and 120 frames/s would be
+    240,000 frames (the whole of a long run at the slowest speed, a film of hours)."""
+    from cosim.errors import InputError
+
+    with pytest.raises(InputError, match=r"2\.4e\+05 frames .* more than 100,000"):
+        replay(run_dir, run_dir / "slow.gif", ReplayOptions(start_s=0.0, end_s=20.0,
+                                                            speed=0.01, fps=120))
+    assert not list(run_dir.glob("slow*")) and not list(run_dir.glob(".slow*"))
+
+
 def test_a_gif_has_a_frame_per_step_of_the_window(run_dir: Path) -> None:
     from PIL import Image
 

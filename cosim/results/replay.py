@@ -41,6 +41,8 @@ from cosim.world.road_users import RoadUsers
 from cosim.world.sensors.ladar import Ladar, TruePoles, build_scene
 
 FORMATS = (".gif", ".mp4")
+MAX_FRAMES = 100_000
+"""Most frames a film may have (about 3 hours at 10 frames/s)."""
 TRAIL_S = 20.0
 """Seconds of track drawn behind each cybercar."""
 
@@ -172,6 +174,12 @@ def replay(run_dir: Path, out: Path, options: ReplayOptions = ReplayOptions(),
     start = options.start_s if options.start_s is not None else float(followed.t[0])
     end = options.end_s if options.end_s is not None else max(float(c.t[-1]) for c in cars)
     step = options.speed / options.fps
+    frames = (end - start) / step
+    if frames > MAX_FRAMES:
+        raise InputError(f"{frames:.3g} frames ({end - start:g} s at --speed "
+                         f"{options.speed:g} and --fps {options.fps}): more than "
+                         f"{MAX_FRAMES:,}; raise --speed or narrow --start/--end",
+                         field="--speed")
     times = np.arange(start, end + 1e-9, step)
     if not len(times) or end <= start:
         raise InputError(f"nothing to animate between {start:g} s and {end:g} s",
