@@ -16,7 +16,6 @@ that what a notebook sees is what the command line would have written. Bad input
 
 from __future__ import annotations
 
-import json
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from functools import cached_property
@@ -24,11 +23,11 @@ from pathlib import Path
 from typing import Any
 
 import pandas as pd
-import pyarrow.parquet as pq
 from pydantic import ValidationError
 
 from cosim.errors import InputError, RunError
 from cosim.results.records import read_events
+from cosim.results.writer import damaged_records, read_json_object, read_table
 from cosim.scenario import Scenario, set_field
 from cosim.scenario import load_scenario as _load_file
 
@@ -159,7 +158,7 @@ class Result:
 
 
 def _frame(path: Path) -> pd.DataFrame:
-    frame: pd.DataFrame = pq.read_table(path).to_pandas()
+    frame: pd.DataFrame = read_table(path).to_pandas()
     return frame
 
 
@@ -167,13 +166,14 @@ def load_result(run_dir: str | Path) -> Result:
     """The result of a run directory written earlier (by `run` or `cosim run`).
 
     Raises:
-        InputError: the directory holds no summary.json.
+        InputError: the directory holds no summary.json, or a damaged one (naming it).
     """
     run_dir = Path(run_dir)
     summary = run_dir / "summary.json"
     if not summary.is_file():
         raise InputError("not a run directory: it has no summary.json", source=run_dir)
-    return Result(run_dir, Summary.from_json(json.loads(summary.read_text(encoding="utf-8"))))
+    with damaged_records(run_dir):
+        return Result(run_dir, Summary.from_json(read_json_object(summary)))
 
 
 def run(scenario: Scenario | str | Path, out: str | Path | None = None, *,

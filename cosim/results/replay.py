@@ -16,7 +16,6 @@ carries; either under a temporary name, renamed when complete.
 from __future__ import annotations
 
 import dataclasses
-import json
 import os
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -25,7 +24,6 @@ from typing import Any
 
 import numpy as np
 import pyarrow.compute as pc
-import pyarrow.parquet as pq
 from matplotlib import animation
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.collections import LineCollection, PatchCollection, PolyCollection
@@ -35,7 +33,7 @@ from matplotlib.patches import Circle, Polygon, Wedge
 from cosim.compile import ladar_params, vehicle_params
 from cosim.errors import InputError
 from cosim.geometry import rectangle_corners
-from cosim.results.writer import private_tmp
+from cosim.results.writer import damaged_records, private_tmp, read_json_object, read_table
 from cosim.scenario import CybercarSpec
 from cosim.world.road_users import RoadUsers
 from cosim.world.sensors.ladar import Ladar, TruePoles, build_scene
@@ -96,13 +94,18 @@ def read_run(run_dir: Path) -> tuple[dict[str, Any], list[RecordedCar], Any, Any
     for name in ("trajectories.parquet", "neighbours.parquet", "summary.json"):
         if not (run_dir / name).is_file():
             raise InputError(f"not a run directory: it has no {name}", source=run_dir)
-    summary = json.loads((run_dir / "summary.json").read_text(encoding="utf-8"))
+    with damaged_records(run_dir):
+        return _read_run(run_dir)
+
+
+def _read_run(run_dir: Path) -> tuple[dict[str, Any], list[RecordedCar], Any, Any, Any]:
+    summary = read_json_object(run_dir / "summary.json")
     specs: dict[str, CybercarSpec] = {}
     scenario_file = run_dir / "scenario.json"
     if scenario_file.is_file():
-        scenario = json.loads(scenario_file.read_text(encoding="utf-8"))
+        scenario = read_json_object(scenario_file)
         specs = {c["id"]: CybercarSpec.model_validate(c) for c in scenario["cybercars"]}
-    table = pq.read_table(run_dir / "trajectories.parquet")
+    table = read_table(run_dir / "trajectories.parquet")
     cars = []
     for car in summary.get("cybercars", {}):
         rows = table.filter(pc.equal(table["cybercar"], car))
@@ -117,10 +120,10 @@ def read_run(run_dir: Path) -> tuple[dict[str, Any], list[RecordedCar], Any, Any
                                 spec))
     if not cars:
         raise InputError("the run recorded no cybercar to animate", source=run_dir)
-    neighbours = pq.read_table(run_dir / "neighbours.parquet")
-    paths = pq.read_table(run_dir / "paths.parquet") if (run_dir / "paths.parquet").is_file() \
+    neighbours = read_table(run_dir / "neighbours.parquet")
+    paths = read_table(run_dir / "paths.parquet") if (run_dir / "paths.parquet").is_file() \
         else None
-    poles = pq.read_table(run_dir / "poles.parquet") if (run_dir / "poles.parquet").is_file() \
+    poles = read_table(run_dir / "poles.parquet") if (run_dir / "poles.parquet").is_file() \
         else None
     return summary, cars, neighbours, paths, poles
 

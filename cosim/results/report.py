@@ -18,14 +18,12 @@ import base64
 import csv
 import html
 import io
-import json
 from collections.abc import Iterable, Sequence
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 import pyarrow as pa
-import pyarrow.parquet as pq
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
@@ -39,7 +37,7 @@ from cosim.metrics.ttc import ttc_samples
 from cosim.results.formatting import format_value
 from cosim.results.plots import body_outlines, nearest_gaps
 from cosim.results.records import read_events
-from cosim.results.writer import write_text
+from cosim.results.writer import damaged_records, read_json_object, read_table, write_text
 
 EVENT_ROWS_MAX = 300
 """Events listed in a run's table (pole detections are never listed: they are thousands)."""
@@ -141,13 +139,22 @@ def _read_events(run_dir: Path) -> list[dict[str, Any]]:
 
 
 def _optional(path: Path) -> pa.Table | None:
-    return pq.read_table(path) if path.is_file() else None
+    return read_table(path) if path.is_file() else None
 
 
 def run_page(run_dir: Path) -> str:
-    """The HTML page of a run directory."""
-    summary = json.loads((run_dir / "summary.json").read_text(encoding="utf-8"))
-    table = pq.read_table(run_dir / "trajectories.parquet")
+    """The HTML page of a run directory.
+
+    Raises:
+        InputError: a record file is missing or damaged, naming it.
+    """
+    with damaged_records(run_dir):
+        return _run_page(run_dir)
+
+
+def _run_page(run_dir: Path) -> str:
+    summary = read_json_object(run_dir / "summary.json")
+    table = read_table(run_dir / "trajectories.parquet")
     paths = _optional(run_dir / "paths.parquet")
     poles = _optional(run_dir / "poles.parquet")
     neighbours = _optional(run_dir / "neighbours.parquet")

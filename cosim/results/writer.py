@@ -9,16 +9,19 @@ a planted symlink included, and never writes through it. A run killed half-way l
 
 from __future__ import annotations
 
+import contextlib
 import json
 import math
 import os
 import tempfile
-from collections.abc import Mapping, Sequence
+from collections.abc import Iterator, Mapping, Sequence
 from pathlib import Path
 from typing import Any, TextIO
 
 import pyarrow as pa
 import pyarrow.parquet as pq
+
+from cosim.errors import InputError
 
 
 def _umask() -> int:
@@ -83,9 +86,75 @@ def write_bytes(path: Path, data: bytes) -> None:
 
 
 def read_jsonl(path: Path) -> list[dict[str, Any]]:
-    """The records of a JSON-lines file written by `JsonlWriter` (events.jsonl)."""
-    with path.open(encoding="utf-8") as stream:
-        return [json.loads(line) for line in stream]
+    """The records of a JSON-lines file written by `JsonlWriter` (events.jsonl).
+
+    Raises:
+        InputError: the file is missing or damaged (naming it, and the line).
+    """
+    records = []
+    with _reading(path), path.open(encoding="utf-8") as stream:
+        for number, line in enumerate(stream, 1):
+            try:
+                record = json.loads(line)
+            except json.JSONDecodeError as exc:
+                raise InputError(f"damaged: {exc.msg}", source=path, line=number) from None
+            if not isinstance(record, dict):
+                raise InputError("damaged: not a JSON object", source=path, line=number)
+            records.append(record)
+    return records
+
+
+def read_json_object(path: Path) -> dict[str, Any]:
+    """A JSON object written by `write_json` (summary.json, scenario.json).
+
+    Raises:
+        InputError: the file is missing, damaged or not an object (naming it).
+    """
+    with _reading(path):
+        try:
+            data = json.loads(path.read_text(encoding="utf-8"))
+        except json.JSONDecodeError as exc:
+            raise InputError(f"damaged: {exc.msg} (line {exc.lineno})", source=path) from None
+    if not isinstance(data, dict):
+        raise InputError("damaged: not a JSON object", source=path)
+    return data
+
+
+def read_table(path: Path, columns: Sequence[str] | None = None) -> pa.Table:
+    """A Parquet file written by `ColumnWriter`.
+
+    Raises:
+        InputError: the file is missing or damaged (naming it).
+    """
+    with _reading(path):
+        try:
+            return pq.read_table(path, columns=list(columns) if columns else None)
+        except (pa.ArrowException, ValueError) as exc:
+            raise InputError(f"damaged: {str(exc).splitlines()[0]}", source=path) from None
+
+
+@contextlib.contextmanager
+def damaged_records(run_dir: Path) -> Iterator[None]:
+    """Records that do not hold what cosim writes (a summary without its keys, a
+    scenario.json without cybercars), as a one-line input error naming the directory."""
+    try:
+        yield
+    except (KeyError, TypeError, AttributeError, IndexError, ValueError) as exc:
+        if isinstance(exc, InputError):
+            raise
+        raise InputError(f"damaged run records ({type(exc).__name__}: {exc})",
+                         source=run_dir) from None
+
+
+@contextlib.contextmanager
+def _reading(path: Path) -> Iterator[None]:
+    """A missing or unreadable record file, as a one-line input error naming it."""
+    try:
+        yield
+    except FileNotFoundError:
+        raise InputError("missing: not a complete run directory", source=path) from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise InputError(f"cannot be read ({exc})", source=path) from None
 
 
 class JsonlWriter:

@@ -1,0 +1,108 @@
+"""`cosim report`, `cosim replay` and `load_result` on a damaged run directory: one line,
+exit 2, naming the file; never a traceback."""
+
+from __future__ import annotations
+
+import shutil
+import subprocess
+import sys
+from collections.abc import Callable
+from pathlib import Path
+
+import pytest
+
+import cosim
+from cosim.errors import InputError
+from cosim.scenario import load_scenario
+from cosim.simulation import run_scenario
+from tests.conftest import LOOP, write_tiny_scenario
+
+
+@pytest.fixture(scope="module")
+def run_dir(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    directory = tmp_path_factory.mktemp("damaged")
+    path = write_tiny_scenario(directory, seed=3, demand="pedestrians_per_hour: 600",
+                               cybercars=(("cc0", LOOP, 2),))
+    run_scenario(load_scenario(path), directory / "run", source=path)
+    return directory / "run"
+
+
+def _truncate(path: Path) -> None:
+    data = path.read_bytes()
+    path.write_bytes(data[: len(data) // 2])
+
+
+def _replace(text: str) -> Callable[[Path], None]:
+    return lambda path: path.write_text(text)
+
+
+def _break_a_line(path: Path) -> None:
+    lines = path.read_text().splitlines(keepends=True)
+    lines[1] = lines[1][: len(lines[1]) // 2] + "\n"
+    path.write_text("".join(lines))
+
+
+DAMAGES = {
+    "summary-is-a-list": ("summary.json", _replace("[]\n"), "summary.json: damaged: not a "
+                                                           "JSON object"),
+    "summary-truncated": ("summary.json", _truncate, "summary.json: damaged: "),
+    "summary-without-its-keys": ("summary.json", _replace('{"complete": true}\n'),
+                                 "damaged run records"),
+    "events-line-broken": ("events.jsonl", _break_a_line, "events.jsonl:2: damaged: "),
+    "trajectories-truncated": ("trajectories.parquet", _truncate,
+                               "trajectories.parquet: damaged: "),
+    "scenario-without-cybercars": ("scenario.json", _replace('{"name": "x"}\n'),
+                                   "damaged run records"),
+}
+
+
+def _damaged(run_dir: Path, tmp_path: Path, case: str) -> tuple[Path, str]:
+    """A copy of the run with one file damaged: (the copy, the message expected)."""
+    name, damage, expected = DAMAGES[case]
+    copy = tmp_path / "run"
+    shutil.copytree(run_dir, copy)
+    damage(copy / name)
+    return copy, expected
+
+
+def _cosim(*args: str) -> subprocess.CompletedProcess[str]:
+    return subprocess.run([sys.executable, "-m", "cosim.cli", *args], capture_output=True,
+                          text=True, timeout=300)
+
+
+def _one_line(done: subprocess.CompletedProcess[str]) -> str:
+    assert done.returncode == 2, done.stderr
+    assert done.stderr.count("\n") == 1 and "Traceback" not in done.stderr, done.stderr
+    return done.stderr
+
+
+# the report does not read scenario.json, and shows what a summary has (saying what it
+# lacks)
+@pytest.mark.parametrize("case", ["summary-is-a-list", "summary-truncated",
+                                  "events-line-broken", "trajectories-truncated"])
+def test_report_refuses_a_damaged_run_in_one_line(run_dir: Path, tmp_path: Path,
+                                                  case: str) -> None:
+    directory, expected = _damaged(run_dir, tmp_path, case)
+    assert expected in _one_line(_cosim("report", str(directory)))
+    assert not (directory / "report.html").exists()
+
+
+# the replay does not read events.jsonl; a summary without its keys lists no cybercar
+@pytest.mark.parametrize("case", ["summary-is-a-list", "summary-truncated",
+                                  "trajectories-truncated", "scenario-without-cybercars"])
+def test_replay_refuses_a_damaged_run_in_one_line(run_dir: Path, tmp_path: Path,
+                                                  case: str) -> None:
+    directory, expected = _damaged(run_dir, tmp_path, case)
+    done = _cosim("replay", str(directory), "--out", str(directory / "film.gif"),
+                  "--end", "4")
+    assert expected in _one_line(done)
+    assert not list(directory.glob("*film*"))
+
+
+@pytest.mark.parametrize("case", ["summary-is-a-list", "summary-truncated",
+                                  "summary-without-its-keys"])
+def test_load_result_names_the_damaged_file(run_dir: Path, tmp_path: Path,
+                                            case: str) -> None:
+    directory, expected = _damaged(run_dir, tmp_path, case)
+    with pytest.raises(InputError, match=expected.replace(".", r"\.")):
+        cosim.load_result(directory)
