@@ -109,9 +109,9 @@ def test_coverage_of_the_demo_routes_with_a_map(tmp_path: Path) -> None:
 @pytest.mark.parametrize(("args", "expected"), [
     (("generate", "missing.net.xml", "--out", "p.geojson"), "file not found"),
     (("generate", str(STRAIGHT_NET), "--out", "p.geojson", "--spacing", "0"),
-     "argument --spacing: expected a number > 0"),
+     "argument --spacing: expected a number from 0.5 to 10000 m"),
     (("generate", str(STRAIGHT_NET), "--out", "p.geojson", "--spacing", "-3"),
-     "expected a number > 0"),
+     "expected a number from 0.5 to 10000 m"),
     (("generate", str(STRAIGHT_NET), "--out", "p.geojson", "--vclass", "car"),
      "--vclass: unknown vehicle class 'car'"),
     (("generate", str(STRAIGHT_NET), "--out", "p.geojson", "--sides", "top"),
