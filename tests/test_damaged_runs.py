@@ -4,14 +4,13 @@ exit 2, naming the file; never a traceback."""
 from __future__ import annotations
 
 import shutil
-import subprocess
-import sys
 from collections.abc import Callable
 from pathlib import Path
 
 import pytest
 
 import cosim
+from cosim.cli import EXIT_BAD_INPUT, main
 from cosim.errors import InputError
 from cosim.scenario import load_scenario
 from cosim.simulation import run_scenario
@@ -65,37 +64,34 @@ def _damaged(run_dir: Path, tmp_path: Path, case: str) -> tuple[Path, str]:
     return copy, expected
 
 
-def _cosim(*args: str) -> subprocess.CompletedProcess[str]:
-    return subprocess.run([sys.executable, "-m", "cosim.cli", *args], capture_output=True,
-                          text=True, timeout=300)
-
-
-def _one_line(done: subprocess.CompletedProcess[str]) -> str:
-    assert done.returncode == 2, done.stderr
-    assert done.stderr.count("\n") == 1 and "Traceback" not in done.stderr, done.stderr
-    return done.stderr
+def _refused(capsys: pytest.CaptureFixture[str], *args: str) -> str:
+    """`cosim ARGS` (in this process): exit 2 with one line on stderr, which it returns."""
+    code = main(list(args))
+    out, err = capsys.readouterr()
+    assert code == EXIT_BAD_INPUT, out + err
+    assert err.count("\n") == 1 and "Traceback" not in err, err
+    return err
 
 
 # the report does not read scenario.json, and shows what a summary has (saying what it
 # lacks)
 @pytest.mark.parametrize("case", ["summary-is-a-list", "summary-truncated",
                                   "events-line-broken", "trajectories-truncated"])
-def test_report_refuses_a_damaged_run_in_one_line(run_dir: Path, tmp_path: Path,
-                                                  case: str) -> None:
+def test_report_refuses_a_damaged_run_in_one_line(run_dir: Path, tmp_path: Path, case: str,
+                                                  capsys: pytest.CaptureFixture[str]) -> None:
     directory, expected = _damaged(run_dir, tmp_path, case)
-    assert expected in _one_line(_cosim("report", str(directory)))
+    assert expected in _refused(capsys, "report", str(directory))
     assert not (directory / "report.html").exists()
 
 
 # the replay does not read events.jsonl; a summary without its keys lists no cybercar
 @pytest.mark.parametrize("case", ["summary-is-a-list", "summary-truncated",
                                   "trajectories-truncated", "scenario-without-cybercars"])
-def test_replay_refuses_a_damaged_run_in_one_line(run_dir: Path, tmp_path: Path,
-                                                  case: str) -> None:
+def test_replay_refuses_a_damaged_run_in_one_line(run_dir: Path, tmp_path: Path, case: str,
+                                                  capsys: pytest.CaptureFixture[str]) -> None:
     directory, expected = _damaged(run_dir, tmp_path, case)
-    done = _cosim("replay", str(directory), "--out", str(directory / "film.gif"),
-                  "--end", "4")
-    assert expected in _one_line(done)
+    assert expected in _refused(capsys, "replay", str(directory), "--out",
+                                str(directory / "film.gif"), "--end", "4")
     assert not list(directory.glob("*film*"))
 
 

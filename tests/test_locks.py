@@ -14,6 +14,7 @@ from pathlib import Path
 import psutil
 import pytest
 
+from cosim.cli import main
 from cosim.errors import InputError
 from cosim.locks import LOCK_NAME, DirectoryLock
 from tests.conftest import TINY_NET
@@ -40,6 +41,12 @@ cybercars:
 def _cosim(*args: str) -> subprocess.CompletedProcess[str]:
     return subprocess.run([sys.executable, "-m", "cosim.cli", *args], capture_output=True,
                           text=True, timeout=300)
+
+
+def _main(capsys: pytest.CaptureFixture[str], *args: str) -> tuple[int, str]:
+    """`cosim ARGS` in this process: (exit code, stderr)."""
+    code = main(list(args))
+    return code, capsys.readouterr().err
 
 
 def test_a_second_run_into_a_directory_in_use_is_refused_naming_the_writer(
@@ -91,13 +98,14 @@ def test_a_lock_file_planted_as_a_symlink_is_refused(tmp_path: Path) -> None:
     assert victim.read_text() == "keep\n"
 
 
-def test_a_second_sweep_into_a_directory_in_use_is_refused(tmp_path: Path) -> None:
+def test_a_second_sweep_into_a_directory_in_use_is_refused(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     out = tmp_path / "sweep"
-    with DirectoryLock(out):
-        second = _cosim("sweep", str(_scenario(tmp_path, 5.0, "short")), "--seeds", "1",
-                        "--out", str(out))
-    assert second.returncode == 2, second.stderr
-    assert f"(pid {os.getpid()})" in second.stderr and second.stderr.count("\n") == 1
+    with DirectoryLock(out):  # flock: another open of the file conflicts, even in-process
+        code, err = _main(capsys, "sweep", str(_scenario(tmp_path, 5.0, "short")),
+                          "--seeds", "1", "--out", str(out))
+    assert code == 2, err
+    assert f"(pid {os.getpid()})" in err and err.count("\n") == 1
     assert not (out / "runs").exists()
 
 
@@ -142,7 +150,7 @@ OUTPUTS = ("scenario.json", "summary.json", "trajectories.parquet", "neighbours.
 
 
 def test_symlinks_planted_at_every_output_name_are_replaced_not_written_through(
-        tmp_path: Path) -> None:
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     """A symlink at the name of each output (and of the demand directory), pointing outside
     `--out`: the run writes its outputs as files of their own in `--out`, and what the
     links point to is left as it was."""
@@ -157,9 +165,9 @@ def test_symlinks_planted_at_every_output_name_are_replaced_not_written_through(
         else:
             target.write_text("keep\n")
         (run_dir / name).symlink_to(target)
-    done = _cosim("run", str(_scenario(tmp_path, 5.0, "short")), "--out", str(run_dir),
-                  "--quiet")
-    assert done.returncode == 0, done.stderr
+    code, err = _main(capsys, "run", str(_scenario(tmp_path, 5.0, "short")), "--out",
+                      str(run_dir), "--quiet")
+    assert code == 0, err
     for name in OUTPUTS:
         assert not (run_dir / name).is_symlink(), name
     assert (run_dir / "demand").is_dir() and list((run_dir / "demand").glob("*.rou.xml"))
@@ -172,7 +180,9 @@ def test_symlinks_planted_at_every_output_name_are_replaced_not_written_through(
     assert not list(run_dir.rglob("*.tmp"))
 
 
-def test_a_rerun_leaves_no_output_of_the_earlier_run(tmp_path: Path) -> None:
+def test_a_rerun_leaves_no_output_of_the_earlier_run(tmp_path: Path,
+                                                     capsys: pytest.CaptureFixture[str]
+                                                     ) -> None:
     """Into a directory an earlier run (and `cosim report`) wrote: its outputs and the
     temporary files of a killed run are gone before the new run writes; a file of the
     user's own is left alone."""
@@ -183,9 +193,9 @@ def test_a_rerun_leaves_no_output_of_the_earlier_run(tmp_path: Path) -> None:
     for path in stale:
         path.write_text("old\n")
     (run_dir / "notes.txt").write_text("mine\n")
-    done = _cosim("run", str(_scenario(tmp_path, 5.0, "short")), "--out", str(run_dir),
-                  "--quiet")
-    assert done.returncode == 0, done.stderr
+    code, err = _main(capsys, "run", str(_scenario(tmp_path, 5.0, "short")), "--out",
+                      str(run_dir), "--quiet")
+    assert code == 0, err
     assert not (run_dir / "report.html").exists()
     assert not (run_dir / ".events.jsonl.ab12.tmp").exists()
     assert not (run_dir / "demand" / "buses.rou.xml").exists()
