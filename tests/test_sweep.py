@@ -8,6 +8,7 @@ import io
 import json
 import os
 import re
+import threading
 from pathlib import Path
 from typing import Any
 
@@ -16,6 +17,7 @@ from rich.console import Console
 
 from cosim import cli, sweep
 from cosim.errors import InputError
+from cosim.sweep.executors import MAX_TASKS_PER_CHILD
 from tests.conftest import TINY_NET
 
 CRUISE = "cybercars.0.cruise_speed_mps"
@@ -590,3 +592,25 @@ def test_a_dying_worker_fails_its_own_run_only(scenario: Path, tmp_path: Path) -
     assert "worker process running it died" in str(status[2][1])
     assert all(status[s] == (sweep.OK, None) for s in (1, 3, 4, 5))
     assert len(outcomes) == 5
+
+
+def quick_run(spec: sweep.RunSpec) -> sweep.RunOutcome:
+    """Stands for a run that finishes at once."""
+    return sweep.RunOutcome(spec, sweep.OK, None, 0.0, {"cybercars": {}})
+
+
+def test_a_pool_longer_than_its_workers_last_runs_to_the_end(scenario: Path,
+                                                            tmp_path: Path) -> None:
+    """56 runs on 2 workers that each do at most 25: the pool is replaced after 50 runs,
+    and the last 6 run. (With Python 3.11's max_tasks_per_child the pool hung there for
+    ever: its replacement workers never started.)"""
+    specs = sweep.plan_runs(scenario, list(range(1, 57)), [], tmp_path)
+    assert len(specs) > 2 * MAX_TASKS_PER_CHILD
+    outcomes: list[sweep.RunOutcome] = []
+    runner = threading.Thread(target=sweep.ProcessPool(2, quick_run).run,
+                              args=(specs, outcomes.append), daemon=True)
+    runner.start()
+    runner.join(timeout=240.0)
+    assert not runner.is_alive(), f"the pool hung after {len(outcomes)} runs"
+    assert sorted(o.spec.seed for o in outcomes) == list(range(1, 57))
+    assert all(o.status == sweep.OK for o in outcomes)

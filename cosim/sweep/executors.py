@@ -37,7 +37,7 @@ from cosim.sweep.plan import RunSpec
 from cosim.sweep.worker import RunOutcome, execute, failed_outcome, one_line
 
 MAX_TASKS_PER_CHILD = 25
-"""Runs a local worker process does before it is replaced by a fresh one."""
+"""Runs a local worker process does, at most, before the pool is replaced by a fresh one."""
 DASK_CONNECT_TIMEOUT_S = 20.0
 """How long to try to reach the Dask scheduler [s]."""
 DASK_WORKER_WAIT_S = 60.0
@@ -82,7 +82,21 @@ class ProcessPool:
     """What runs one run (picklable: a module-level function)."""
 
     def run(self, specs: Sequence[RunSpec], report: Report) -> list[str]:
-        """Run `specs` in the pool (see `Executor.run`); no notes."""
+        """Run `specs` in the pool (see `Executor.run`); no notes.
+
+        The runs go to a fresh pool every `MAX_TASKS_PER_CHILD` runs per worker, so that no
+        worker grows old. (Python 3.11's own ``max_tasks_per_child`` hangs the pool for
+        ever once its workers have all been replaced: the replacements are never started.)
+        """
+        chunk = self.workers * MAX_TASKS_PER_CHILD
+        for first in range(0, len(specs), chunk):
+            if not self._run_chunk(specs[first:first + chunk], report):
+                return []
+        return []
+
+    def _run_chunk(self, specs: Sequence[RunSpec], report: Report) -> bool:
+        """Run `specs` in pools of at most `workers` processes, isolating a run that kills
+        its worker; False if the sweep must give up (workers dying in a row)."""
         order = {spec: i for i, spec in enumerate(specs)}
         remaining = list(specs)
         isolate = False
@@ -102,10 +116,10 @@ class ProcessPool:
                         report(failed_outcome(spec, f"not run: {deaths_in_a_row} worker "
                                                     "processes died in a row without "
                                                     "finishing a run"))
-                    return []
+                    return False
             isolate = bool(broken) and not isolate
             remaining = broken
-        return []
+        return True
 
     def _round(self, specs: Sequence[RunSpec], workers: int, report: Report
                ) -> tuple[list[RunSpec], int]:
@@ -113,7 +127,6 @@ class ProcessPool:
         the number of runs reported)."""
         pool = ProcessPoolExecutor(max_workers=max(1, min(workers, len(specs))),
                                    mp_context=multiprocessing.get_context("spawn"),
-                                   max_tasks_per_child=MAX_TASKS_PER_CHILD,
                                    initializer=_die_with_parent)
         broken: list[RunSpec] = []
         finished = 0
