@@ -4,6 +4,7 @@ run's summary and a sweep's resume know what a result was computed from.
 
 from __future__ import annotations
 
+import functools
 import hashlib
 import json
 from collections.abc import Iterator
@@ -35,7 +36,8 @@ def input_fingerprint(scenario: Scenario, known: dict[Path, str] | None = None
                       ) -> dict[str, Any]:
     """The ``inputs`` block of a run's summary.json: the SHA-256 of the scenario (its
     canonical JSON) and of every file it reads, keyed by the file's resolved path (two
-    files of the same name in different folders are two inputs).
+    files of the same name in different folders are two inputs), and of the code that
+    ran it (`code_sha256`), so that a sweep resumed after cosim changed runs again.
 
     Args:
         known: digests already computed, by resolved path; filled in as files are read.
@@ -52,4 +54,17 @@ def input_fingerprint(scenario: Scenario, known: dict[Path, str] | None = None
                 known[resolved] = digest
         files[str(resolved)] = digest
     return {"scenario_sha256": hashlib.sha256(text.encode("utf-8")).hexdigest(),
-            "files": files}
+            "files": files, "code_sha256": code_sha256()}
+
+
+@functools.cache
+def code_sha256() -> str:
+    """SHA-256 of cosim's own source: every Python file of the `cosim` and `poles_gis`
+    packages, by its path in the package."""
+    digest = hashlib.sha256()
+    root = Path(__file__).resolve().parent.parent
+    for package in ("cosim", "poles_gis"):
+        for path in sorted((root / package).rglob("*.py")):
+            digest.update(path.relative_to(root).as_posix().encode("utf-8") + b"\0")
+            digest.update(path.read_bytes())
+    return digest.hexdigest()

@@ -614,3 +614,29 @@ def test_a_pool_longer_than_its_workers_last_runs_to_the_end(scenario: Path,
     assert not runner.is_alive(), f"the pool hung after {len(outcomes)} runs"
     assert sorted(o.spec.seed for o in outcomes) == list(range(1, 57))
     assert all(o.status == sweep.OK for o in outcomes)
+
+
+def test_a_run_of_other_code_is_not_taken_for_done(scenario: Path, tmp_path: Path) -> None:
+    """A complete summary.json whose `inputs` say another cosim made it (another
+    `code_sha256`) is run again on resume; with this code's, it is done."""
+    from cosim.fingerprint import code_sha256
+
+    (spec,) = sweep.plan_runs(scenario, [1], [], tmp_path)
+    assert spec.inputs_sha256 is not None
+    spec.run_dir.mkdir(parents=True)
+    inputs = json.loads(json.dumps(_inputs_of(spec)))
+    assert inputs["code_sha256"] == code_sha256()
+    (spec.run_dir / "summary.json").write_text(json.dumps({"complete": True,
+                                                            "inputs": inputs}))
+    assert sweep.already_done(spec) is not None
+    inputs["code_sha256"] = "0" * 64
+    (spec.run_dir / "summary.json").write_text(json.dumps({"complete": True,
+                                                            "inputs": inputs}))
+    assert sweep.already_done(spec) is None
+
+
+def _inputs_of(spec: sweep.RunSpec) -> dict[str, Any]:
+    from cosim.fingerprint import input_fingerprint
+    from cosim.scenario import load_scenario
+
+    return input_fingerprint(load_scenario(spec.scenario, spec.overrides))
