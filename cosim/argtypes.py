@@ -5,6 +5,9 @@ from __future__ import annotations
 import argparse
 import math
 from collections.abc import Callable
+from typing import TypeVar
+
+N = TypeVar("N", int, float)
 
 
 def _number(text: str) -> float:
@@ -58,31 +61,31 @@ def positive_int(text: str) -> int:
 def between(low: float, high: float, unit: str = "") -> Callable[[str], float]:
     """A number in [low, high]: the range a command can work with, so that no option can
     make it allocate without bound (a pole every micrometre, a film at 10^9 frames/s)."""
-    suffix = f" {unit}" if unit else ""
-
-    def parse(text: str) -> float:
-        value = _number(text)
-        if not low <= value <= high:
-            raise argparse.ArgumentTypeError(
-                f"expected a number from {low:g} to {high:g}{suffix}, got {text!r}")
-        return value
-
-    parse.__name__ = "number"
-    return parse
+    return _ranged(_number, "a number", f"{low:g} to {high:g}" + (f" {unit}" if unit else ""),
+                   low, high)
 
 
 def int_between(low: int, high: int) -> Callable[[str], int]:
     """An integer in [low, high]."""
+    return _ranged(_integer, "an integer", f"{low} to {high}", low, high)
 
-    def parse(text: str) -> int:
-        try:
-            value = int(text)
-        except ValueError:
-            raise argparse.ArgumentTypeError(f"expected an integer, got {text!r}") from None
+
+def _integer(text: str) -> int:
+    try:
+        return int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected an integer, got {text!r}") from None
+
+
+def _ranged(read: Callable[[str], N], kind: str, span: str, low: float, high: float
+            ) -> Callable[[str], N]:
+    """`read`, refusing a value outside [low, high] ("expected KIND from SPAN")."""
+
+    def parse(text: str) -> N:
+        value = read(text)
         if not low <= value <= high:
-            raise argparse.ArgumentTypeError(
-                f"expected an integer from {low} to {high}, got {text!r}")
+            raise argparse.ArgumentTypeError(f"expected {kind} from {span}, got {text!r}")
         return value
 
-    parse.__name__ = "integer"
+    parse.__name__ = kind.split()[-1]
     return parse

@@ -57,3 +57,24 @@ def wait_until_stepping(process: subprocess.Popen[str], past_s: float = 0.0,
             return max(times)
     raise AssertionError(f"the run did not pass {past_s:g} s within {timeout_s:g} s: "
                          f"{seen[-500:]!r}")
+
+
+def long_scenario(directory: Path, duration_s: float = 3000.0, name: str = "long") -> Path:
+    """A scenario file on `tiny`: one cybercar looping from 1 s, with traffic, for
+    `duration_s` (long enough by default to be stopped while it steps)."""
+    from tests.conftest import TINY_NET
+
+    path = directory / f"{name}.yaml"
+    path.write_text(f"""\
+name: {name}
+network: {TINY_NET}
+poles: {TINY_NET.parent / "poles.geojson"}
+duration_s: {duration_s}
+seed: 2
+demand: {{pedestrians_per_hour: 600, vehicles_per_hour: 200}}
+cybercars:
+  - id: loop
+    route: {{edges: [n2p, p2q, q2r, r2n], loop: true}}
+    depart_s: 1
+""")
+    return path

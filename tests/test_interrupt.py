@@ -7,25 +7,11 @@ from pathlib import Path
 import pyarrow.parquet as pq
 import pytest
 
-from tests.conftest import TINY_NET
-from tests.stepping import start_run, wait_until_stepping
+from tests.stepping import long_scenario, start_run, wait_until_stepping
 
 
 def _scenario(tmp_path: Path) -> Path:
-    path = tmp_path / "long.yaml"
-    path.write_text(f"""\
-name: long
-network: {TINY_NET}
-poles: {TINY_NET.parent / "poles.geojson"}
-duration_s: 3000
-seed: 2
-demand: {{pedestrians_per_hour: 600, vehicles_per_hour: 200}}
-cybercars:
-  - id: loop
-    route: {{edges: [n2p, p2q, q2r, r2n], loop: true}}
-    depart_s: 1
-""")
-    return path
+    return long_scenario(tmp_path)
 
 
 @pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM])

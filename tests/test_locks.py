@@ -3,6 +3,7 @@ outlives its sweep."""
 
 from __future__ import annotations
 
+import contextlib
 import json
 import os
 import signal
@@ -17,25 +18,11 @@ import pytest
 from cosim.cli import main
 from cosim.errors import InputError
 from cosim.locks import LOCK_NAME, DirectoryLock
-from tests.conftest import TINY_NET
-from tests.stepping import start_run, wait_until_stepping
+from tests.stepping import long_scenario, start_run, wait_until_stepping
 
 
 def _scenario(tmp_path: Path, duration_s: float = 3000.0, name: str = "long") -> Path:
-    path = tmp_path / f"{name}.yaml"
-    path.write_text(f"""\
-name: {name}
-network: {TINY_NET}
-poles: {TINY_NET.parent / "poles.geojson"}
-duration_s: {duration_s}
-seed: 2
-demand: {{pedestrians_per_hour: 600, vehicles_per_hour: 200}}
-cybercars:
-  - id: loop
-    route: {{edges: [n2p, p2q, q2r, r2n], loop: true}}
-    depart_s: 1
-""")
-    return path
+    return long_scenario(tmp_path, duration_s, name)
 
 
 def _cosim(*args: str) -> subprocess.CompletedProcess[str]:
@@ -126,7 +113,9 @@ def test_the_workers_of_a_killed_sweep_do_not_outlive_it(tmp_path: Path) -> None
         runs = list((tmp_path / "sweep" / "runs").glob("*/seed-*/.trajectories.parquet.*.tmp"))
         if len(workers) == 2 and len(runs) == 2:  # both are running a run
             break
-        time.sleep(0.5)
+        with contextlib.suppress(psutil.TimeoutExpired):  # wait a little on the sweep
+            parent.wait(timeout=0.5)
+            raise AssertionError("the sweep ended before its workers were running")
     assert len(workers) == 2, "the sweep did not start its two workers in 120 s"
     sweep.kill()
     sweep.wait()
