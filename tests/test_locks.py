@@ -36,6 +36,7 @@ def _main(capsys: pytest.CaptureFixture[str], *args: str) -> tuple[int, str]:
     return code, capsys.readouterr().err
 
 
+@pytest.mark.slow
 def test_a_second_run_into_a_directory_in_use_is_refused_naming_the_writer(
         tmp_path: Path) -> None:
     """While one run writes D, a second `cosim run --out D` is refused in one line with
@@ -96,6 +97,7 @@ def test_a_second_sweep_into_a_directory_in_use_is_refused(
     assert not (out / "runs").exists()
 
 
+@pytest.mark.slow
 def test_the_workers_of_a_killed_sweep_do_not_outlive_it(tmp_path: Path) -> None:
     """kill -9 of a sweep with two workers running: both workers end within seconds
     (each asked the kernel to be killed when its parent dies), instead of going on with

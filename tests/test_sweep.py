@@ -599,6 +599,7 @@ def quick_run(spec: sweep.RunSpec) -> sweep.RunOutcome:
     return sweep.RunOutcome(spec, sweep.OK, None, 0.0, {"cybercars": {}})
 
 
+@pytest.mark.slow
 def test_a_pool_longer_than_its_workers_last_runs_to_the_end(scenario: Path,
                                                             tmp_path: Path) -> None:
     """56 runs on 2 workers that each do at most 25: the pool is replaced after 50 runs,
