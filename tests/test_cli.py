@@ -75,6 +75,24 @@ def test_a_network_that_is_not_a_sumo_network(tmp_path: Path) -> None:
     assert "not a SUMO network" in line
 
 
+@pytest.mark.parametrize("damage", ["truncated", "flipped"])
+def test_a_damaged_gzipped_network(tmp_path: Path, damage: str) -> None:
+    """A .net.xml.gz cut short, or with bytes flipped inside its compressed stream."""
+    import gzip
+
+    data = gzip.compress(TINY_NET.read_bytes())
+    if damage == "truncated":
+        data = data[: len(data) // 2]
+    else:
+        middle = len(data) // 2
+        data = data[:middle] + bytes(b ^ 0xFF for b in data[middle:middle + 64]) + \
+            data[middle + 64:]
+    net = tmp_path / "tiny.net.xml.gz"
+    net.write_bytes(data)
+    line = one_error_line(cosim("validate", str(scenario(tmp_path, "", net))))
+    assert "tiny.net.xml.gz" in line and "not a readable SUMO network" in line
+
+
 def test_a_network_that_is_not_xml(tmp_path: Path) -> None:
     fake = tmp_path / "fake.net.xml"
     fake.write_text("this is not xml")

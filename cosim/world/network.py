@@ -13,6 +13,7 @@ import heapq
 import itertools
 import math
 import xml.sax
+import zlib
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -208,8 +209,10 @@ def _read_network(path: Path, _mtime_ns: int, _size: int) -> RoadNetwork:
     """The network at `path` as it was at that modification time and size."""
     try:
         net = sumolib.net.readNet(str(path), withInternal=True, withPedestrianConnections=True)
-    except (xml.sax.SAXException, OSError, ValueError, KeyError, IndexError) as exc:
-        raise InputError(f"not a readable SUMO network ({exc})", source=path) from None
+    except (xml.sax.SAXException, OSError, ValueError, KeyError, IndexError, EOFError,
+            zlib.error) as exc:  # EOFError, zlib.error: a truncated or damaged .net.xml.gz
+        raise InputError(f"not a readable SUMO network ({exc or type(exc).__name__})",
+                         source=path) from None
     if not net.getEdges(withInternal=False):
         raise InputError("not a SUMO network: it has no edges", source=path)
     try:
