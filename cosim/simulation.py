@@ -45,6 +45,8 @@ from cosim.locks import DirectoryLock
 from cosim.prepare import PreparedRun, prepare
 from cosim.results.plots import plot_run
 from cosim.results.records import (
+    CONFLICTS_FILE,
+    EVENTS_FILE,
     NEIGHBOUR_SCHEMA,
     TRAJECTORY_SCHEMA,
     ActorStart,
@@ -67,7 +69,7 @@ from cosim.world.sumo_bridge import GuiLaunch, SumoBridge, sumo_version
 from cosim.world.sumo_tools import SumoError
 
 RUN_OUTPUTS = ("summary.json", "scenario.json", "trajectories.parquet", "neighbours.parquet",
-               "paths.parquet", "poles.parquet", "events.jsonl", "conflicts.jsonl",
+               "paths.parquet", "poles.parquet", EVENTS_FILE, CONFLICTS_FILE,
                "sumo.log", "map.png", "localisation.png", "safety.png", "report.html")
 """What a run (and `cosim report`) writes in its directory, besides ``demand/*.rou.xml``."""
 
