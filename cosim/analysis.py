@@ -50,6 +50,7 @@ class RunFacts:
 
     complete: bool
     reason: str | None
+    phase: str | None
     scenario: str
     seed: int
     sim_time_s: float
@@ -107,7 +108,7 @@ def analyse(run_dir: Path, facts: RunFacts | None = None) -> Analysis:
         block, episodes = _cybercar(spec, table, around, events, lengths.get(spec.id, 0.0))
         cars[spec.id] = block
         found += episodes
-    summary = Summary(facts.complete, facts.reason, facts.scenario, facts.seed,
+    summary = Summary(facts.complete, facts.reason, facts.phase, facts.scenario, facts.seed,
                       facts.sim_time_s, facts.duration_s, facts.wall_time_s,
                       facts.real_time_factor, facts.cosim_version, facts.sumo_version,
                       facts.inputs, facts.sumo, cars)

@@ -95,8 +95,10 @@ class Summary:
     """`summary.json` of a run, typed."""
 
     complete: bool
-    """The run reached its end (False: interrupted, see `reason`)."""
+    """The run reached its end and wrote every output (False: interrupted, see `reason`)."""
     reason: str | None
+    phase: str | None
+    """What an interrupted run was doing when it stopped (``running``, ...), else None."""
     scenario: str
     seed: int
     sim_time_s: float
@@ -121,7 +123,7 @@ class Summary:
                 localisation=dict(c.get("localisation", {})),
                 safety=dict(c.get("safety", {})))
         return cls(complete=bool(data["complete"]), reason=data.get("reason"),
-                   scenario=data["scenario"], seed=int(data["seed"]),
+                   phase=data.get("phase"), scenario=data["scenario"], seed=int(data["seed"]),
                    sim_time_s=float(data["sim_time_s"]),
                    wall_time_s=float(data["wall_time_s"]),
                    cosim_version=data["cosim_version"], sumo_version=data["sumo_version"],

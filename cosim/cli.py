@@ -1,7 +1,7 @@
 """Command line: parse the arguments, load the scenario, run, print a summary.
 
 Exit codes: 0 success, 1 the run failed, 2 bad input (one line on stderr naming the file and
-the field).
+the field), 130 stopped by Ctrl-C or SIGTERM (`cosim.interrupts`).
 """
 
 from __future__ import annotations
@@ -26,6 +26,7 @@ from rich.table import Table
 
 from cosim import __version__, argtypes, osm_import, poles_cli, sweep
 from cosim.errors import InputError, RunError
+from cosim.interrupts import EXIT_INTERRUPTED, Interrupted, handling_stops, set_phase
 from cosim.results.formatting import format_value
 
 if TYPE_CHECKING:
@@ -33,8 +34,6 @@ if TYPE_CHECKING:
     from cosim.world.live_view import GuiOptions
 
 EXIT_OK, EXIT_FAILURE, EXIT_BAD_INPUT = 0, 1, 2
-EXIT_INTERRUPTED = 130
-"""A run stopped by Ctrl-C or SIGTERM (the shell's code for an interrupted command)."""
 
 
 class _Parser(argparse.ArgumentParser):
@@ -139,6 +138,7 @@ def _cmd_run(args: argparse.Namespace, console: Console) -> int:
     from cosim.paths import check_output_dir
     from cosim.simulation import Simulation
 
+    set_phase("preparing the run")
     scenario = _load_run(args)
     run_dir = check_output_dir(args.out or Path("runs") / f"{scenario.name}-s{scenario.seed}",
                                "--out")
@@ -152,7 +152,7 @@ def _cmd_run(args: argparse.Namespace, console: Console) -> int:
             task = bar.add_task(scenario.name, total=scenario.end_s)
             simulation.progress = _progress_to(bar, task)
             simulation.phase = lambda what: bar.update(
-                task, description=f"{scenario.name}: {what}")
+                task, description=f"{scenario.name}: {what}", refresh=True)
             summary = simulation.run()
     else:
         summary = simulation.run()
@@ -329,9 +329,13 @@ def main(argv: Sequence[str] | None = None) -> int:
         console = Console(highlight=False, width=160)
     errors = Console(stderr=True, highlight=False, soft_wrap=True)
     try:
-        args = build_parser().parse_args(argv)
-        handler: Callable[[argparse.Namespace, Console], int] = args.handler
-        return handler(args, console)
+        with handling_stops():
+            args = build_parser().parse_args(argv)
+            handler: Callable[[argparse.Namespace, Console], int] = args.handler
+            return handler(args, console)
+    except Interrupted as exc:
+        errors.print(str(exc), markup=False)
+        return EXIT_INTERRUPTED
     except InputError as exc:
         errors.print(f"error: {exc.one_line()}", markup=False)
         return EXIT_BAD_INPUT

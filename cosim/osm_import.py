@@ -38,7 +38,6 @@ import io
 import math
 import re
 import shutil
-import subprocess
 import tempfile
 import time
 import xml.etree.ElementTree as ET
@@ -56,7 +55,7 @@ from cosim.paths import is_sumo_safe
 from cosim.world.central import PATH_SPACING_M
 from cosim.world.network import RoadNetwork, load_network
 from cosim.world.routes import DrawnRoute
-from cosim.world.sumo_tools import SumoError, sumo_binary
+from cosim.world.sumo_tools import SumoError, run_tool, sumo_binary
 from poles_gis.pole import Pole
 
 NETCONVERT_OPTIONS = {
@@ -253,9 +252,8 @@ def _netconvert(config: Path, net_file: Path, source: Path, osm: Path) -> None:
         (work / layout).mkdir(parents=True, exist_ok=True)
         for file in [config, *inputs]:
             shutil.copyfile(file, work / layout / file.name)
-        completed = subprocess.run(
-            [find_tool("netconvert"), "-c", (layout / config.name).as_posix()], cwd=work,
-            capture_output=True, text=True, check=False)
+        completed = run_tool([find_tool("netconvert"), "-c", (layout / config.name).as_posix()],
+                             cwd=work)
         built = work / layout / net_file.name
         if completed.returncode != 0 or not built.is_file():
             lines = [ln.strip() for ln in (completed.stderr + completed.stdout).splitlines()]

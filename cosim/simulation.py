@@ -23,11 +23,10 @@ derived from them alone (`cosim.analysis`).
 from __future__ import annotations
 
 import contextlib
+import dataclasses
 import os
-import signal
-import threading
 import time
-from collections.abc import Callable, Iterator, Sequence
+from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any, Protocol
 
@@ -41,6 +40,7 @@ from cosim.errors import RunError
 from cosim.events import Actor
 from cosim.events.arrival import speed_plan, time_to_reach
 from cosim.footprints import Footprints
+from cosim.interrupts import Interrupted, Stops, handling_stops
 from cosim.locks import DirectoryLock
 from cosim.prepare import PreparedRun, prepare
 from cosim.results.plots import plot_run
@@ -67,6 +67,10 @@ from cosim.world.road_users import RoadUsers
 from cosim.world.scripted import ScriptedActors
 from cosim.world.sumo_bridge import GuiLaunch, SumoBridge, sumo_version
 from cosim.world.sumo_tools import SumoError
+
+GENERATING_DEMAND, STARTING_SUMO, RUNNING = "generating demand", "starting SUMO", "running"
+MEASURING, PLOTTING, WRITING = "measuring safety", "drawing the plots", "writing the summary"
+"""The phases of a run, as summary.json's ``phase`` names the one a run stopped in."""
 
 RUN_OUTPUTS = ("summary.json", "scenario.json", "trajectories.parquet", "neighbours.parquet",
                "paths.parquet", "poles.parquet", EVENTS_FILE, CONFLICTS_FILE,
@@ -214,6 +218,8 @@ class Simulation:
         self.reaction = (PedestrianReaction(reaction, scenario.step_length_s)
                          if reaction is not None else None)
         self._around: dict[str, RoadUsers] = {}
+        self._stops = Stops()
+        self._closed: str | None = None  # what ended a live view's run early
 
     # ------------------------------------------------------------------ run
 
@@ -221,25 +227,30 @@ class Simulation:
         """Run to the end (`Scenario.end_s`: `stop_at_s`, else `duration_s`); returns the
         summary (also written to summary.json).
 
-        Ctrl-C (SIGINT) or SIGTERM stops the run at the end of the current step: what was
-        recorded is written out and measured, and summary.json says `"complete": false`
-        with the reason. A second signal stops at once, without a summary.
+        Ctrl-C (SIGINT) or SIGTERM stops the run whatever it is doing (`cosim.interrupts`):
+        while it steps, at the end of the step; while it generates the demand or starts
+        SUMO, there and then (randomTrips ended, scratch directories removed); while it
+        draws the plots, there and then. What was recorded is written out and measured,
+        and summary.json says ``"complete": false`` with the `phase` and the reason. A
+        second signal stops at once, without a summary.
 
         Raises:
             InputError: the demand cannot be generated on this network, or another
                 process is writing the run directory (`cosim.locks.DirectoryLock`).
             RunError: SUMO failed during the run.
+            Interrupted: a signal came before the run directory was taken (nothing was
+                written).
         """
-        with DirectoryLock(self.run_dir):
-            return self._run()
+        with handling_stops() as stops:
+            self._stops = stops
+            with stops.deferred(), DirectoryLock(self.run_dir):
+                return self._run()
 
     def _run(self) -> dict[str, Any]:
         clear_outputs(self.run_dir)
         scenario = self.scenario
+        stops = self._stops
         wall_start = time.perf_counter()
-        self._announce("generating demand")
-        routes = generate_demand(scenario.demand, scenario.network, scenario.duration_s,
-                                 scenario.seed, self.run_dir / "demand", self.source)
         self._write_paths()
         self._write_poles()
         write_json(self.run_dir / "scenario.json", self.scenario.model_dump(mode="json"))
@@ -251,25 +262,31 @@ class Simulation:
         fd, sumo_log = private_tmp(self.run_dir / "sumo.log")  # SUMO writes it there
         os.close(fd)
         done = 0
-        stop: list[str] = []
         try:
-            self._announce("starting SUMO")
-            self._start(routes, steps, sumo_log)
-            self._announce("running")
-            with _stop_requests() as stop:
-                for step in range(steps):
-                    if stop:
-                        break
-                    try:
-                        self._step(step)
-                    except Exception as exc:
-                        if not self.bridge.connection_lost(exc):
-                            raise
-                        stop.append("closing the sumo-gui window")
-                        break
-                    done = step + 1
+            self._announce(GENERATING_DEMAND)
+            with stops.interruptible():
+                routes = generate_demand(scenario.demand, scenario.network,
+                                         scenario.duration_s, scenario.seed,
+                                         self.run_dir / "demand", self.source)
+            self._announce(STARTING_SUMO)
+            with stops.interruptible():
+                self._start(routes, steps, sumo_log)
+            self._announce(RUNNING)
+            for step in range(steps):
+                if stops.signal is not None:
+                    break
+                try:
+                    self._step(step)
+                except Exception as exc:
+                    if not self.bridge.connection_lost(exc):
+                        raise
+                    self._closed = "closing the sumo-gui window"
+                    break
+                done = step + 1
         except SumoError as exc:
             raise RunError(f"SUMO failed: {exc}") from None
+        except Interrupted:
+            pass  # recorded in stops: what was done is measured below
         finally:
             self.bridge.close()
             if sumo_log.exists() and sumo_log.stat().st_size:
@@ -281,15 +298,36 @@ class Simulation:
             self.log.close()
         sim_time = done * scenario.step_length_s
         wall = time.perf_counter() - wall_start
-        reason = f"interrupted by {stop[0]} at t = {sim_time:g} s" if stop else None
-        self._announce("measuring safety")
-        analysis = analyse(self.run_dir, self._facts(sim_time, wall, reason))
+        self._announce(MEASURING)
+        analysis = analyse(self.run_dir, self._facts(sim_time, wall))
         write_conflicts(self.run_dir, analysis.conflicts)
-        plot_run(self.run_dir)
-        self._announce("writing the summary")
-        summary = analysis.summary.to_json()
+        if self._stop_reason(sim_time) is None:
+            self._announce(PLOTTING)
+            with contextlib.suppress(Interrupted), stops.interruptible():
+                plot_run(self.run_dir)
+        self._announce(WRITING)
+        stop = self._stop_reason(sim_time)  # a signal may have come while measuring
+        summary = dataclasses.replace(
+            analysis.summary, complete=stop is None, reason=None if stop is None else stop[0],
+            phase=None if stop is None else stop[1]).to_json()
         write_json(self.run_dir / "summary.json", summary)
         return summary
+
+    def _stop_reason(self, sim_time_s: float) -> tuple[str, str | None] | None:
+        """Why the run stops short of its end, and in which phase: None if it does not."""
+        if self._closed is not None:
+            return f"interrupted by {self._closed} at t = {sim_time_s:g} s", RUNNING
+        stops = self._stops
+        if stops.signal is None:
+            return None
+        phase = stops.signal_phase or stops.phase or "preparing the run"
+        if phase == RUNNING:
+            where = f"at t = {sim_time_s:g} s"
+        elif phase in (MEASURING, PLOTTING, WRITING):
+            where = f"while {phase}, after the last step (t = {sim_time_s:g} s)"
+        else:
+            where = f"while {phase}, before the first step"
+        return f"interrupted by {stops.signal} {where}", phase
 
     def _start(self, routes: list[Path], steps: int, sumo_log: Path) -> None:
         """SUMO started with the demand, the scripted actors in it, the observers on."""
@@ -309,6 +347,7 @@ class Simulation:
             self.observers.append(ProgressWatch(self.progress, scenario.end_s))
 
     def _announce(self, what: str) -> None:
+        self._stops.phase = what
         if self.phase is not None:
             self.phase(what)
 
@@ -423,11 +462,13 @@ class Simulation:
 
     # ------------------------------------------------------------------ outputs
 
-    def _facts(self, sim_time_s: float, wall_s: float, reason: str | None) -> RunFacts:
+    def _facts(self, sim_time_s: float, wall_s: float) -> RunFacts:
         """What the run knows that its records do not hold."""
         scenario = self.scenario
+        stop = self._stop_reason(sim_time_s)
         return RunFacts(
-            complete=reason is None, reason=reason, scenario=scenario.name,
+            complete=stop is None, reason=None if stop is None else stop[0],
+            phase=None if stop is None else stop[1], scenario=scenario.name,
             seed=scenario.seed, sim_time_s=sim_time_s, duration_s=scenario.duration_s,
             wall_time_s=wall_s, real_time_factor=sim_time_s / wall_s if wall_s > 0 else None,
             cosim_version=__version__, sumo_version=sumo_version(),
@@ -463,32 +504,6 @@ class Simulation:
                 writer.append(("world", None, float(x), float(y), 2.0 * float(r)))
         finally:
             writer.close()
-
-
-@contextlib.contextmanager
-def _stop_requests() -> Iterator[list[str]]:
-    """While inside, SIGINT and SIGTERM ask for a stop instead of killing the process.
-
-    The name of the first signal is put in the yielded list, which the loop checks between
-    steps; a second signal raises KeyboardInterrupt at once. Outside the main thread
-    (where Python cannot handle signals) nothing is installed.
-    """
-    requested: list[str] = []
-    if threading.current_thread() is not threading.main_thread():
-        yield requested
-        return
-
-    def ask(signum: int, _frame: Any) -> None:
-        if requested:
-            raise KeyboardInterrupt
-        requested.append(signal.Signals(signum).name)
-
-    previous = {s: signal.signal(s, ask) for s in (signal.SIGINT, signal.SIGTERM)}
-    try:
-        yield requested
-    finally:
-        for sig, handler in previous.items():
-            signal.signal(sig, handler)
 
 
 def run_scenario(scenario: Scenario, run_dir: Path, *, source: Path | None = None,

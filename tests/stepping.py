@@ -3,7 +3,8 @@
 The child draws its progress bar as on a terminal (rich's ``TTY_COMPATIBLE``, and
 ``FORCE_COLOR`` for older releases of rich), so that its standard output says how far the
 run is: a simulated time above zero means the stepping loop has begun, where Ctrl-C,
-SIGTERM or a closed sumo-gui window stop the run at the end of a step.
+SIGTERM or a closed sumo-gui window stop the run at the end of a step; the bar's
+description names the phase the run is in (``generating demand``, ``measuring safety``).
 """
 
 from __future__ import annotations
@@ -13,6 +14,7 @@ import re
 import select
 import subprocess
 import sys
+import threading
 import time
 from collections.abc import Mapping
 from pathlib import Path
@@ -59,6 +61,32 @@ def wait_until_stepping(process: subprocess.Popen[str], past_s: float = 0.0,
                          f"{seen[-500:]!r}")
 
 
+def wait_for_text(process: subprocess.Popen[str], text: str, timeout_s: float = 120.0
+                  ) -> None:
+    """Read the child's standard output until `text` appears in it (a phase of the
+    progress bar's description, say).
+
+    Raises:
+        AssertionError: the child ended, or `timeout_s` [s] went by, before that.
+    """
+    assert process.stdout is not None
+    fd = process.stdout.fileno()
+    wanted = text.encode()
+    seen = b""
+    deadline = time.monotonic() + timeout_s
+    while (left := deadline - time.monotonic()) > 0.0:
+        readable, _, _ = select.select([fd], [], [], left)
+        if not readable:
+            break
+        chunk = os.read(fd, 65536)
+        if not chunk:
+            raise AssertionError(f"the run ended before {text!r}: {seen[-500:]!r}")
+        seen = seen[-2000:] + chunk
+        if wanted in seen:
+            return
+    raise AssertionError(f"no {text!r} within {timeout_s:g} s: {seen[-500:]!r}")
+
+
 def long_scenario(directory: Path, duration_s: float = 3000.0, name: str = "long") -> Path:
     """A scenario file on `tiny`: one cybercar looping from 1 s, with traffic, for
     `duration_s` (long enough by default to be stopped while it steps)."""
@@ -78,3 +106,70 @@ cybercars:
     depart_s: 1
 """)
     return path
+
+
+class Descendants:
+    """The processes a child started (its whole tree), as seen while it runs, so that a
+    test can check afterwards that none outlived it."""
+
+    def __init__(self, pid: int) -> None:
+        import psutil
+
+        self.root = psutil.Process(pid)
+        self.seen: dict[int, psutil.Process] = {}
+
+    def look(self) -> list[str]:
+        """Record the child's descendants now; returns their command lines."""
+        import psutil
+
+        lines = []
+        try:
+            children = self.root.children(recursive=True)
+        except psutil.Error:
+            return []
+        for process in children:
+            self.seen.setdefault(process.pid, process)
+            try:
+                lines.append(" ".join(process.cmdline()))
+            except psutil.Error:
+                continue
+        return lines
+
+    def wait_for(self, word: str, timeout_s: float = 120.0) -> None:
+        """Look until a descendant's command line has `word` (randomTrips.py, say).
+
+        Raises:
+            AssertionError: none did within `timeout_s` [s], or the child ended.
+        """
+        deadline = time.monotonic() + timeout_s
+        pause = threading.Event()
+        while time.monotonic() < deadline:
+            if any(word in line for line in self.look()):
+                return
+            if not self.root.is_running():
+                break
+            pause.wait(0.02)
+        raise AssertionError(f"no process running {word} under pid {self.root.pid}")
+
+    def alive(self, grace_s: float = 5.0) -> list[str]:
+        """The descendants seen that still run (zombies not counted) once `grace_s` [s]
+        went by for those that are ending (a process killed a moment ago, the
+        multiprocessing resource tracker seeing its sweep gone)."""
+        deadline = time.monotonic() + grace_s
+        pause = threading.Event()
+        while (left := self._running()) and time.monotonic() < deadline:
+            pause.wait(0.05)
+        return left
+
+    def _running(self) -> list[str]:
+        import psutil
+
+        left = []
+        for process in self.seen.values():
+            try:
+                if process.is_running() and process.status() != psutil.STATUS_ZOMBIE:
+                    left.append(f"{process.pid} {process.name()} ({process.status()}): "
+                                f"{' '.join(process.cmdline())}")
+            except psutil.Error:
+                continue
+        return left

@@ -137,8 +137,12 @@ class Summary:
     """summary.json of a run."""
 
     complete: bool
-    """The run reached its end (False: interrupted, see `reason`)."""
+    """The run reached its end and wrote every output (False: interrupted, see `reason`)."""
     reason: str | None
+    """Why it did not: ``interrupted by SIGINT at t = 12.5 s``, say (None if complete)."""
+    phase: str | None
+    """What it was doing then: ``generating demand``, ``starting SUMO``, ``running``,
+    ``measuring safety`` or ``drawing the plots`` (None if complete)."""
     scenario: str
     seed: int
     sim_time_s: float

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import math
+import sys
 from pathlib import Path
 from typing import Any
 
@@ -19,9 +20,10 @@ from rich.progress import (
 
 from cosim import argtypes
 from cosim.errors import InputError
+from cosim.interrupts import EXIT_INTERRUPTED
 from cosim.sweep.plan import parse_seeds, parse_sets
 from cosim.sweep.run import SweepResult, run_sweep
-from cosim.sweep.worker import FAILED, OK, SKIPPED_DONE, RunOutcome
+from cosim.sweep.worker import FAILED, INTERRUPTED, NOT_RUN, OK, SKIPPED_DONE, RunOutcome
 
 USAGE = ("cosim sweep SCENARIO --seeds SEEDS [--set KEY=V1,V2 ...] [--duration S] "
          "[--workers N] [--scheduler tcp://HOST:PORT] --out DIR")
@@ -44,8 +46,12 @@ With --scheduler the runs go to a Dask distributed cluster; start its workers wi
 thread each (dask worker tcp://HOST:PORT --nthreads 1), since libsumo runs one simulation
 per process, with cosim installed and DIR and the scenario's files at the same paths.
 
+Ctrl-C or SIGTERM stops the sweep: the runs under way stop as cosim run does, results.csv
+and summary.md are written for what finished (the rest: interrupted or not-run), and
+rerunning the same command finishes it.
+
 Exit codes: 0 every run done, 1 some run failed (the others are still summarised), 2 bad
-input (nothing was run)."""
+input (nothing was run), 130 interrupted."""
 
 
 def _seeds_arg(text: str) -> list[int]:
@@ -90,7 +96,8 @@ def add_parser(sub: Any) -> None:
 
 
 def cmd_sweep(args: argparse.Namespace, console: Console) -> int:
-    """Handler of `cosim sweep`: 0 every run done, 1 some failed; raises InputError."""
+    """Handler of `cosim sweep`: 0 every run done, 1 some failed, 130 interrupted; raises
+    InputError."""
     sets = parse_sets(args.sets)
     seeds: list[int] = args.seeds
     if console.is_terminal:
@@ -119,7 +126,9 @@ def cmd_sweep(args: argparse.Namespace, console: Console) -> int:
         result = run_sweep(args.scenario, seeds, sets, args.out, workers=args.workers,
                            scheduler=args.scheduler, progress=log, stop_at_s=args.duration)
     _print_result(console, result)
-    return 1 if result.failed else 0
+    if result.interrupted is not None:
+        return EXIT_INTERRUPTED
+    return 1 if result.failed or result.unfinished else 0
 
 
 def _print_result(console: Console, result: SweepResult) -> None:
@@ -140,3 +149,9 @@ def _print_result(console: Console, result: SweepResult) -> None:
     console.print(f"results in {result.results_csv} and {result.summary_md}; "
                   f"{len(result.plots)} plot(s) in {result.out_dir / 'plots'}",
                   markup=False, highlight=False)
+    if result.interrupted is not None:
+        stopped = sum(o.status == INTERRUPTED for o in result.outcomes)
+        never = sum(o.status == NOT_RUN for o in result.outcomes)
+        sys.stderr.write(f"interrupted by {result.interrupted}: {stopped} run(s) stopped "
+                         f"part-way, {never} not run; run the same command again to finish "
+                         "the sweep\n")

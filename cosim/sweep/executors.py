@@ -27,14 +27,21 @@ import signal
 import sys
 import time
 from collections.abc import Callable, Sequence
-from concurrent.futures import Future, ProcessPoolExecutor, as_completed
+from concurrent.futures import (
+    FIRST_COMPLETED,
+    Future,
+    ProcessPoolExecutor,
+    as_completed,
+    wait,
+)
 from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass
 from typing import Any, Protocol
 
 from cosim.errors import InputError, RunError
+from cosim.interrupts import STOP_SIGNALS
 from cosim.sweep.plan import RunSpec
-from cosim.sweep.worker import RunOutcome, execute, failed_outcome, one_line
+from cosim.sweep.worker import RunOutcome, execute, failed_outcome, one_line, stop_asked
 
 MAX_TASKS_PER_CHILD = 25
 """Runs a local worker process does, at most, before the pool is replaced by a fresh one."""
@@ -44,9 +51,9 @@ DASK_WORKER_WAIT_S = 60.0
 """How long to wait for a first Dask worker to join the scheduler [s]."""
 DEATHS_BEFORE_GIVING_UP = 3
 """Worker processes dying in a row, without finishing a run, that end a local sweep."""
-STOP_GRACE_S = 10.0
-"""How long an interrupted sweep's workers have to end their runs before they are killed
-[s]."""
+STOP_GRACE_S = 30.0
+"""How long an interrupted sweep's workers have to stop their runs (measure what was
+recorded, write the summary) before they are killed [s]."""
 PR_SET_PDEATHSIG = 1
 """prctl option: the signal a process gets when its parent dies (linux/prctl.h)."""
 
@@ -127,13 +134,22 @@ class ProcessPool:
         the number of runs reported)."""
         pool = ProcessPoolExecutor(max_workers=max(1, min(workers, len(specs))),
                                    mp_context=multiprocessing.get_context("spawn"),
-                                   initializer=_die_with_parent)
+                                   initializer=_start_worker)
         broken: list[RunSpec] = []
         finished = 0
+        futures: dict[Future[RunOutcome], RunSpec] = {}
+        seen: set[Future[RunOutcome]] = set()
         try:
-            futures: dict[Future[RunOutcome], RunSpec] = {
-                pool.submit(self.fn, spec): spec for spec in specs}
+            # the workers start in submit: started with the stop signals blocked, they hold
+            # back one that comes before they can handle it (`_start_worker`)
+            previous = signal.pthread_sigmask(signal.SIG_BLOCK, STOP_SIGNALS)
+            try:
+                for spec in specs:
+                    futures[pool.submit(self.fn, spec)] = spec
+            finally:
+                signal.pthread_sigmask(signal.SIG_SETMASK, previous)
             for future in as_completed(futures):
+                seen.add(future)
                 spec = futures[future]
                 try:
                     outcome = future.result()
@@ -145,16 +161,18 @@ class ProcessPool:
                 finished += 1
                 report(outcome)
         except BaseException:
-            _stop(pool)
+            _stop(pool, [f for f in futures if f not in seen], report)
             raise
         pool.shutdown(wait=True)
         return broken, finished
 
 
-def _stop(pool: ProcessPoolExecutor) -> None:
-    """Cancel what has not started and end the worker processes (interrupted sweep).
-
-    A run cut short has no summary.json (it is written last), so the next sweep redoes it.
+def _stop(pool: ProcessPoolExecutor, unseen: Sequence[Future[RunOutcome]],
+          report: Report) -> None:
+    """End an interrupted round: cancel the runs not started, ask the workers to stop
+    (SIGTERM: each stops its run as `cosim run` does, writing a summary.json that says
+    ``complete: false``, and starts no other), report the outcomes of the `unseen` runs
+    they hand back within `STOP_GRACE_S`, and kill what is still alive then.
     """
     # the pool forgets its processes on shutdown: take them first
     processes = list((getattr(pool, "_processes", None) or {}).values())
@@ -163,6 +181,14 @@ def _stop(pool: ProcessPoolExecutor) -> None:
         if process.is_alive():
             process.terminate()
     deadline = time.monotonic() + STOP_GRACE_S
+    # the pool cancels what has not started in its own thread, and a future cancelled so
+    # wakes no `wait`: poll until every future is done or cancelled
+    while (not all(future.done() for future in unseen)
+           and (left := deadline - time.monotonic()) > 0.0):
+        wait(unseen, timeout=min(left, 0.1), return_when=FIRST_COMPLETED)
+    for future in unseen:
+        if future.done() and not future.cancelled() and future.exception() is None:
+            report(future.result())
     for process in processes:
         process.join(max(deadline - time.monotonic(), 0.0))
         if process.is_alive():
@@ -170,18 +196,29 @@ def _stop(pool: ProcessPoolExecutor) -> None:
             process.join()
 
 
-def _die_with_parent() -> None:
-    """Worker initializer: the worker is killed when the sweep process dies, however it
-    dies (Linux `PR_SET_PDEATHSIG`), so that no worker outlives its sweep and goes on
-    writing into its directory. Its run is left without a summary.json, so resuming the
-    sweep runs it again. (A sweep that is interrupted, not killed, ends its workers itself:
-    `_stop`.)"""
-    if not sys.platform.startswith("linux"):
-        return
-    libc = ctypes.CDLL(None, use_errno=True)
-    libc.prctl(PR_SET_PDEATHSIG, signal.SIGKILL)
-    if os.getppid() == 1:  # the parent died before the call
-        os._exit(1)
+def _start_worker() -> None:
+    """Worker initializer.
+
+    - The worker is killed when the sweep process dies, however it dies (Linux
+      `PR_SET_PDEATHSIG`), so that no worker outlives its sweep and goes on writing into
+      its directory; its run is left without a summary.json, so resuming the sweep runs
+      it again.
+    - It leaves the terminal's process group, so that Ctrl-C reaches the sweep alone: the
+      sweep asks its workers to stop (`_stop`), once each.
+    - The stop signals are blocked until it can handle them (it starts with them blocked).
+    - SIGTERM between runs marks it stopping (`cosim.sweep.worker.stop_asked`): it starts
+      no other run. During a run, the run handles it.
+    """
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, stop_asked)
+    if sys.platform.startswith("linux"):
+        os.setpgid(0, 0)
+        libc = ctypes.CDLL(None, use_errno=True)
+        libc.prctl(PR_SET_PDEATHSIG, signal.SIGKILL)
+        if os.getppid() == 1:  # the parent died before the call
+            os._exit(1)
+    # started with them blocked (`ProcessPool._round`): one sent meanwhile comes now
+    signal.pthread_sigmask(signal.SIG_UNBLOCK, STOP_SIGNALS)
 
 
 @dataclass(frozen=True)

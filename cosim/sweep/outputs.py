@@ -5,7 +5,8 @@ Outputs in ``OUT``, each written atomically (a private temporary file renamed ov
 
 - ``results.csv``: one row per run, in plan order (variant, then seed): ``variant`` (its
   readable name), one column per ``--set`` field path (its value), ``seed``, ``status``
-  (ok, skipped-done, failed), ``error``, ``run_dir`` (``runs/<directory>/seed-<n>``),
+  (ok, skipped-done, failed; interrupted and not-run in a sweep stopped by a signal),
+  ``error``, ``run_dir`` (``runs/<directory>/seed-<n>``),
   ``wall_time_s``, then the run metrics in alphabetical order (see `run_metrics`).
   Everything but ``wall_time_s`` (and ``status``, ``ok`` on the run that made a result and
   ``skipped-done`` on later ones) depends only on the runs' summary.json files, whatever
@@ -33,7 +34,7 @@ from cosim.results.writer import write_json, write_text
 from cosim.sweep.aggregate import Aggregate, Variant, aggregate
 from cosim.sweep.plan import RunSpec
 from cosim.sweep.variants import scalar_text
-from cosim.sweep.worker import FAILED, RunOutcome
+from cosim.sweep.worker import FAILED, INTERRUPTED, NOT_RUN, OK, SKIPPED_DONE, RunOutcome
 
 HEADLINE_METRICS = (
     "collisions",
@@ -125,7 +126,6 @@ def summary_md(scenario: Path, seeds: Sequence[int], sets: Sequence[tuple[str, S
                outcomes: Sequence[RunOutcome], numbers: Aggregate) -> str:
     """The text of summary.md: the sweep, then a table of statistics per variant."""
     name = next((o.summary.get("scenario") for o in outcomes if o.summary), None)
-    done = sum(o.status != FAILED for o in outcomes)
     lines = [f"# Sweep of {name or scenario.stem}", "",
              f"- scenario: `{scenario}`",
              f"- seeds: {_seed_ranges(seeds)} ({len(seeds)})"]
@@ -138,8 +138,12 @@ def summary_md(scenario: Path, seeds: Sequence[int], sets: Sequence[tuple[str, S
     stop = outcomes[0].spec.stop_at_s if outcomes else None
     if stop is not None:
         lines.append(f"- every run stopped at {stop:g} s (--duration)")
+    lines += [f"- runs: {len(outcomes)}, " + _counts(outcomes)]
+    unfinished = sum(o.status in (INTERRUPTED, NOT_RUN) for o in outcomes)
+    if unfinished:
+        lines.append(f"- **the sweep was interrupted**: {unfinished} run(s) not finished; "
+                     "run the same command again to finish them")
     lines += [
-        f"- runs: {len(outcomes)}, {done} done, {len(outcomes) - done} failed",
         "- metrics: per run, aggregated over its cybercars: the sum of counts (collisions, "
         "conflicts, emergency stops, poles), the minimum of minima, the maximum of maxima, "
         "the mean of the rest (`completed`: the fraction of cybercars that completed)",
@@ -151,16 +155,26 @@ def summary_md(scenario: Path, seeds: Sequence[int], sets: Sequence[tuple[str, S
     return "\n".join(lines) + "\n"
 
 
+def _counts(outcomes: Sequence[RunOutcome]) -> str:
+    """``3 done, 1 failed``: the runs done, then those of each other status there is."""
+    done = sum(o.status in (OK, SKIPPED_DONE) for o in outcomes)
+    parts = [f"{done} done"]
+    for status in (FAILED, INTERRUPTED, NOT_RUN):
+        n = sum(o.status == status for o in outcomes)
+        if n or status == FAILED:
+            parts.append(f"{n} {status}")
+    return ", ".join(parts)
+
+
 def _variant_section(variant: Variant, metrics: Sequence[str]) -> list[str]:
     spec = variant.runs[0].spec
-    failed = [o for o in variant.runs if o.status == FAILED]
+    failed = [o for o in variant.runs if o.status not in (OK, SKIPPED_DONE)]
     title = (", ".join(f"{k} = {scalar_text(v)}" for k, v in spec.params)
              if spec.params else "base")
     lines = ["", f"## {title}", "",
-             f"Runs in `runs/{spec.variant}/`: {len(variant.runs) - len(failed)} done, "
-             f"{len(failed)} failed.", ""]
+             f"Runs in `runs/{spec.variant}/`: {_counts(variant.runs)}.", ""]
     for outcome in failed:
-        lines.append(f"- failed: seed {outcome.spec.seed}: {outcome.error}")
+        lines.append(f"- {outcome.status}: seed {outcome.spec.seed}: {outcome.error}")
     if failed:
         lines.append("")
     lines += ["| metric | n | mean | 95 % CI | min | max |",

@@ -9,12 +9,20 @@ from pathlib import Path
 from typing import Any
 
 from cosim.errors import InputError
+from cosim.interrupts import Interrupted, Stops, handling_stops
 from cosim.locks import DirectoryLock
 from cosim.paths import check_output_dir
 from cosim.sweep.executors import executor_for
 from cosim.sweep.outputs import write_outputs, write_variants
 from cosim.sweep.plan import RunSpec, plan_runs
-from cosim.sweep.worker import FAILED, RunOutcome, already_done
+from cosim.sweep.worker import (
+    FAILED,
+    INTERRUPTED,
+    NOT_RUN,
+    RunOutcome,
+    already_done,
+    unfinished_outcome,
+)
 
 ProgressCallback = Callable[[RunOutcome, int, int], None]
 """Called after each run with (its outcome, runs finished, runs in all)."""
@@ -35,6 +43,8 @@ class SweepResult:
     plots: list[Path]
     wall_time_s: float
     notes: list[str] = field(default_factory=list)
+    interrupted: str | None = None
+    """The signal that stopped the sweep (``SIGINT``, ``SIGTERM``), None if none did."""
 
     def count(self, status: str) -> int:
         """Runs with this status."""
@@ -44,6 +54,11 @@ class SweepResult:
     def failed(self) -> list[RunOutcome]:
         """The failed runs."""
         return [o for o in self.outcomes if o.status == FAILED]
+
+    @property
+    def unfinished(self) -> list[RunOutcome]:
+        """The runs not finished: interrupted part-way, or never started."""
+        return [o for o in self.outcomes if o.status in (INTERRUPTED, NOT_RUN)]
 
     @property
     def variants(self) -> int:
@@ -69,24 +84,33 @@ def run_sweep(scenario_path: str | Path, seeds: Sequence[int],
         stop_at_s: stop every run at this time [s] (``--duration``; the scenario's
             ``stop_at_s``); None: as the scenario says.
 
+    Ctrl-C (SIGINT) or SIGTERM while the runs run stops the sweep: the runs not started
+    are cancelled, those under way stop as `cosim run` does (their summary.json says
+    ``complete: false``), and results.csv and summary.md are written for what finished,
+    the rest marked `INTERRUPTED` or `NOT_RUN` (`SweepResult.interrupted` names the
+    signal). Running the same sweep again completes it.
+
     Raises:
         InputError: bad scenario, seeds, --set, --duration, --workers, --scheduler or
             --out; nothing has been run then.
         RunError: the Dask cluster cannot be used.
+        Interrupted: a signal came before the sweep took its directory (nothing written).
     """
     start = time.perf_counter()
-    if workers < 1:
-        raise InputError(f"expected at least 1 worker, got {workers}", field="--workers")
-    out = check_output_dir(Path(out_dir), "--out").resolve()
-    specs = plan_runs(scenario_path, seeds, sets, out, stop_at_s)
-    with DirectoryLock(out, "--out"):
-        return _sweep(specs, out, sets, workers, scheduler, progress, start)
+    with handling_stops() as stops:
+        stops.phase = "planning the sweep"
+        if workers < 1:
+            raise InputError(f"expected at least 1 worker, got {workers}", field="--workers")
+        out = check_output_dir(Path(out_dir), "--out").resolve()
+        specs = plan_runs(scenario_path, seeds, sets, out, stop_at_s)
+        with stops.deferred(), DirectoryLock(out, "--out"):
+            return _sweep(specs, out, sets, workers, scheduler, progress, start, stops)
 
 
 def _sweep(specs: list[RunSpec], out: Path, sets: Sequence[tuple[str, Sequence[Any]]],
            workers: int, scheduler: str | None, progress: ProgressCallback | None,
-           start: float) -> SweepResult:
-    """The sweep, its directory locked."""
+           start: float, stops: Stops) -> SweepResult:
+    """The sweep, its directory locked (signals deferred but while the runs run)."""
     try:
         write_variants(specs)
     except OSError as exc:
@@ -105,7 +129,20 @@ def _sweep(specs: list[RunSpec], out: Path, sets: Sequence[tuple[str, Sequence[A
             pending.append(spec)
         else:
             report(done)
-    notes = executor_for(workers, scheduler).run(pending, report) if pending else []
+    notes: list[str] = []
+    since = time.time()
+    stops.phase = "running"
+    try:
+        with stops.interruptible():
+            if pending:
+                notes = executor_for(workers, scheduler).run(pending, report)
+    except Interrupted:
+        pass
+    if stops.signal is not None:
+        for spec in specs:
+            if spec not in outcomes:
+                outcomes[spec] = unfinished_outcome(spec, stops.signal, since)
+    stops.phase = "writing the outputs"
     in_order = [outcomes[spec] for spec in specs]
     scenario, swept = specs[0].scenario, sorted({s.seed for s in specs})
     plots = write_outputs(out, scenario, swept, sets, in_order)
@@ -113,4 +150,4 @@ def _sweep(specs: list[RunSpec], out: Path, sets: Sequence[tuple[str, Sequence[A
         scenario=scenario, seeds=swept, sets=[(key, list(values)) for key, values in sets],
         outcomes=in_order, out_dir=out, results_csv=out / "results.csv",
         summary_md=out / "summary.md", plots=plots, wall_time_s=time.perf_counter() - start,
-        notes=notes)
+        notes=notes, interrupted=stops.signal)

@@ -7,21 +7,35 @@ Dask worker with several threads still runs one simulation at a time.
 from __future__ import annotations
 
 import json
+import signal
 import threading
 import time
 from collections.abc import Mapping
 from dataclasses import dataclass
+from types import FrameType
 from typing import Any
 
 from cosim.errors import InputError, RunError
+from cosim.interrupts import Interrupted, handling_stops
 from cosim.sweep.checks import inputs_digest
 from cosim.sweep.plan import RunSpec
 
 OK, SKIPPED_DONE, FAILED = "ok", "skipped-done", "failed"
 """Statuses of a run: made now, found complete from an earlier sweep, failed."""
+INTERRUPTED, NOT_RUN = "interrupted", "not-run"
+"""Statuses of the runs an interrupted sweep did not finish: stopped part-way (its
+summary.json says ``complete: false``), never started. Resuming the sweep runs both."""
 
 _PROCESS_LOCK = threading.Lock()
 """One simulation at a time in a process (libsumo), even in a multi-threaded Dask worker."""
+_stopping: list[str] = []
+"""The stop signal this worker process got, if any: it then starts no other run."""
+
+
+def stop_asked(signum: int, _frame: FrameType | None = None) -> None:
+    """Signal handler of a local worker between runs: its sweep is stopping (see
+    `cosim.sweep.executors`), so it starts no other run."""
+    _stopping.append(signal.Signals(signum).name)
 
 
 @dataclass(frozen=True)
@@ -30,8 +44,8 @@ class RunOutcome:
 
     Attributes:
         spec: the run.
-        status: `OK`, `SKIPPED_DONE` or `FAILED`.
-        error: the one-line error of a failed run.
+        status: `OK`, `SKIPPED_DONE`, `FAILED`, `INTERRUPTED` or `NOT_RUN`.
+        error: the one-line error of a failed run, why one was interrupted or not run.
         wall_time_s: the run's own wall time (from its summary.json), or the time the failed
             attempt took.
         summary: the run's summary.json, as read back from the file (None if it failed).
@@ -78,6 +92,22 @@ def already_done(spec: RunSpec) -> RunOutcome | None:
     return RunOutcome(spec, SKIPPED_DONE, None, _wall(summary), summary)
 
 
+def unfinished_outcome(spec: RunSpec, signal_name: str, since: float) -> RunOutcome:
+    """What became of a run that an interrupted sweep did not see finish: `INTERRUPTED`
+    if its directory holds a summary.json saying ``complete: false`` written since
+    `since` (a `time.time`: by this sweep's attempt), else `NOT_RUN`."""
+    path = spec.run_dir / "summary.json"
+    try:
+        fresh = path.stat().st_mtime >= since
+        summary = json.loads(path.read_text(encoding="utf-8")) if fresh else None
+    except (OSError, ValueError):
+        summary = None
+    if isinstance(summary, dict) and summary.get("complete") is False:
+        return RunOutcome(spec, INTERRUPTED, one_line(str(summary.get("reason"))),
+                          _wall(summary))
+    return RunOutcome(spec, NOT_RUN, f"not run: the sweep was interrupted by {signal_name}")
+
+
 def _wall(summary: Mapping[str, Any]) -> float | None:
     value = summary.get("wall_time_s")
     return float(value) if isinstance(value, int | float) else None
@@ -88,28 +118,37 @@ def execute(spec: RunSpec) -> RunOutcome:
 
     A run directory with a complete summary.json of the same inputs is not run again
     (`SKIPPED_DONE`). Bad input, a failed run and any other exception give a `FAILED`
-    outcome with a one-line message.
+    outcome with a one-line message; a run stopped by a signal, `INTERRUPTED`.
     """
-    with _PROCESS_LOCK:
+    with _PROCESS_LOCK, handling_stops() as stops:
         start = time.perf_counter()
         try:
+            if _stopping:
+                return RunOutcome(spec, NOT_RUN,
+                                  f"not run: the sweep was interrupted by {_stopping[0]}")
             done = already_done(spec)
             if done is not None:
                 return done
             from cosim.scenario import load_scenario
             from cosim.simulation import run_scenario
 
+            stops.phase = "preparing the run"
             scenario = load_scenario(spec.scenario, spec.overrides)
             run_scenario(scenario, spec.run_dir, source=spec.scenario)
             summary = json.loads((spec.run_dir / "summary.json").read_text(encoding="utf-8"))
             if summary.get("complete") is not True:  # stopped by a signal
-                return RunOutcome(spec, FAILED, one_line(str(summary.get("reason"))),
+                return RunOutcome(spec, INTERRUPTED, one_line(str(summary.get("reason"))),
                                   _wall(summary))
             return RunOutcome(spec, OK, None, _wall(summary), summary)
+        except Interrupted as exc:  # before the run took its directory: nothing written
+            return RunOutcome(spec, NOT_RUN, f"not run: {exc}")
         except InputError as exc:
             error = exc.one_line()
         except RunError as exc:
             error = one_line(str(exc)) or "the run failed"
         except Exception as exc:
             error = one_line(f"{type(exc).__name__}: {exc}")
+        finally:
+            if stops.signal is not None:
+                _stopping.append(stops.signal)
         return RunOutcome(spec, FAILED, error, time.perf_counter() - start)

@@ -11,7 +11,6 @@ from __future__ import annotations
 
 import os
 import re
-import subprocess
 import sys
 from dataclasses import dataclass
 from pathlib import Path
@@ -23,6 +22,7 @@ from cosim.errors import InputError
 from cosim.paths import private_directory, sumo_safe_path
 from cosim.results.writer import write_text
 from cosim.scenario import DemandSpec
+from cosim.world.sumo_tools import run_tool
 
 _HEADER = re.compile(r"<!-- generated on .*?-->\s*", re.DOTALL)
 
@@ -99,8 +99,7 @@ def _random_trips(net_file: Path, out: Path, mode: _Mode, rate: float, duration_
         "--insertion-rate", repr(rate), "--random-depart", "--prefix", mode.prefix,
         "--min-distance", repr(mode.min_distance_m), *mode.args,
     ]
-    done = subprocess.run(cmd, cwd=out.parent, env=sumo_environment(), capture_output=True,
-                          text=True, check=False)
+    done = run_tool(cmd, cwd=out.parent, env=sumo_environment())
     if done.returncode != 0 or not out.is_file():
         lines = [ln for ln in (done.stderr + done.stdout).splitlines() if ln.strip()]
         reason = lines[-1] if lines else f"exit code {done.returncode}"

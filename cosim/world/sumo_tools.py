@@ -4,7 +4,12 @@ and the live view (sumo-gui) need, and what the bridge raises. No libsumo in her
 
 from __future__ import annotations
 
+import contextlib
+import os
 import shutil
+import signal
+import subprocess
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 
 import sumo
@@ -27,3 +32,32 @@ def sumo_binary(name: str) -> str:
     if found is None:
         raise SumoError(f"{name} not found (pip install eclipse-sumo)")
     return found
+
+
+def run_tool(cmd: Sequence[str], *, cwd: Path, env: Mapping[str, str] | None = None
+             ) -> subprocess.CompletedProcess[str]:
+    """Run one of SUMO's programs or tools to its end, its output captured as text.
+
+    The program runs in a process group of its own, so that when anything interrupts the
+    wait (`cosim.interrupts.Interrupted`, KeyboardInterrupt) the program and every process
+    it started (randomTrips starts duarouter) are killed and reaped before the exception
+    goes on: nothing is left running. It also keeps the terminal's Ctrl-C, which goes to
+    cosim alone.
+    """
+    with subprocess.Popen(list(cmd), cwd=cwd, env=None if env is None else dict(env),
+                          stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                          start_new_session=True) as process:
+        try:
+            out, err = process.communicate()
+        except BaseException:
+            _kill_group(process)
+            raise
+    return subprocess.CompletedProcess(process.args, process.returncode, out, err)
+
+
+def _kill_group(process: subprocess.Popen[str]) -> None:
+    """SIGKILL to the process group that `process` leads (it has not been reaped yet, so
+    the group's id is still its own), and `process` reaped."""
+    with contextlib.suppress(ProcessLookupError, PermissionError):
+        os.killpg(process.pid, signal.SIGKILL)
+    process.wait()
