@@ -27,6 +27,7 @@ from rich.table import Table
 from cosim import __version__, argtypes, osm_import, poles_cli, sweep
 from cosim.errors import InputError, RunError
 from cosim.interrupts import EXIT_INTERRUPTED, Interrupted, handling_stops, set_phase
+from cosim.paths import check_output_file
 from cosim.results.formatting import format_value
 
 if TYPE_CHECKING:
@@ -131,7 +132,12 @@ def _load_run(args: argparse.Namespace) -> Scenario:
         raise InputError(f"{args.duration:g} s is longer than the scenario's duration_s "
                          f"({scenario.duration_s:g} s): --duration stops a run early; to "
                          "make it longer, change duration_s", field="--duration")
-    return load_scenario(args.scenario, {**overrides, "stop_at_s": args.duration})
+    try:
+        return load_scenario(args.scenario, {**overrides, "stop_at_s": args.duration})
+    except InputError as exc:
+        if exc.field != "stop_at_s":
+            raise
+        raise InputError(exc.message, field="--duration") from None  # not the file's
 
 
 def _cmd_run(args: argparse.Namespace, console: Console) -> int:
@@ -182,6 +188,8 @@ def _gui_options(args: argparse.Namespace, scenario: Scenario) -> GuiOptions | N
     if args.follow is not None and args.follow not in ids:
         raise InputError(f"no cybercar {args.follow!r} to follow (the scenario has "
                          f"{', '.join(ids)})", field="--follow")
+    if args.screenshot is not None:
+        check_output_file(args.screenshot, "--screenshot")
     return GuiOptions(follow=args.follow, delay_ms=args.delay, screenshot=args.screenshot)
 
 
@@ -289,6 +297,8 @@ def _cmd_analyse(args: argparse.Namespace, console: Console) -> int:
 def _cmd_report(args: argparse.Namespace, console: Console) -> int:
     from cosim.results.report import write_report
 
+    if args.out is not None:
+        check_output_file(args.out, "--out")
     page = write_report(args.directory, args.out)
     console.print(f"report in {page}")
     return EXIT_OK
@@ -297,6 +307,7 @@ def _cmd_report(args: argparse.Namespace, console: Console) -> int:
 def _cmd_replay(args: argparse.Namespace, console: Console) -> int:
     from cosim.results.replay import ReplayOptions, replay
 
+    check_output_file(args.out, "--out")
     options = ReplayOptions(cybercar=args.cybercar, start_s=args.start, end_s=args.end,
                             speed=args.speed, fps=int(args.fps), view_m=args.view)
     if console.is_terminal:

@@ -91,6 +91,10 @@ CYBERCAR_TYPES = """\
 
 STARTER_DEMAND = {"pedestrians_per_hour": 600, "vehicles_per_hour": 200,
                   "bicycles_per_hour": 30}
+"""The starter scenario's background traffic, where the network carries each mode."""
+DEMAND_CLASSES = {"pedestrians_per_hour": "pedestrian", "vehicles_per_hour": "passenger",
+                  "bicycles_per_hour": "bicycle"}
+"""The SUMO class each mode of the demand travels as."""
 
 
 @dataclass(frozen=True)
@@ -107,6 +111,9 @@ class ImportResult:
     pole_count: int
     route: tuple[str, str]
     """The starter scenario's (from_edge, to_edge)."""
+    no_traffic: tuple[str, ...] = ()
+    """The modes of the demand that no edge of the network carries (left at 0 in the
+    starter scenario): ``vehicles_per_hour``, say, on a pedestrian zone."""
     phases_s: dict[str, float] = field(default_factory=dict, compare=False)
     """Wall time of each phase [s], in order: netconvert, network, poles, scenario."""
 
@@ -292,8 +299,11 @@ def _finish(net_file: Path, out_dir: Path, name: str, spacing_m: float, seed: in
         drawn = _starter_route(network, poles, seed)
         route = (drawn.from_edge, drawn.to_edge)
         scenario = out_dir / f"{name}.yaml"
+        carried = {mode: any(e.allows(vclass) for e in network.net.getEdges(withInternal=False))
+                   for mode, vclass in DEMAND_CLASSES.items()}
+        demand = {mode: rate if carried[mode] else 0 for mode, rate in STARTER_DEMAND.items()}
         _write_scenario(scenario, name, route, seed,
-                        starter_duration_s(drawn.planned.message.length_m))
+                        starter_duration_s(drawn.planned.message.length_m), demand)
         starter = load_scenario(scenario)  # what a user runs first must work
         prepare(starter, scenario)
     all_edges = network.net.getEdges(withInternal=True)
@@ -304,7 +314,8 @@ def _finish(net_file: Path, out_dir: Path, name: str, spacing_m: float, seed: in
         edges=sum(e.getFunction() == "" for e in all_edges), lanes_km=lanes_km,
         crossings=sum(e.getFunction() == "crossing" for e in all_edges),
         traffic_lights=len(network.net.getTrafficLights()), pole_count=len(poles),
-        route=route, phases_s=phases)
+        route=route, no_traffic=tuple(m for m, ok in carried.items() if not ok),
+        phases_s=phases)
 
 
 STARTER_LENGTHS_M = ((600.0, 1500.0), (200.0, 5000.0))
@@ -357,8 +368,8 @@ def starter_duration_s(path_length_m: float) -> float:
 
 
 def _write_scenario(path: Path, name: str, route: tuple[str, str], seed: int,
-                    duration_s: float) -> None:
-    demand = "\n".join(f"  {k}: {v}" for k, v in STARTER_DEMAND.items())
+                    duration_s: float, rates: dict[str, int]) -> None:
+    demand = "\n".join(f"  {k}: {v}" for k, v in rates.items())
     path.write_text(f"""\
 # A starter scenario for {name}, written by `cosim network import-osm`: one cybercar
 # across the network among some traffic. Run it with: cosim run {path.name}
@@ -406,6 +417,8 @@ def _cmd_import_osm(args: argparse.Namespace, console: Console) -> int:
         f"{result.poles}: {result.pole_count} poles\n"
         f"{result.scenario}: a starter scenario, one cybercar from {result.route[0]} to "
         f"{result.route[1]} (cosim run {result.scenario})\n"
-        "wall time: " + ", ".join(f"{phase} {seconds:.1f} s"
+        + "".join(f"note: no edge of the network carries {m.removesuffix('_per_hour')}: "
+                  f"{m} is 0 in the starter scenario\n" for m in result.no_traffic)
+        + "wall time: " + ", ".join(f"{phase} {seconds:.1f} s"
                                   for phase, seconds in result.phases_s.items()))
     return 0

@@ -24,7 +24,8 @@ from pathlib import Path
 
 from cosim.errors import InputError, RunError
 
-__all__ = ["check_output_dir", "is_sumo_safe", "private_directory", "sumo_safe_path"]
+__all__ = ["check_output_dir", "check_output_file", "is_sumo_safe", "private_directory",
+           "sumo_safe_path"]
 
 _SUMO_SAFE = re.compile(r"[A-Za-z0-9_./+=@%~-]+")
 """Characters of a path that SUMO's option parser takes as they are (no comma, no space)."""
@@ -86,18 +87,44 @@ def check_output_dir(path: Path, option: str) -> Path:
         InputError: control characters (newline, tab, ...), bytes that are not UTF-8, or a
             file (not a directory) at the path or at one of its parents.
     """
-    text = str(path)
-    if _CONTROL.search(text):
-        raise InputError(f"{text!r} has control characters (newline, tab, ...): choose a "
-                         "directory name without them", field=option)
-    try:
-        text.encode("utf-8")
-    except UnicodeEncodeError:
-        raise InputError(f"{text!r} is not valid UTF-8: choose a directory name that is",
-                         field=option) from None
+    _check_name(path, option, "directory")
     for part in (path, *path.parents):
         if part.exists():
             if not part.is_dir():
                 raise InputError(f"{part} is a file, not a directory", field=option)
             break
     return path
+
+
+def check_output_file(path: Path, option: str) -> Path:
+    """`path` as an output file (a page, a picture, a layout), its directory created, or a
+    one-line refusal naming the `option`.
+
+    Raises:
+        InputError: control characters or bytes that are not UTF-8 in the name, a
+            directory at the path, or a directory that cannot be created (a file in the
+            way, no permission).
+    """
+    _check_name(path, option, "file")
+    if path.is_dir():
+        raise InputError(f"{path} is a directory: give the name of the file to write in it "
+                         "(DIR/NAME)", field=option)
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise InputError(f"cannot create the directory of {path}: {exc.strerror or exc}",
+                         field=option) from None
+    return path
+
+
+def _check_name(path: Path, option: str, what: str) -> None:
+    """Refuse a name that would break one-line messages and logs, or cannot be encoded."""
+    text = str(path)
+    if _CONTROL.search(text):
+        raise InputError(f"{text!r} has control characters (newline, tab, ...): choose a "
+                         f"{what} name without them", field=option)
+    try:
+        text.encode("utf-8")
+    except UnicodeEncodeError:
+        raise InputError(f"{text!r} is not valid UTF-8: choose a {what} name that is",
+                         field=option) from None

@@ -21,6 +21,7 @@ from rich.table import Table
 
 from cosim import argtypes
 from cosim.errors import InputError
+from cosim.paths import check_output_file
 from poles_gis.coverage import CoverageReport, coverage, plot_coverage, visible_from
 from poles_gis.errors import PoleInputError
 from poles_gis.formats import read_poles, write_geojson, write_poi_file
@@ -133,9 +134,9 @@ def _generate(args: argparse.Namespace, console: Console) -> int:
         poles = generate_layout(net, spacing_m=args.spacing, offset_m=args.offset,
                                 sides=args.sides, vclass=args.vclass, edges=edges,
                                 seed=args.seed, jitter_m=args.jitter)
-        geographic = write_geojson(_writable(args.out, "--out"), poles, net)
+        geographic = write_geojson(check_output_file(args.out, "--out"), poles, net)
         if args.sumo_poi is not None:
-            write_poi_file(_writable(args.sumo_poi, "--sumo-poi"), poles)
+            write_poi_file(check_output_file(args.sumo_poi, "--sumo-poi"), poles)
         report = coverage(net, poles, vclass=args.vclass,
                           lanes=_lanes_of(net, edges, args.vclass) if edges else None)
     console.print(f"{len(poles)} poles every {args.spacing:g} m, {args.offset:g} m beyond the "
@@ -148,18 +149,6 @@ def _generate(args: argparse.Namespace, console: Console) -> int:
                   f"{report.total_length_m / 1000:.2f} km of lanes, longest gap "
                   f"{report.longest_gap_m:.0f} m")
     return 0
-
-
-def _writable(path: Path, option: str) -> Path:
-    """`path`, its directory created; InputError if it cannot be."""
-    try:
-        path.parent.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        raise InputError(f"cannot create the directory of {path}: {exc.strerror}",
-                         field=option) from None
-    if path.is_dir():
-        raise InputError(f"{path} is a directory, expected a file name", field=option)
-    return path
 
 
 def _lanes_of(net: Network, edges: Sequence[str], vclass: str) -> list[str]:
@@ -209,7 +198,7 @@ def _coverage(args: argparse.Namespace, console: Console) -> int:
         route_rows = (_route_rows(routes, poles, args.range_m, args.fov)
                       if routes is not None else None)
         if args.plot is not None:
-            plot_coverage(net, poles, report, _writable(args.plot, "--plot"))
+            plot_coverage(net, poles, report, check_output_file(args.plot, "--plot"))
     if args.json:
         console.print_json(json.dumps(_report_json(report, route_rows)))
         return 0

@@ -12,8 +12,10 @@ lies on a path it concerns.
 
 from __future__ import annotations
 
+import itertools
 import math
 import xml.etree.ElementTree as ET
+from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -23,18 +25,25 @@ from cosim.clock import Clock
 from cosim.compile import body_config, onboard_config
 from cosim.errors import InputError
 from cosim.events import Actor
+from cosim.input_errors import with_line
 from cosim.onboard.cybercar import OnboardConfig
 from cosim.onboard.laws import LawConfigError, check_law
+from cosim.paths import private_directory, sumo_safe_path
 from cosim.scenario import Scenario
 from cosim.world.actors import actors_of
 from cosim.world.central import PlannedPath, plan_path
+from cosim.world.demand import sumo_environment
 from cosim.world.faults import SensorFaults, poles_in_the_world, sensor_faults
-from cosim.world.network import RoadNetwork, load_network
+from cosim.world.network import CYBERCAR_VCLASS, RoadNetwork, load_network
 from cosim.world.poles import load_layout
 from cosim.world.sensors.ladar import TruePoles
+from cosim.world.sumo_tools import run_tool, sumo_binary, write_cybercar_vtype
 from cosim.world.vehicle import BodyConfig
 from poles_gis.database import PoleDatabase
 from poles_gis.pole import Pole
+
+DEPART_MARGIN_M = 0.5
+"""Room between two cybercars that depart side by side or nose to tail at once [m]."""
 
 
 @dataclass(frozen=True)
@@ -89,12 +98,21 @@ def prepare(scenario: Scenario, source: Path | None = None) -> PreparedRun:
         InputError: the first check that fails, naming the file, the field and what was
             expected.
     """
+    try:
+        return _prepare(scenario, source)
+    except InputError as exc:
+        raise with_line(exc) from None
+
+
+def _prepare(scenario: Scenario, source: Path | None) -> PreparedRun:
     clock = Clock.for_step(scenario.step_length_s)
     network = open_network(scenario, source)
-    check_route_files(scenario, source)
+    check_route_files(scenario, network, source)
     layout = (tuple(load_layout(scenario.poles, network, source=source))
               if scenario.poles is not None else ())
+    check_poles_used(scenario, layout, source)
     planned = plan_cybercars(scenario, network, source)
+    check_departures(scenario, planned, source)
     actors = tuple(check_events(scenario, planned, source))
     world_poles = poles_in_the_world(true_poles(list(layout)), scenario.faults, scenario.seed,
                                      tuple(p.message for p in planned))
@@ -127,6 +145,49 @@ def plan_cybercars(scenario: Scenario, network: RoadNetwork, source: Path | None
             for i, car in enumerate(scenario.cybercars)]
 
 
+def check_poles_used(scenario: Scenario, layout: Sequence[Pole], source: Path | None) -> None:
+    """A cybercar that localises on poles (``ekf``) has poles to match.
+
+    Raises:
+        InputError: the scenario's pole layout is empty and a cybercar uses ``ekf``.
+    """
+    if layout or scenario.poles is None:
+        return  # without ``poles:`` the scenario itself refuses ekf
+    for i, car in enumerate(scenario.cybercars):
+        if car.localisation.mode == "ekf":
+            raise InputError(
+                f"{car.id!r} localises with 'ekf', which matches poles, but the pole layout "
+                f"{scenario.poles} has none (add poles, or use mode gps_odometry)",
+                source=source, field=f"cybercars[{i}].localisation.mode")
+
+
+def check_departures(scenario: Scenario, planned: Sequence[PlannedPath],
+                     source: Path | None) -> None:
+    """No two cybercars are put in the same place at the same time.
+
+    Two cybercars that depart in the same SUMO step overlap from their first step when
+    their start points are closer than half their lengths added up (plus a margin).
+
+    Raises:
+        InputError: naming the second of two such cybercars.
+    """
+    h = scenario.step_length_s
+    starts: list[tuple[int, float, float]] = []
+    for i, (car, plan) in enumerate(zip(scenario.cybercars, planned, strict=True)):
+        step = math.ceil(car.depart_s / h - 1e-9)
+        x, y = float(plan.message.x_m[0]), float(plan.message.y_m[0])
+        for j, (other_step, ox, oy) in enumerate(starts):
+            other = scenario.cybercars[j]
+            apart = (car.vehicle.length_m + other.vehicle.length_m) / 2.0 + DEPART_MARGIN_M
+            if other_step == step and math.hypot(x - ox, y - oy) < apart:
+                raise InputError(
+                    f"{car.id!r} departs {math.hypot(x - ox, y - oy):.1f} m from "
+                    f"{other.id!r}, at the same time ({car.depart_s:g} s): they would "
+                    f"stand in each other (give one a later depart_s, or another start)",
+                    source=source, field=f"cybercars[{i}].depart_s")
+        starts.append((step, x, y))
+
+
 def open_network(scenario: Scenario, source: Path | None) -> RoadNetwork:
     """The scenario's network.
 
@@ -141,7 +202,7 @@ def open_network(scenario: Scenario, source: Path | None) -> RoadNetwork:
                          field="network") from None
 
 
-def check_route_files(scenario: Scenario, source: Path | None) -> None:
+def check_route_files(scenario: Scenario, network: RoadNetwork, source: Path | None) -> None:
     """Each of the scenario's own route files is a SUMO route file (well-formed XML whose
     root is `routes`), so that SUMO does not fail on it in the middle of starting.
 
@@ -167,6 +228,60 @@ def check_route_files(scenario: Scenario, source: Path | None) -> None:
             tag = root.tag if root is not None else "nothing"
             raise InputError(f"{path}: not a SUMO route file (its root is <{tag}>, expected "
                              "<routes>)", source=source, field=field)
+    if scenario.demand.route_files:
+        check_sumo_loads_routes(scenario, source)
+        check_route_connections(scenario, network, source)
+
+
+def check_route_connections(scenario: Scenario, network: RoadNetwork,
+                            source: Path | None) -> None:
+    """Every route written out in the scenario's route files follows the network's
+    connections (SUMO finds a broken one only when the vehicle is due to depart, and the
+    run then fails).
+
+    Raises:
+        InputError: the first pair of consecutive edges without a connection.
+    """
+    net = network.net
+    for i, path in enumerate(scenario.demand.route_files):
+        for _, element in ET.iterparse(path):
+            edges = element.get("edges", "").split() if element.tag == "route" else []
+            for a, b in itertools.pairwise(edges):
+                if not (net.hasEdge(a) and net.hasEdge(b)):
+                    continue  # unknown edges: SUMO's own load refuses them
+                if net.getEdge(b) not in net.getEdge(a).getOutgoing():
+                    raise InputError(
+                        f"{path}: a route goes from edge {a!r} to {b!r}, which are not "
+                        "connected", source=source, field=f"demand.route_files[{i}]")
+            element.clear()
+
+
+def check_sumo_loads_routes(scenario: Scenario, source: Path | None) -> None:
+    """SUMO itself loads the scenario's route files on its network, with the cybercars'
+    type, as the run will (every route at once: ``--route-steps 0``), so that a vehicle of
+    an unknown type or on an unknown edge is refused now and not in the middle of the run.
+
+    Raises:
+        InputError: SUMO's first error, naming the scenario's `demand.route_files`.
+    """
+    with private_directory("cosim-check-") as work:
+        files = ",".join(str(sumo_safe_path(p, work, f"routes-{i}-{p.name}"))
+                         for i, p in enumerate(scenario.demand.route_files))
+        done = run_tool([
+            sumo_binary("sumo"),
+            "--net-file", str(sumo_safe_path(scenario.network, work, "net.xml")),
+            "--route-files", files,
+            "--additional-files", str(write_cybercar_vtype(work, CYBERCAR_VCLASS)),
+            "--begin", "0", "--end", "0", "--route-steps", "0", "--no-step-log", "true",
+            "--duration-log.disable", "true", "--xml-validation", "never",
+        ], cwd=work, env=sumo_environment())
+    errors = [line.removeprefix("Error: ").strip()
+              for line in (done.stderr + done.stdout).splitlines()
+              if line.startswith("Error: ")]
+    if errors or done.returncode != 0:
+        reason = errors[0] if errors else f"sumo ended with exit code {done.returncode}"
+        raise InputError(f"SUMO refuses the route files: {reason}", source=source,
+                         field="demand.route_files")
 
 
 def check_events(scenario: Scenario, planned: list[PlannedPath],

@@ -602,7 +602,6 @@ class Scenario(StrictModel):
     def _distinct_and_in_time(
         cls, cars: list[CybercarSpec], info: ValidationInfo
     ) -> list[CybercarSpec]:
-        duration = info.data.get("duration_s")
         has_poles = info.data.get("poles") is not None
         seen: set[str] = set()
         for i, car in enumerate(cars):
@@ -614,12 +613,31 @@ class Scenario(StrictModel):
                     f"cybercars[{i}].localisation.mode: 'ekf' matches poles, but the scenario "
                     "has no pole layout (give 'poles:', or use mode gps_odometry)"
                 )
-            if duration is not None and car.depart_s >= duration:
-                raise ValueError(
-                    f"cybercars[{i}].depart_s: {car.id!r} departs at {car.depart_s} s, not "
-                    f"before the end of the run (duration_s {duration} s)"
-                )
         return cars
+
+    @model_validator(mode="after")
+    def _whole_steps(self) -> Scenario:
+        """The run lasts whole SUMO steps, at least one, and each cybercar departs in one
+        of them (at the first step that starts at or after its ``depart_s``)."""
+        h = self.step_length_s
+        for name, value in (("duration_s", self.duration_s), ("stop_at_s", self.stop_at_s)):
+            if value is None:
+                continue
+            steps = value / h
+            if steps < 1.0 - 1e-9:
+                raise ValueError(f"{name}: {value:g} s is shorter than one SUMO step "
+                                 f"(step_length_s {h:g} s)")
+            if abs(steps - round(steps)) > 1e-6 * max(1.0, steps):
+                raise ValueError(f"{name}: {value:g} s is not a whole number of SUMO steps of "
+                                 f"{h:g} s (say {round(steps) * h:g} s)")
+        last_step_s = (round(self.duration_s / h) - 1) * h
+        for i, car in enumerate(self.cybercars):
+            if car.depart_s > last_step_s + 1e-9:
+                raise ValueError(
+                    f"cybercars[{i}].depart_s: {car.id!r} departs at {car.depart_s:g} s, after "
+                    f"the last step of the run has begun ({last_step_s:g} s; duration_s "
+                    f"{self.duration_s:g} s): it would never drive")
+        return self
 
 
 FAULTS.used_by(Scenario)

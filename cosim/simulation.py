@@ -56,7 +56,7 @@ from cosim.results.records import (
     write_conflicts,
 )
 from cosim.results.summary import SumoCounts
-from cosim.results.writer import ColumnWriter, finish, private_tmp, write_json
+from cosim.results.writer import ColumnWriter, close_all, finish, private_tmp, write_json
 from cosim.scenario import Scenario, input_fingerprint
 from cosim.world.actors import with_truth
 from cosim.world.contact_sites import SumoSites
@@ -284,7 +284,8 @@ class Simulation:
                     break
                 done = step + 1
         except SumoError as exc:
-            raise RunError(f"SUMO failed: {exc}") from None
+            when = f" at t = {done * scenario.step_length_s:g} s" if done else ""
+            raise RunError(f"SUMO failed{when}: {exc}") from None
         except Interrupted:
             pass  # recorded in stops: what was done is measured below
         finally:
@@ -293,9 +294,7 @@ class Simulation:
                 finish(sumo_log, self.run_dir / "sumo.log")
             else:
                 sumo_log.unlink(missing_ok=True)
-            self.trajectories.close()
-            self.neighbours.close()
-            self.log.close()
+            close_all(self.trajectories, self.neighbours, self.log)
         sim_time = done * scenario.step_length_s
         wall = time.perf_counter() - wall_start
         self._announce(MEASURING)

@@ -49,9 +49,10 @@ EdgeId = Annotated[str, Field(min_length=1)]
 
 
 class StrictModel(BaseModel):
-    """Base of every scenario section: unknown keys refused, no type coercion."""
+    """Base of every scenario section: unknown keys refused, no type coercion, no infinite
+    or NaN number (YAML's ``.inf`` and ``.nan``)."""
 
-    model_config = ConfigDict(extra="forbid", strict=True, frozen=True,
+    model_config = ConfigDict(extra="forbid", strict=True, frozen=True, allow_inf_nan=False,
                               use_attribute_docstrings=True)
 
 

@@ -119,6 +119,10 @@ def test_a_network_that_is_not_xml(tmp_path: Path) -> None:
      "--speed: expected a number from 0.01 to 10000"),
     (("replay", "run", "--out", "r.mp4", "--fps", "1000000000"),
      "--fps: expected an integer from 1 to 120"),
+    # an output that cannot be written is the user's to change (exit 2), not a failure
+    (("report", "run", "--out", "."), "--out: . is a directory: give the name of the file"),
+    (("replay", "run", "--out", "."), "--out: . is a directory: give the name of the file"),
+    (("report", "run", "--out", "bad\udcff.html"), "--out: 'bad\\udcff.html' is not valid UTF-8"),
 ])
 def test_bad_command_lines(tmp_path: Path, args: tuple[str, ...], expected: str) -> None:
     assert expected in one_error_line(cosim(*args, cwd=tmp_path))
@@ -144,6 +148,10 @@ def test_run_duration_stops_early_and_never_lengthens_the_run(tmp_path: Path) ->
         "error: --duration: 31 s is longer than the scenario's duration_s (30 s): --duration "
         "stops a run early; to make it longer, change duration_s")
     assert not (tmp_path / "r").exists()
+    # a bad --duration is the command line's, not the scenario file's
+    done = cosim("run", str(path), "--duration", "12.34", "--out", str(tmp_path / "r"))
+    assert one_error_line(done) == (
+        "error: --duration: 12.34 s is not a whole number of SUMO steps of 0.1 s (say 12.3 s)")
 
 
 def test_run_stopped_before_a_cybercar_departs(tmp_path: Path) -> None:

@@ -30,6 +30,7 @@ PHASES = {
 }
 """Where the run is signalled: (the progress bar's text to wait for, the phases its
 summary.json may then name)."""
+DEFAULT_SET = {("demand", signal.SIGTERM), ("stepping", signal.SIGINT)}
 
 
 def _records_are_whole(run_dir: Path) -> None:
@@ -41,8 +42,11 @@ def _records_are_whole(run_dir: Path) -> None:
     read_jsonl(run_dir / "conflicts.jsonl")
 
 
-@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM])
-@pytest.mark.parametrize("where", list(PHASES))
+@pytest.mark.parametrize(("where", "sig"), [
+    pytest.param(where, sig, id=f"{where}-{sig.name}",
+                 # two in the default suite, the four others in CI's slow set
+                 marks=() if (where, sig) in DEFAULT_SET else pytest.mark.slow)
+    for where in PHASES for sig in (signal.SIGINT, signal.SIGTERM)])
 def test_a_signal_in_any_phase_ends_the_run_with_an_incomplete_summary(
         tmp_path: Path, where: str, sig: signal.Signals) -> None:
     scratch = tmp_path / "tmp"

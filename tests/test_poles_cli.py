@@ -145,5 +145,5 @@ def test_a_scenario_with_a_layout_off_its_network(tmp_path: Path) -> None:
     scenario = tmp_path / "s.yaml"
     scenario.write_text(f"name: s\nnetwork: {STRAIGHT_NET}\npoles: far.csv\n")
     line = one_error_line(cosim("validate", str(scenario)))
-    assert "s.yaml: poles:" in line
+    assert "s.yaml:3: poles:" in line
     assert "pole layout outside the network" in line

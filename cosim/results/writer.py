@@ -16,7 +16,7 @@ import os
 import tempfile
 from collections.abc import Iterator, Mapping, Sequence
 from pathlib import Path
-from typing import Any, TextIO
+from typing import Any, Protocol, TextIO
 
 import pyarrow as pa
 import pyarrow.parquet as pq
@@ -51,6 +51,39 @@ def finish(tmp: Path, path: Path) -> None:
     os.replace(tmp, path)
 
 
+@contextlib.contextmanager
+def writing(path: Path, tmp: Path | None = None) -> Iterator[None]:
+    """An I/O error while writing `path` (a full disk) as an OSError that names `path`, not
+    its temporary file nor nothing at all (Arrow's errors name no file); `tmp`, if given,
+    is removed then, so that a failed write leaves nothing behind."""
+    try:
+        yield
+    except BaseException as exc:
+        if tmp is not None:
+            with contextlib.suppress(OSError):
+                tmp.unlink(missing_ok=True)
+        if isinstance(exc, OSError) and exc.filename != str(path):
+            reason = exc.strerror or str(exc).splitlines()[0]
+            raise OSError(exc.errno, reason, str(path)) from None
+        raise
+
+
+class _Closable(Protocol):
+    def close(self) -> None: ...
+
+
+def close_all(*writers: _Closable) -> None:
+    """Close every writer, even when one fails (its error is raised once all are closed)."""
+    failure: BaseException | None = None
+    for writer in writers:
+        try:
+            writer.close()
+        except BaseException as exc:  # raised below, once the others are closed
+            failure = failure or exc
+    if failure is not None:
+        raise failure
+
+
 
 
 def _jsonable(value: Any) -> Any:
@@ -75,14 +108,12 @@ def write_text(path: Path, text: str) -> None:
 
 def write_bytes(path: Path, data: bytes) -> None:
     """Write a file atomically."""
-    fd, tmp = private_tmp(path)
-    try:
+    with writing(path):
+        fd, tmp = private_tmp(path)
+    with writing(path, tmp):
         with os.fdopen(fd, "wb") as stream:
             stream.write(data)
         finish(tmp, path)
-    except BaseException:
-        tmp.unlink(missing_ok=True)
-        raise
 
 
 def read_jsonl(path: Path) -> list[dict[str, Any]]:
@@ -162,22 +193,26 @@ class JsonlWriter:
 
     def __init__(self, path: Path) -> None:
         self.path = path
-        fd, self._tmp = private_tmp(path)
+        with writing(path):
+            fd, self._tmp = private_tmp(path)
         self._stream: TextIO | None = os.fdopen(fd, "w", encoding="utf-8")
         self.count = 0
 
     def write(self, record: Mapping[str, Any]) -> None:
         """Append one record."""
         assert self._stream is not None, "writer is closed"
-        self._stream.write(json.dumps(_jsonable(record), separators=(",", ":")) + "\n")
+        with writing(self.path):
+            self._stream.write(json.dumps(_jsonable(record), separators=(",", ":")) + "\n")
         self.count += 1
 
     def close(self) -> None:
-        """Flush and give the file its final name (idempotent)."""
+        """Flush and give the file its final name (idempotent); if that fails, the
+        temporary file is removed."""
         if self._stream is not None:
-            self._stream.close()
-            self._stream = None
-            finish(self._tmp, self.path)
+            stream, self._stream = self._stream, None
+            with writing(self.path, self._tmp):
+                stream.close()
+                finish(self._tmp, self.path)
 
 
 class ColumnWriter:
@@ -190,7 +225,8 @@ class ColumnWriter:
     def __init__(self, path: Path, schema: pa.Schema, row_group_rows: int = 65_536) -> None:
         self.path = path
         self.schema = schema
-        fd, self._tmp = private_tmp(path)
+        with writing(path):
+            fd, self._tmp = private_tmp(path)
         self._file = os.fdopen(fd, "wb")
         self._writer: pq.ParquetWriter | None = pq.ParquetWriter(
             self._file, schema, compression="zstd")
@@ -219,13 +255,19 @@ class ColumnWriter:
             [pa.array(col, type=field.type) for col, field in zip(columns, self.schema,
                                                                    strict=True)],
             schema=self.schema)
-        self._writer.write_table(table)
+        with writing(self.path):
+            self._writer.write_table(table)
 
     def close(self) -> None:
-        """Write what is buffered and give the file its final name (idempotent)."""
-        if self._writer is not None:
-            self._flush()
-            self._writer.close()
-            self._writer = None
-            self._file.close()
+        """Write what is buffered and give the file its final name (idempotent); if that
+        fails, the temporary file is removed."""
+        if self._writer is None:
+            return
+        with writing(self.path, self._tmp):
+            try:
+                self._flush()
+                self._writer.close()
+            finally:
+                self._writer = None
+                self._file.close()
             finish(self._tmp, self.path)

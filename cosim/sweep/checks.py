@@ -71,7 +71,12 @@ class VariantChecker:
             raise InputError(f"{self.stop_at_s:g} s is longer than the duration_s{which} "
                              f"({scenario.duration_s:g} s): --duration stops the runs early",
                              field="--duration")
-        return self._load({**dict(params), "seed": seed, "stop_at_s": self.stop_at_s})
+        try:
+            return self._load({**dict(params), "seed": seed, "stop_at_s": self.stop_at_s})
+        except InputError as exc:
+            if exc.field != "stop_at_s":
+                raise
+            raise InputError(exc.message, field="--duration") from None
 
     def _blame(self, params: Params, exc: InputError) -> InputError:
         if not params:

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import difflib
 import functools
+import gzip
 import heapq
 import itertools
 import math
@@ -204,9 +205,35 @@ def load_network(path: Path) -> RoadNetwork:
     return _read_network(path, stat.st_mtime_ns, stat.st_size)
 
 
+PROLOGUE_BYTES = 65_536
+"""How much of a network file is searched for a DOCTYPE before its root element."""
+
+
+def _check_prologue(path: Path) -> None:
+    """Refuse a network whose DOCTYPE declares entities: Python's XML readers leave them
+    out, SUMO fails on them ("Process Error"), and an external one is a way to read other
+    files (XXE).
+
+    Raises:
+        InputError: naming the file.
+    """
+    opener = gzip.open if path.suffix == ".gz" else open
+    try:
+        with opener(path, "rb") as stream:
+            head = stream.read(PROLOGUE_BYTES)
+    except (OSError, EOFError, zlib.error):
+        return  # the reader says what is wrong with it
+    root = head.find(b"<net")
+    prologue = head if root < 0 else head[:root]
+    if b"<!ENTITY" in prologue:
+        raise InputError("its DOCTYPE declares XML entities, which SUMO does not read: "
+                         "remove the DOCTYPE (netconvert never writes one)", source=path)
+
+
 @functools.lru_cache(maxsize=4)
 def _read_network(path: Path, _mtime_ns: int, _size: int) -> RoadNetwork:
     """The network at `path` as it was at that modification time and size."""
+    _check_prologue(path)
     try:
         net = sumolib.net.readNet(str(path), withInternal=True, withPedestrianConnections=True)
     except (xml.sax.SAXException, OSError, ValueError, KeyError, IndexError, EOFError,

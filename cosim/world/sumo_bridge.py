@@ -47,10 +47,12 @@ from cosim.world.frames import (
 from cosim.world.network import CYBERCAR_VCLASS
 from cosim.world.physics import VehicleParams
 from cosim.world.road_users import RoadUsers
-from cosim.world.sumo_tools import SumoError, sumo_binary
-
-CYBERCAR_TYPE = "cybercar"
-"""SUMO vType id of the cybercars."""
+from cosim.world.sumo_tools import (
+    CYBERCAR_TYPE,
+    SumoError,
+    sumo_binary,
+    write_cybercar_vtype,
+)
 
 _SPEED_MODE_NO_CHECKS = 32
 """setSpeedMode bitset: all of SUMO's safety checks off for an externally driven vehicle."""
@@ -192,12 +194,7 @@ class SumoBridge:
             args += ["--route-files", ",".join(
                 str(sumo_safe_path(p, work, f"routes-{i}-{p.name}"))
                 for i, p in enumerate(route_files))]
-        # The cybercars' type: SUMO must never teleport away a vehicle that the
-        # co-simulation drives, however long it waits (SUMO's default: after 300 s).
-        vtype = work / "cybercar.vtype.xml"
-        vtype.write_text(f'<additional>\n  <vType id="{CYBERCAR_TYPE}" '
-                         f'vClass="{CYBERCAR_VCLASS}" color="255,40,200" '
-                         'timeToTeleport="-1"/>\n</additional>\n', encoding="utf-8")
+        vtype = write_cybercar_vtype(work, CYBERCAR_VCLASS)
         args += ["--additional-files", str(vtype), *extra_args]
         if self.gui is None:
             self._exit_stack.enter_context(_native_output_to(log_file))
@@ -249,6 +246,10 @@ class SumoBridge:
             self.api.simulationStep()
         except self.api.TraCIException as exc:
             raise SumoError(_one_line(exc)) from None
+        except getattr(self.api, "FatalTraCIError", ()) as exc:
+            if self.gui is not None:
+                raise  # sumo-gui went away: `connection_lost`
+            raise SumoError(_one_line(exc)) from None  # libsumo's own fatal error
         self._fresh.clear()
         self._count_collisions()
 

@@ -14,6 +14,22 @@ from pathlib import Path
 
 import sumo
 
+CYBERCAR_TYPE = "cybercar"
+"""SUMO vehicle type of the cybercars."""
+
+
+def write_cybercar_vtype(directory: Path, vclass: str) -> Path:
+    """The additional file that defines the cybercars' SUMO type, in `directory`.
+
+    SUMO must never teleport away a vehicle that the co-simulation drives, however long it
+    waits (SUMO's default: after 300 s).
+    """
+    path = directory / "cybercar.vtype.xml"
+    path.write_text(f'<additional>\n  <vType id="{CYBERCAR_TYPE}" vClass="{vclass}" '
+                    'color="255,40,200" timeToTeleport="-1"/>\n</additional>\n',
+                    encoding="utf-8")
+    return path
+
 
 class SumoError(RuntimeError):
     """SUMO refused a command or failed; the message is SUMO's, on one line."""

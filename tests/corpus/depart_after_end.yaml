@@ -1,4 +1,4 @@
-# expect: not before the end
+# expect: cybercars[0].depart_s: 'cc0' departs at 90 s, after the last step of the run has begun
 name: corpus
 network: ../../networks/tiny/tiny.net.xml
 poles: ../../networks/tiny/poles.geojson

@@ -1,4 +1,4 @@
-# expect: faults[0].reflective_jackets.fraction: Input should be less than or equal to 1
+# expect: faults[0].fraction: Input should be less than or equal to 1
 name: corpus
 network: ../../networks/tiny/tiny.net.xml
 poles: ../../networks/tiny/poles.geojson

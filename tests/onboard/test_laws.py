@@ -50,6 +50,8 @@ class Nonsense:
     def plan(self, situation: Situation) -> object:
         if self.answer == "raise":
             raise ZeroDivisionError("division by zero")
+        if self.answer == "nan":  # a scenario cannot hold NaN: the law makes it
+            return Decision(math.nan)
         return self.answer if not isinstance(self.answer, float) else Decision(self.answer)
 
 
@@ -119,7 +121,7 @@ def test_a_law_named_by_its_module_is_loaded_and_checked_before_the_run(
 
 
 @pytest.mark.parametrize(("answer", "says"), [
-    (math.nan, "speed_mps = nan"), (-1.0, "speed_mps = -1.0"),
+    ("nan", "speed_mps = nan"), (-1.0, "speed_mps = -1.0"),
     ("raise", "raised ZeroDivisionError at t = 0.00 s: division by zero"),
     ("slow", "returned a str, not a Decision")])
 def test_a_law_that_raises_or_answers_nonsense_stops_the_run_naming_it(

@@ -1,0 +1,47 @@
+"""The output writers: a failed write (a full disk) names the file it was writing and
+leaves neither a temporary file nor a finished-looking output behind."""
+
+import errno
+from pathlib import Path
+
+import pyarrow as pa
+import pytest
+
+from cosim.results.writer import ColumnWriter, JsonlWriter, close_all, write_text, writing
+
+DISK_FULL = OSError(errno.ENOSPC, "No space left on device")
+"""What a write on a full disk raises (Arrow's own errors name no file at all)."""
+
+
+def test_an_error_while_writing_names_the_final_file_and_removes_the_temporary(
+        tmp_path: Path) -> None:
+    page = tmp_path / "report.html"
+    tmp = tmp_path / ".report.html.x.tmp"
+    tmp.write_text("half a page")
+    with pytest.raises(OSError) as raised, writing(page, tmp):
+        raise DISK_FULL
+    assert (raised.value.errno, raised.value.filename) == (errno.ENOSPC, str(page))
+    assert str(raised.value) == f"[Errno 28] No space left on device: '{page}'"
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_a_writer_that_cannot_finish_leaves_nothing_and_the_others_still_close(
+        tmp_path: Path) -> None:
+    events = JsonlWriter(tmp_path / "events.jsonl")
+    events.write({"type": "departure", "t": 1.0})
+    table = ColumnWriter(tmp_path / "trajectories.parquet", pa.schema([("t", pa.float64())]))
+    table.append((0.5,))
+    (tmp_path / "blocker").mkdir()
+    table.path = tmp_path / "blocker"  # its final name is taken by a directory
+    with pytest.raises(OSError) as raised:
+        close_all(table, events)
+    assert raised.value.filename == str(tmp_path / "blocker")
+    # the events were still written out whole; the table left no temporary file
+    assert (tmp_path / "events.jsonl").read_text() == '{"type":"departure","t":1.0}\n'
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["blocker", "events.jsonl"]
+
+
+def test_a_text_output_appears_whole_under_its_name(tmp_path: Path) -> None:
+    write_text(tmp_path / "summary.md", "# Sweep\n")
+    assert [p.name for p in tmp_path.iterdir()] == ["summary.md"]
+    assert (tmp_path / "summary.md").read_text() == "# Sweep\n"
