@@ -36,9 +36,10 @@ from cosim import __version__
 from cosim.agent import CybercarAgent, Status
 from cosim.analysis import RunFacts, analyse
 from cosim.compile import reaction_params
-from cosim.errors import RunError
+from cosim.errors import InputError, RunError
 from cosim.events import Actor
 from cosim.events.arrival import speed_plan, time_to_reach
+from cosim.fingerprint import input_files
 from cosim.footprints import Footprints
 from cosim.interrupts import Interrupted, Stops, handling_stops
 from cosim.locks import DirectoryLock
@@ -76,6 +77,25 @@ RUN_OUTPUTS = ("summary.json", "scenario.json", "trajectories.parquet", "neighbo
                "paths.parquet", "poles.parquet", EVENTS_FILE, CONFLICTS_FILE,
                "sumo.log", "map.png", "localisation.png", "safety.png", "report.html")
 """What a run (and `cosim report`) writes in its directory, besides ``demand/*.rou.xml``."""
+
+
+def check_inputs_outside(scenario: Scenario, source: Path | None, run_dir: Path) -> None:
+    """No input of the run lies where the run writes: in its directory under an output's
+    name, or in its ``demand/`` directory (a pole layout called scenario.json, a route file
+    in demand/ would be overwritten, and the summary record the digest of the overwrite).
+
+    Raises:
+        InputError: naming the input and ``--out``.
+    """
+    directory = run_dir.resolve()
+    written = {directory / name for name in RUN_OUTPUTS}
+    inputs = [*input_files(scenario), *([source] if source is not None else [])]
+    for path in inputs:
+        resolved = path.resolve()
+        if resolved in written or resolved.parent == directory / "demand":
+            raise InputError(f"{path} is an input of the run and lies where the run writes "
+                             f"its outputs ({run_dir}): choose another directory",
+                             field="--out")
 
 
 def clear_outputs(run_dir: Path) -> None:
@@ -241,6 +261,7 @@ class Simulation:
             Interrupted: a signal came before the run directory was taken (nothing was
                 written).
         """
+        check_inputs_outside(self.scenario, self.source, self.run_dir)
         with handling_stops() as stops:
             self._stops = stops
             with stops.deferred(), DirectoryLock(self.run_dir):

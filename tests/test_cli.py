@@ -242,3 +242,19 @@ def test_validate_refuses_a_route_that_needs_a_turnaround_the_vehicle_cannot_mak
     line = one_error_line(cosim("validate", str(scenario(tmp_path, by_edges, network))))
     assert "the turnaround from edge '4732994#4' into '-4732994#4' at junction " in line
     assert "no other route" not in line
+
+
+@pytest.mark.parametrize("name", ["demand/extra.rou.xml", "summary.json"])
+def test_run_refuses_to_write_over_one_of_its_inputs(tmp_path: Path, name: str) -> None:
+    """An input lying where the run writes (a route file in demand/, a route file named
+    like an output) would be overwritten, and its digest recorded after the overwrite."""
+    routes = tmp_path / name
+    routes.parent.mkdir(parents=True, exist_ok=True)
+    routes.write_text("<routes>\n</routes>\n")
+    body = (f"demand: {{route_files: [{routes}]}}\n"
+            "cybercars:\n  - id: a\n    route: {edges: [w2c, c2e]}\n")
+    done = cosim("run", str(scenario(tmp_path, body)), "--out", str(tmp_path))
+    assert one_error_line(done) == (
+        f"error: --out: {routes} is an input of the run and lies where the run writes its "
+        f"outputs ({tmp_path}): choose another directory")
+    assert routes.read_text() == "<routes>\n</routes>\n"
