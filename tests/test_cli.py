@@ -115,6 +115,8 @@ def test_a_network_that_is_not_xml(tmp_path: Path) -> None:
      "--jitter: expected a number from 0 to 10 m"),
     (("poles", "generate", "n.net.xml", "--out", "p.geojson", "--offset", "1e9"),
      "--offset: expected a number from 0.05 to 50 m"),
+    (("poles", "generate", "n.net.xml", "--out", "p.geojson", "--spacing=--"),
+     "argument --spacing: expected a value, got '--'"),
     (("replay", "run", "--out", "r.mp4", "--speed", "1e-9"),
      "--speed: expected a number from 0.01 to 10000"),
     (("replay", "run", "--out", "r.mp4", "--fps", "1000000000"),

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import io
-import json
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
@@ -20,7 +19,7 @@ from cosim.footprints import Outline, footprint_gaps
 from cosim.metrics.localisation import pose_errors
 from cosim.metrics.tracking import cybercar_rows
 from cosim.metrics.truth import EgoTrack, as_neighbour_arrays
-from cosim.results.writer import write_bytes
+from cosim.results.writer import damaged_records, read_json_object, write_bytes
 from cosim.scenario import CybercarSpec
 
 
@@ -56,10 +55,15 @@ def plot_run(run_dir: Path) -> None:
 
 
 def body_outlines(run_dir: Path) -> dict[str, Outline]:
-    """Each cybercar's body, in the order of the run's scenario.json."""
-    cars = json.loads((run_dir / "scenario.json").read_text(encoding="utf-8"))["cybercars"]
-    return {c["id"]: vehicle_params(CybercarSpec.model_validate(c).vehicle).outline
-            for c in cars}
+    """Each cybercar's body, in the order of the run's scenario.json.
+
+    Raises:
+        InputError: scenario.json is missing or damaged (naming it).
+    """
+    scenario = read_json_object(run_dir / "scenario.json")
+    with damaged_records(run_dir):
+        return {c["id"]: vehicle_params(CybercarSpec.model_validate(c).vehicle).outline
+                for c in scenario["cybercars"]}
 
 
 def plot_localisation(table: pa.Table, run_dir: Path,
