@@ -164,7 +164,9 @@ def test_run_stopped_before_a_cybercar_departs(tmp_path: Path) -> None:
     assert done.stderr == ""  # no warning from the plots of a cybercar that did not drive
     assert "t seed 1: 2.5 of 30 s simulated" in done.stdout
     car = json.loads((out / "summary.json").read_text())["cybercars"]["a"]
-    assert (car["completed"], car["distance_m"], car["depart_time_s"]) == (False, None, None)
+    assert (car["departed"], car["completed"], car["distance_m"], car["depart_time_s"]) == (
+        False, False, None, None)
+    assert car["stop_reason"] == "not departed"
 
 
 def test_run_into_a_directory_whose_name_sumo_would_split(tmp_path: Path) -> None:

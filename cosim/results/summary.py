@@ -101,6 +101,10 @@ class CybercarSummary:
     mean_speed_mps: float | None = field(metadata=metric("m/s", "mean"))
     path_lateral_error_rms_m: float | None = field(metadata=metric("m", "mean"))
     path_lateral_error_max_m: float | None = field(metadata=metric("m", "max"))
+    departed: bool = field(metadata=metric("fraction", "mean"))
+    """It departed (False: the run stopped, by ``--duration`` or a signal, before its
+    ``depart_s``; `stop_reason` is then ``not departed``). Over cybercars: the fraction
+    that did."""
     completed: bool = field(metadata=metric("fraction", "mean"))
     """It reached the end of its path (over cybercars: the fraction that did)."""
     depart_time_s: float | None = field(metadata=metric("s", "mean"))
