@@ -45,18 +45,19 @@ from collections.abc import Iterator, Sequence
 from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from rich.console import Console
 
 from cosim.errors import InputError
 from cosim.paths import is_sumo_safe
-from cosim.world.central import PATH_SPACING_M
-from cosim.world.network import RoadNetwork, load_network
-from cosim.world.routes import DrawnRoute
 from cosim.world.sumo_tools import SumoError, run_tool, sumo_binary
-from poles_gis.pole import Pole
+
+if TYPE_CHECKING:  # the command line imports this module: the network code only when used
+    from cosim.world.network import RoadNetwork
+    from cosim.world.routes import DrawnRoute
+    from poles_gis.pole import Pole
 
 NETCONVERT_OPTIONS = {
     "sidewalks.guess": "true",
@@ -279,6 +280,7 @@ def _finish(net_file: Path, out_dir: Path, name: str, spacing_m: float, seed: in
             phases: dict[str, float]) -> ImportResult:
     from cosim.prepare import prepare
     from cosim.scenario import load_scenario
+    from cosim.world.network import load_network
     from cosim.world.poles import gis_network
     from poles_gis.errors import PoleInputError
     from poles_gis.formats import write_geojson
@@ -331,6 +333,7 @@ def _starter_route(network: RoadNetwork, poles: Sequence[Pole], seed: int) -> Dr
     with the shortest stretches without a pole in the scanner's view (12 m, 180 degrees),
     since the cybercar localises on the poles."""
     from cosim.scenario import CybercarSpec
+    from cosim.world.central import PATH_SPACING_M
     from cosim.world.routes import cybercar_edges, draw_routes
     from poles_gis.coverage import visible_from
 

@@ -13,7 +13,7 @@ from collections.abc import Iterator, Sequence
 from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from rich.console import Console
@@ -22,12 +22,14 @@ from rich.table import Table
 from cosim import argtypes
 from cosim.errors import InputError
 from cosim.paths import check_output_file
-from poles_gis.coverage import CoverageReport, coverage, plot_coverage, visible_from
 from poles_gis.errors import PoleInputError
 from poles_gis.formats import read_poles, write_geojson, write_poi_file
 from poles_gis.layout import generate_layout
 from poles_gis.network import DEFAULT_VCLASS, Network, read_network
 from poles_gis.pole import Pole
+
+if TYPE_CHECKING:  # the command line imports this module: matplotlib only when it draws
+    from poles_gis.coverage import CoverageReport
 
 _OPTIONS = {"vclass": "--vclass", "spacing_m": "--spacing", "offset_m": "--offset",
             "jitter_m": "--jitter", "range_m": "--range", "fov_deg": "--fov"}
@@ -126,6 +128,8 @@ def _scenario_routes(scenario_path: Path) -> list[_Route]:
 
 
 def _generate(args: argparse.Namespace, console: Console) -> int:
+    from poles_gis.coverage import coverage
+
     with _as_input_errors():
         net = read_network(args.net)
         edges = None
@@ -162,6 +166,8 @@ def _lanes_of(net: Network, edges: Sequence[str], vclass: str) -> list[str]:
 def _route_rows(routes: Sequence[_Route], poles: Sequence[Pole], range_m: float,
                 fov_deg: float) -> list[dict[str, Any]]:
     """Coverage along each route's path (spacing 0.5 m), gaps measured across lanes."""
+    from poles_gis.coverage import visible_from
+
     rows = []
     for route in routes:
         seen = visible_from(route.xy, route.heading, poles, range_m=range_m, fov_deg=fov_deg)
@@ -188,6 +194,8 @@ def _report_json(report: CoverageReport, routes: list[dict[str, Any]] | None
 
 
 def _coverage(args: argparse.Namespace, console: Console) -> int:
+    from poles_gis.coverage import coverage, plot_coverage
+
     with _as_input_errors():
         net = read_network(args.net)
         poles = read_poles(args.poles, net)

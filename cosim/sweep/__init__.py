@@ -23,39 +23,93 @@ The package, along the stages of a sweep:
 - `cosim.sweep.command`: the ``cosim sweep`` command line (`add_parser`).
 """
 
-from cosim.sweep.aggregate import (
-    Aggregate,
-    Stats,
-    aggregate,
-    aggregation,
-    describe,
-    run_metrics,
-    t_quantile_975,
-)
-from cosim.sweep.checks import VariantChecker, inputs_digest
-from cosim.sweep.command import USAGE, add_parser, cmd_sweep
-from cosim.sweep.executors import (
-    DASK_CONNECT_TIMEOUT_S,
-    DASK_WORKER_WAIT_S,
-    MAX_TASKS_PER_CHILD,
-    DaskCluster,
-    Executor,
-    ProcessPool,
-    Report,
-    executor_for,
-)
-from cosim.sweep.outputs import (
-    FIXED_COLUMNS,
-    HEADLINE_METRICS,
-    WALL_CLOCK_COLUMNS,
-    results_csv,
-    summary_md,
-    write_outputs,
-)
-from cosim.sweep.plan import MAX_RUNS, RunSpec, parse_seeds, parse_sets, plan_runs
-from cosim.sweep.run import ProgressCallback, SweepResult, run_sweep
-from cosim.sweep.variants import scalar_text, variant_name, variant_slug
-from cosim.sweep.worker import FAILED, OK, SKIPPED_DONE, RunOutcome, already_done, execute
+from __future__ import annotations
+
+import importlib
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    from cosim.sweep.aggregate import (
+        Aggregate,
+        Stats,
+        aggregate,
+        aggregation,
+        describe,
+        run_metrics,
+        t_quantile_975,
+    )
+    from cosim.sweep.checks import VariantChecker, inputs_digest
+    from cosim.sweep.command import USAGE, add_parser, cmd_sweep
+    from cosim.sweep.executors import (
+        DASK_CONNECT_TIMEOUT_S,
+        DASK_WORKER_WAIT_S,
+        MAX_TASKS_PER_CHILD,
+        DaskCluster,
+        Executor,
+        ProcessPool,
+        Report,
+        executor_for,
+    )
+    from cosim.sweep.outputs import (
+        FIXED_COLUMNS,
+        HEADLINE_METRICS,
+        WALL_CLOCK_COLUMNS,
+        results_csv,
+        summary_md,
+        write_outputs,
+    )
+    from cosim.sweep.plan import MAX_RUNS, RunSpec, parse_seeds, parse_sets, plan_runs
+    from cosim.sweep.run import ProgressCallback, SweepResult, run_sweep
+    from cosim.sweep.variants import scalar_text, variant_name, variant_slug
+    from cosim.sweep.worker import FAILED, OK, SKIPPED_DONE, RunOutcome, already_done, execute
+
+_EXPORTS = {
+    "Aggregate": "cosim.sweep.aggregate",
+    "DASK_CONNECT_TIMEOUT_S": "cosim.sweep.executors",
+    "DASK_WORKER_WAIT_S": "cosim.sweep.executors",
+    "DaskCluster": "cosim.sweep.executors",
+    "Executor": "cosim.sweep.executors",
+    "FAILED": "cosim.sweep.worker",
+    "FIXED_COLUMNS": "cosim.sweep.outputs",
+    "HEADLINE_METRICS": "cosim.sweep.outputs",
+    "MAX_RUNS": "cosim.sweep.plan",
+    "MAX_TASKS_PER_CHILD": "cosim.sweep.executors",
+    "OK": "cosim.sweep.worker",
+    "ProcessPool": "cosim.sweep.executors",
+    "ProgressCallback": "cosim.sweep.run",
+    "Report": "cosim.sweep.executors",
+    "RunOutcome": "cosim.sweep.worker",
+    "RunSpec": "cosim.sweep.plan",
+    "SKIPPED_DONE": "cosim.sweep.worker",
+    "Stats": "cosim.sweep.aggregate",
+    "SweepResult": "cosim.sweep.run",
+    "USAGE": "cosim.sweep.command",
+    "VariantChecker": "cosim.sweep.checks",
+    "WALL_CLOCK_COLUMNS": "cosim.sweep.outputs",
+    "add_parser": "cosim.sweep.command",
+    "aggregate": "cosim.sweep.aggregate",
+    "aggregation": "cosim.sweep.aggregate",
+    "already_done": "cosim.sweep.worker",
+    "cmd_sweep": "cosim.sweep.command",
+    "describe": "cosim.sweep.aggregate",
+    "execute": "cosim.sweep.worker",
+    "executor_for": "cosim.sweep.executors",
+    "inputs_digest": "cosim.sweep.checks",
+    "parse_seeds": "cosim.sweep.plan",
+    "parse_sets": "cosim.sweep.plan",
+    "plan_runs": "cosim.sweep.plan",
+    "results_csv": "cosim.sweep.outputs",
+    "run_metrics": "cosim.sweep.aggregate",
+    "run_sweep": "cosim.sweep.run",
+    "scalar_text": "cosim.sweep.variants",
+    "summary_md": "cosim.sweep.outputs",
+    "t_quantile_975": "cosim.sweep.aggregate",
+    "variant_name": "cosim.sweep.variants",
+    "variant_slug": "cosim.sweep.variants",
+    "write_outputs": "cosim.sweep.outputs",
+}
+"""Where each name of the package is defined: imported on first use, so that the command
+line (which registers `cosim sweep`) does not load the simulation to parse its options."""
 
 __all__ = ["DASK_CONNECT_TIMEOUT_S", "DASK_WORKER_WAIT_S", "FAILED", "FIXED_COLUMNS",
            "HEADLINE_METRICS", "MAX_RUNS", "MAX_TASKS_PER_CHILD", "OK", "SKIPPED_DONE",
@@ -66,3 +120,11 @@ __all__ = ["DASK_CONNECT_TIMEOUT_S", "DASK_WORKER_WAIT_S", "FAILED", "FIXED_COLU
            "inputs_digest", "parse_seeds", "parse_sets", "plan_runs", "results_csv",
            "run_metrics", "run_sweep", "scalar_text", "summary_md", "t_quantile_975",
            "variant_name", "variant_slug", "write_outputs"]
+
+
+def __getattr__(name: str) -> Any:
+    """A name of the package, imported from its module on first use."""
+    module = _EXPORTS.get(name)
+    if module is None:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    return getattr(importlib.import_module(module), name)

@@ -6,7 +6,7 @@ import argparse
 import math
 import sys
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from rich.console import Console
 from rich.progress import (
@@ -22,8 +22,10 @@ from cosim import argtypes
 from cosim.errors import InputError
 from cosim.interrupts import EXIT_INTERRUPTED
 from cosim.sweep.plan import parse_seeds, parse_sets
-from cosim.sweep.run import SweepResult, run_sweep
 from cosim.sweep.worker import FAILED, INTERRUPTED, NOT_RUN, OK, SKIPPED_DONE, RunOutcome
+
+if TYPE_CHECKING:  # the command line imports this module: the sweep itself only to run it
+    from cosim.sweep.run import SweepResult
 
 USAGE = ("cosim sweep SCENARIO --seeds SEEDS [--set KEY=V1,V2 ...] [--duration S] "
          "[--workers N] [--scheduler tcp://HOST:PORT] --out DIR")
@@ -98,6 +100,8 @@ def add_parser(sub: Any) -> None:
 def cmd_sweep(args: argparse.Namespace, console: Console) -> int:
     """Handler of `cosim sweep`: 0 every run done, 1 some failed, 130 interrupted; raises
     InputError."""
+    from cosim.sweep.run import run_sweep
+
     sets = parse_sets(args.sets)
     seeds: list[int] = args.seeds
     if console.is_terminal:
