@@ -185,6 +185,8 @@ def test_run_into_a_directory_whose_name_sumo_would_split(tmp_path: Path) -> Non
 @pytest.mark.parametrize(("out", "expected"), [
     ("a\nb", "has control characters"),
     ("file/run", "is a file, not a directory"),
+    ("run\udcff", "is not valid UTF-8"),  # a byte that is not UTF-8 (0xff)
+    ("file", "is a file, not a directory"),
 ])
 def test_run_refuses_an_output_directory_it_cannot_use(tmp_path: Path, out: str,
                                                        expected: str) -> None:

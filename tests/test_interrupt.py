@@ -137,15 +137,19 @@ def test_outside_a_deferred_block_a_signal_raises_there_and_a_second_one_at_once
     with handling_stops() as stops:
         stops.phase = "generating demand"
         with pytest.raises(Interrupted) as raised:
-            os.kill(os.getpid(), signal.SIGTERM)
-            threading.Event().wait(5.0)  # never reached: the handler raises
+            _signal_and_wait(signal.SIGTERM)  # the handler raises in the wait
         assert raised.value.signal_name == "SIGTERM"
         assert raised.value.phase == "generating demand"
         with pytest.raises(KeyboardInterrupt), stops.deferred():
-            os.kill(os.getpid(), signal.SIGINT)
-            threading.Event().wait(5.0)
+            _signal_and_wait(signal.SIGINT)
     # the handlers are those from before again
     assert signal.getsignal(signal.SIGTERM) is signal.SIG_DFL
+
+
+def _signal_and_wait(sig: signal.Signals) -> None:
+    """Send `sig` to this process, and wait (5 s at most) for its handler to raise."""
+    os.kill(os.getpid(), sig)
+    threading.Event().wait(5.0)
 
 
 def test_an_interrupted_tool_is_killed_with_what_it_started(tmp_path: Path) -> None:

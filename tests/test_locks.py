@@ -37,6 +37,33 @@ def _main(capsys: pytest.CaptureFixture[str], *args: str) -> tuple[int, str]:
 
 
 @pytest.mark.slow
+def test_of_two_runs_into_one_directory_one_is_refused_and_the_other_is_as_if_alone(
+        tmp_path: Path) -> None:
+    """Two runs started into one directory: the second is refused, and the first ends
+    complete with the very records of the same run made alone elsewhere."""
+    scenario = _scenario(tmp_path, 300.0, "medium")
+    shared = tmp_path / "shared"
+    first = start_run(scenario, "--out", str(shared))
+    try:
+        wait_until_stepping(first)
+        second = _cosim("run", str(_scenario(tmp_path, 5.0, "short")), "--out", str(shared))
+    finally:
+        _, err = first.communicate(timeout=300)
+    assert second.returncode == 2 and "being written by another cosim" in second.stderr
+    assert first.returncode == 0, err
+    alone = _cosim("run", str(scenario), "--out", str(tmp_path / "alone"), "--quiet")
+    assert alone.returncode == 0, alone.stderr
+    for name in ("trajectories.parquet", "neighbours.parquet", "events.jsonl",
+                 "conflicts.jsonl", "map.png", "safety.png"):
+        assert (shared / name).read_bytes() == (tmp_path / "alone" / name).read_bytes(), name
+    summaries = [json.loads((d / "summary.json").read_text())
+                 for d in (shared, tmp_path / "alone")]
+    for summary in summaries:
+        assert summary.pop("wall_time_s") > 0.0 and summary.pop("real_time_factor") > 0.0
+    assert summaries[0] == summaries[1] and summaries[0]["complete"] is True
+
+
+@pytest.mark.slow
 def test_a_second_run_into_a_directory_in_use_is_refused_naming_the_writer(
         tmp_path: Path) -> None:
     """While one run writes D, a second `cosim run --out D` is refused in one line with

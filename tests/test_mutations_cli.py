@@ -110,12 +110,14 @@ def test_a_damaged_run_directory_is_reported_or_refused_in_one_line(
     _damage(copy / name, data.draw(st.sampled_from(["truncate", "flip", "list", "null",
                                                     "remove"]), label="how"),
             data.draw(st.floats(0.0, 1.0), label="where"))
+    error = ""
     try:
         result = cosim.load_result(copy)
         result.trajectories  # noqa: B018 (read on first use: reading is the test)
         result.events  # noqa: B018
     except InputError as exc:
-        assert "\n" not in exc.one_line()
+        error = exc.one_line()
+    assert "\n" not in error
     code = main(["report", str(copy), "--out", str(copy.parent / "page.html")])
     out, err = capsys.readouterr()
     _one_line_or_nothing(code, out, err)

@@ -18,7 +18,7 @@ def test_an_error_while_writing_names_the_final_file_and_removes_the_temporary(
     page = tmp_path / "report.html"
     tmp = tmp_path / ".report.html.x.tmp"
     tmp.write_text("half a page")
-    with pytest.raises(OSError) as raised, writing(page, tmp):
+    with pytest.raises(OSError, match="No space left on device") as raised, writing(page, tmp):
         raise DISK_FULL
     assert (raised.value.errno, raised.value.filename) == (errno.ENOSPC, str(page))
     assert str(raised.value) == f"[Errno 28] No space left on device: '{page}'"
@@ -33,7 +33,7 @@ def test_a_writer_that_cannot_finish_leaves_nothing_and_the_others_still_close(
     table.append((0.5,))
     (tmp_path / "blocker").mkdir()
     table.path = tmp_path / "blocker"  # its final name is taken by a directory
-    with pytest.raises(OSError) as raised:
+    with pytest.raises(IsADirectoryError) as raised:
         close_all(table, events)
     assert raised.value.filename == str(tmp_path / "blocker")
     # the events were still written out whole; the table left no temporary file
