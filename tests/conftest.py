@@ -2,6 +2,8 @@
 
 from pathlib import Path
 
+import pytest
+
 ROOT = Path(__file__).resolve().parent.parent
 NETWORKS = ROOT / "networks"
 SCENARIOS = ROOT / "scenarios"
@@ -29,3 +31,17 @@ def write_tiny_scenario(directory: Path, *, duration_s: float = 30.0, seed: int 
                     f"duration_s: {duration_s:g}\nseed: {seed}\ndemand: {{{demand}}}\n"
                     f"cybercars:\n{cars}{extra}")
     return path
+
+
+@pytest.fixture(scope="session")
+def finished_run(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """A finished run directory of one cybercar looping the tiny network among walkers,
+    for tests that read, or copy and damage, a run's records (never to be written)."""
+    from cosim.scenario import load_scenario
+    from cosim.simulation import run_scenario
+
+    directory = tmp_path_factory.mktemp("finished")
+    path = write_tiny_scenario(directory, seed=3, demand="pedestrians_per_hour: 600",
+                               cybercars=(("cc0", LOOP, 2),))
+    run_scenario(load_scenario(path), directory / "run", source=path)
+    return directory / "run"

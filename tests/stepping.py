@@ -16,8 +16,9 @@ import subprocess
 import sys
 import threading
 import time
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from pathlib import Path
+from typing import Any
 
 PROGRESS = re.compile(rb"(\d+\.\d)/\d+ s")
 """The progress bar's ``simulated/end s`` column."""
@@ -42,23 +43,13 @@ def wait_until_stepping(process: subprocess.Popen[str], past_s: float = 0.0,
     Raises:
         AssertionError: the child ended, or `timeout_s` [s] went by, before that.
     """
-    assert process.stdout is not None
-    fd = process.stdout.fileno()
-    seen = b""
-    deadline = time.monotonic() + timeout_s
-    while (left := deadline - time.monotonic()) > 0.0:
-        readable, _, _ = select.select([fd], [], [], left)
-        if not readable:
-            break
-        chunk = os.read(fd, 65536)
-        if not chunk:
-            raise AssertionError(f"the run ended before it stepped: {seen[-500:]!r}")
-        seen = seen[-200:] + chunk
+    def stepped(seen: bytes) -> float | None:
         times = [float(m.group(1)) for m in PROGRESS.finditer(seen)]
-        if times and max(times) > past_s:
-            return max(times)
-    raise AssertionError(f"the run did not pass {past_s:g} s within {timeout_s:g} s: "
-                         f"{seen[-500:]!r}")
+        return max(times) if times and max(times) > past_s else None
+
+    found = _read_until(process, stepped, f"a simulated time above {past_s:g} s", timeout_s)
+    assert found is not None
+    return found
 
 
 def wait_for_text(process: subprocess.Popen[str], text: str, timeout_s: float = 120.0
@@ -69,9 +60,16 @@ def wait_for_text(process: subprocess.Popen[str], text: str, timeout_s: float = 
     Raises:
         AssertionError: the child ended, or `timeout_s` [s] went by, before that.
     """
+    wanted = text.encode()
+    _read_until(process, lambda seen: True if wanted in seen else None, repr(text), timeout_s)
+
+
+def _read_until(process: subprocess.Popen[str], found: Callable[[bytes], Any], what: str,
+                timeout_s: float) -> Any:
+    """Read the child's standard output until `found` (given the last 2000 bytes read)
+    returns something other than None; returns that."""
     assert process.stdout is not None
     fd = process.stdout.fileno()
-    wanted = text.encode()
     seen = b""
     deadline = time.monotonic() + timeout_s
     while (left := deadline - time.monotonic()) > 0.0:
@@ -80,11 +78,12 @@ def wait_for_text(process: subprocess.Popen[str], text: str, timeout_s: float = 
             break
         chunk = os.read(fd, 65536)
         if not chunk:
-            raise AssertionError(f"the run ended before {text!r}: {seen[-500:]!r}")
+            raise AssertionError(f"the run ended before {what}: {seen[-500:]!r}")
         seen = seen[-2000:] + chunk
-        if wanted in seen:
-            return
-    raise AssertionError(f"no {text!r} within {timeout_s:g} s: {seen[-500:]!r}")
+        result = found(seen)
+        if result is not None:
+            return result
+    raise AssertionError(f"no {what} within {timeout_s:g} s: {seen[-500:]!r}")
 
 
 def long_scenario(directory: Path, duration_s: float = 3000.0, name: str = "long") -> Path:

@@ -12,18 +12,11 @@ import pytest
 import cosim
 from cosim.cli import EXIT_BAD_INPUT, main
 from cosim.errors import InputError
-from cosim.scenario import load_scenario
-from cosim.simulation import run_scenario
-from tests.conftest import LOOP, write_tiny_scenario
 
 
-@pytest.fixture(scope="module")
-def run_dir(tmp_path_factory: pytest.TempPathFactory) -> Path:
-    directory = tmp_path_factory.mktemp("damaged")
-    path = write_tiny_scenario(directory, seed=3, demand="pedestrians_per_hour: 600",
-                               cybercars=(("cc0", LOOP, 2),))
-    run_scenario(load_scenario(path), directory / "run", source=path)
-    return directory / "run"
+@pytest.fixture
+def run_dir(finished_run: Path) -> Path:
+    return finished_run
 
 
 def _truncate(path: Path) -> None:

@@ -18,9 +18,7 @@ from hypothesis import strategies as st
 import cosim
 from cosim.cli import main
 from cosim.errors import InputError
-from cosim.scenario import load_scenario
-from cosim.simulation import run_scenario
-from tests.conftest import LOOP, TINY_NET, write_tiny_scenario
+from tests.conftest import TINY_NET
 
 EXAMPLES = int(os.environ.get("COSIM_MUTATIONS", "40"))
 """How many examples of each (COSIM_MUTATIONS: more, for a longer search)."""
@@ -72,13 +70,9 @@ def test_odd_numbers_on_the_command_line_are_refused_in_one_line(
     _one_line_or_nothing(code, out, err)
 
 
-@pytest.fixture(scope="module")
-def run_dir(tmp_path_factory: pytest.TempPathFactory) -> Path:
-    directory = tmp_path_factory.mktemp("to-damage")
-    path = write_tiny_scenario(directory, seed=5, demand="pedestrians_per_hour: 600",
-                               cybercars=(("cc0", LOOP, 2),))
-    run_scenario(load_scenario(path), directory / "run", source=path)
-    return directory / "run"
+@pytest.fixture
+def run_dir(finished_run: Path) -> Path:
+    return finished_run
 
 
 def _damage(path: Path, how: str, where: float) -> None:
