@@ -240,7 +240,7 @@ def test_validate_refuses_a_route_that_needs_a_turnaround_the_vehicle_cannot_mak
     network = NETWORKS / "kotka" / "kotka.net.xml"
     body = 'cybercars:\n  - id: a\n    route: {from_edge: "4732994#4", to_edge: "-364417482#1"}\n'
     line = one_error_line(cosim("validate", str(scenario(tmp_path, body, network))))
-    assert line.startswith(f"error: {tmp_path / 's.yaml'}: cybercars[0].route: this vehicle "
+    assert line.startswith(f"error: {tmp_path / 's.yaml'}:7: cybercars[0].route: this vehicle "
                            "cannot drive the route: the turnaround from edge '4732994#4' into "
                            "'-4732994#4' at junction '277446341' turns at a radius of 1.1 m")
     assert line.endswith("no other route avoids it")

@@ -452,8 +452,9 @@ def run_cli(*argv: str) -> tuple[int, str]:
 @pytest.mark.slow
 def test_a_failing_run_is_recorded_and_the_others_complete(tmp_path: Path) -> None:
     (tmp_path / "good.rou.xml").write_text("<routes/>\n")
+    # a walk SUMO finds disconnected only when the person departs: the run fails then
     (tmp_path / "bad.rou.xml").write_text(
-        '<routes><vehicle id="x" depart="0" route="nope"/></routes>\n')
+        '<routes><person id="p" depart="0"><walk edges="n2p r2n"/></person></routes>\n')
     path = write_scenario(tmp_path, ", route_files: [good.rou.xml]")
     out = tmp_path / "out"
     argv = (str(path), "--seeds", "1", "--set", "demand.route_files.0=good.rou.xml,bad.rou.xml",
@@ -461,12 +462,12 @@ def test_a_failing_run_is_recorded_and_the_others_complete(tmp_path: Path) -> No
     code, text = run_cli(*argv)
     assert code == 1
     assert "2 run(s) (2 variant(s) x 1 seed(s)): 1 ran, 0 already done, 1 failed" in text
-    assert "failed: demand.route_files.0=bad.rou.xml seed 1: SUMO failed: The route 'nope'" \
-        in text
+    assert ("failed: demand.route_files.0=bad.rou.xml seed 1: SUMO failed at t = 0.1 s: "
+            "Disconnected walk for person 'p'") in text
     rows = read_csv(out / "results.csv")
     assert [(r["demand.route_files.0"], r["status"]) for r in rows] == [
         ("good.rou.xml", "ok"), ("bad.rou.xml", "failed")]
-    assert rows[1]["error"].startswith("SUMO failed: The route 'nope'")
+    assert rows[1]["error"].startswith("SUMO failed at t = 0.1 s: Disconnected walk")
     # not a terminal: one progress line per finished run
     assert re.search(r"^\[\d/2\] demand.route_files.0=good.rou.xml seed 1: ok in \d+ s$",
                      text, re.MULTILINE)
