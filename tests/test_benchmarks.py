@@ -121,3 +121,20 @@ def test_step_responses_benchmark_smoke(tmp_path: Path) -> None:
     assert len(rows) == 6 and {r["cruise_mps"] for r in rows} == {5.0}
     assert max(r["left_after_15s_m"] for r in rows) < 0.05  # no limit cycle
     assert plot.stat().st_size > 10_000
+
+
+@pytest.mark.slow
+def test_profile_benchmark_smoke(tmp_path: Path) -> None:
+    out = tmp_path / "profile.json"
+    done = _bench("profile.py", "--scenario", str(ROOT / "scenarios" / "demo.yaml"),
+                  "--duration", "40", "--out", str(out))
+    assert done.returncode == 0, done.stdout + done.stderr
+    result = json.loads(out.read_text())
+    parts = result["ms_per_step"]
+    # the components timed apart add up to the whole step, SUMO's own step among them
+    assert {"sumo_step", "sensors", "onboard.localisation", "records", "other"} <= set(parts)
+    assert sum(parts.values()) == pytest.approx(result["ms_per_step_total"], abs=0.01)
+    assert all(ms >= 0.0 for ms in parts.values())
+    # measured from the first departure (20 s) to the end, in steps of 0.1 s
+    assert result["steps"] == round((40.0 - result["window_start_s"]) / 0.1)
+    assert "total" in done.stdout
