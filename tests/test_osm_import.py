@@ -8,6 +8,7 @@ from pathlib import Path
 
 import pytest
 import sumolib
+import yaml
 
 from cosim import cli
 from cosim.osm_import import import_osm
@@ -132,3 +133,22 @@ def test_under_networks_the_build_script_agrees_with_the_import(tmp_path: Path) 
                             "small_town"], capture_output=True, text=True, check=False)
     assert check.returncode == 0, check.stderr
     assert "up to date: small_town" in check.stdout
+
+
+def test_a_pedestrian_zone_gets_a_starter_scenario_without_cars(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """Streets for cybercars and walkers only: the starter scenario asks for no cars and no
+    bicycles (randomTrips could not make them, and the run would fail), and runs."""
+    zone = tmp_path / "zone.osm"
+    zone.write_text(OSM.read_text().replace('v="residential"', 'v="pedestrian"')
+                    .replace('v="tertiary"', 'v="pedestrian"'))
+    assert cli.main(["network", "import-osm", str(zone), "--out", str(tmp_path / "zone")]) == 0
+    out = capsys.readouterr().out
+    assert "note: no edge of the network carries vehicles: vehicles_per_hour is 0" in out
+    assert "note: no edge of the network carries bicycles: bicycles_per_hour is 0" in out
+    starter = tmp_path / "zone" / "zone.yaml"
+    demand = yaml.safe_load(starter.read_text())["demand"]
+    assert demand == {"pedestrians_per_hour": 600, "vehicles_per_hour": 0,
+                      "bicycles_per_hour": 0}
+    assert cli.main(["run", str(starter), "--duration", "5", "--quiet", "--out",
+                     str(tmp_path / "run")]) == 0
