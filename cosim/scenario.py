@@ -627,7 +627,7 @@ class Scenario(StrictModel):
             if steps < 1.0 - 1e-9:
                 raise ValueError(f"{name}: {value:g} s is shorter than one SUMO step "
                                  f"(step_length_s {h:g} s)")
-            if abs(steps - round(steps)) > 1e-6 * max(1.0, steps):
+            if abs(steps - round(steps)) > 1e-6:  # float error is far smaller, even at 7 days
                 raise ValueError(f"{name}: {value:g} s is not a whole number of SUMO steps of "
                                  f"{h:g} s (say {round(steps) * h:g} s)")
         last_step_s = (round(self.duration_s / h) - 1) * h

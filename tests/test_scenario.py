@@ -90,6 +90,8 @@ def test_overrides_replace_fields_and_are_validated(scenario_dir: Path) -> None:
     ("duration_s: 600", "duration_s: 600.05", "duration_s", 3,
      "not a whole number of SUMO steps of 0.1 s (say 600 s)"),
     ("duration_s: 600", "duration_s: .inf", "duration_s", 3, "finite number"),
+    ("duration_s: 600", "duration_s: 604799.95", "duration_s", 3,
+     "not a whole number of SUMO steps"),  # half a step off, near the 7-day limit
     ("duration_s: 600", "duration_s: 600\nstop_at_s: 12.34", "stop_at_s", 4,
      "not a whole number of SUMO steps"),
     ("duration_s: 600", "duration_s: 600\nstop_at_s: 601", "stop_at_s", 4,
