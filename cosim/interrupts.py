@@ -17,7 +17,10 @@ signal does then depends on where the main thread is:
   exception, a child process included (`cosim.world.sumo_tools.run_tool`).
 
 A second signal raises `KeyboardInterrupt` at once, wherever the main thread is, for a user
-who will not wait for the first to be honoured (nothing is then written).
+who will not wait for the first to be honoured (nothing is then written). In a sweep's
+worker (`patient`) a repeated signal is ignored instead: a batch system signals every
+process of a job and the sweep asks its workers again, and neither should cut short the
+stop the first signal began.
 
 Python runs signal handlers in the main thread only: in another thread (a Dask worker's
 task) nothing is installed and a run there is stopped only by its process ending.
@@ -32,7 +35,7 @@ from collections.abc import Iterator
 from types import FrameType
 
 __all__ = ["EXIT_INTERRUPTED", "STOP_SIGNALS", "Interrupted", "Stops", "handling_stops",
-           "set_phase"]
+           "patient", "set_phase"]
 
 STOP_SIGNALS = (signal.SIGINT, signal.SIGTERM)
 """The signals that stop a command cleanly."""
@@ -84,9 +87,9 @@ class Stops:
     def interruptible(self) -> Iterator[None]:
         """Inside (a long wait within a deferred block), a signal raises `Interrupted`; one
         that came before the block is raised on entering it."""
-        self.check()
         self._raise.append(True)
         try:
+            self.check()
             yield
         finally:
             self._raise.pop()
@@ -99,6 +102,8 @@ class Stops:
     def handle(self, signum: int, _frame: FrameType | None = None) -> None:
         """The signal handler."""
         if self.signal is not None:
+            if _patient:
+                return
             raise KeyboardInterrupt
         self.signal = signal.Signals(signum).name
         self.signal_phase = self.phase
@@ -107,6 +112,13 @@ class Stops:
 
 
 _installed: Stops | None = None
+_patient = False
+
+
+def patient() -> None:
+    """In this process a repeated stop signal is ignored (a sweep's worker)."""
+    global _patient
+    _patient = True
 
 
 @contextlib.contextmanager
@@ -122,14 +134,17 @@ def handling_stops() -> Iterator[Stops]:
     if threading.current_thread() is not threading.main_thread():
         yield stops
         return
-    previous = {sig: signal.signal(sig, stops.handle) for sig in STOP_SIGNALS}
+    previous = {}
     _installed = stops
     try:
+        for sig in STOP_SIGNALS:
+            previous[sig] = signal.signal(sig, stops.handle)
         yield stops
     finally:
-        _installed = None
+        stops._raise.append(False)  # a signal while the handlers are put back is recorded
         for sig, handler in previous.items():
             signal.signal(sig, handler)
+        _installed = None
 
 
 def set_phase(phase: str) -> None:

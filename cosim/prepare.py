@@ -23,7 +23,7 @@ import numpy as np
 
 from cosim.clock import Clock
 from cosim.compile import body_config, onboard_config
-from cosim.errors import InputError
+from cosim.errors import InputError, RunError
 from cosim.events import Actor
 from cosim.input_errors import with_line
 from cosim.onboard.cybercar import OnboardConfig
@@ -37,7 +37,7 @@ from cosim.world.faults import SensorFaults, poles_in_the_world, sensor_faults
 from cosim.world.network import CYBERCAR_VCLASS, RoadNetwork, load_network
 from cosim.world.poles import load_layout
 from cosim.world.sensors.ladar import TruePoles
-from cosim.world.sumo_tools import run_tool, sumo_binary, write_cybercar_vtype
+from cosim.world.sumo_tools import SumoError, run_tool, sumo_binary, write_cybercar_vtype
 from cosim.world.vehicle import BodyConfig
 from poles_gis.database import PoleDatabase
 from poles_gis.pole import Pole
@@ -176,10 +176,16 @@ def check_departures(scenario: Scenario, planned: Sequence[PlannedPath],
     for i, (car, plan) in enumerate(zip(scenario.cybercars, planned, strict=True)):
         step = math.ceil(car.depart_s / h - 1e-9)
         x, y = float(plan.message.x_m[0]), float(plan.message.y_m[0])
+        heading = float(plan.message.heading_rad[0])
         for j, (other_step, ox, oy) in enumerate(starts):
             other = scenario.cybercars[j]
-            apart = (car.vehicle.length_m + other.vehicle.length_m) / 2.0 + DEPART_MARGIN_M
-            if other_step == step and math.hypot(x - ox, y - oy) < apart:
+            # the other's start in this one's frame: along, and across, its heading
+            along = abs((ox - x) * math.cos(heading) + (oy - y) * math.sin(heading))
+            across = abs(-(ox - x) * math.sin(heading) + (oy - y) * math.cos(heading))
+            long_room = (car.vehicle.length_m + other.vehicle.length_m) / 2.0
+            side_room = (car.vehicle.width_m + other.vehicle.width_m) / 2.0
+            if (other_step == step and along < long_room + DEPART_MARGIN_M
+                    and across < side_room + DEPART_MARGIN_M):
                 raise InputError(
                     f"{car.id!r} departs {math.hypot(x - ox, y - oy):.1f} m from "
                     f"{other.id!r}, at the same time ({car.depart_s:g} s): they would "
@@ -235,17 +241,26 @@ def check_route_files(scenario: Scenario, network: RoadNetwork, source: Path | N
 
 def check_route_connections(scenario: Scenario, network: RoadNetwork,
                             source: Path | None) -> None:
-    """Every route written out in the scenario's route files follows the network's
-    connections (SUMO finds a broken one only when the vehicle is due to depart, and the
-    run then fails).
+    """Every vehicle's route written out in the scenario's route files follows the
+    network's connections (SUMO finds a broken one only when the vehicle is due to depart,
+    and the run then fails).
 
     Raises:
         InputError: the first pair of consecutive edges without a connection.
     """
     net = network.net
     for i, path in enumerate(scenario.demand.route_files):
-        for _, element in ET.iterparse(path):
-            edges = element.get("edges", "").split() if element.tag == "route" else []
+        open_tags: list[str] = []
+        for event, element in ET.iterparse(path, events=("start", "end")):
+            if event == "start":
+                open_tags.append(element.tag)
+                continue
+            open_tags.pop()
+            # a vehicle's own route (a route defined apart may serve walks, whose
+            # sidewalks join through walking areas, or nobody at all)
+            in_vehicle = bool(open_tags) and open_tags[-1] in ("vehicle", "flow")
+            edges = element.get("edges", "").split() if (
+                element.tag == "route" and in_vehicle) else []
             for a, b in itertools.pairwise(edges):
                 if not (net.hasEdge(a) and net.hasEdge(b)):
                     continue  # unknown edges: SUMO's own load refuses them
@@ -253,7 +268,8 @@ def check_route_connections(scenario: Scenario, network: RoadNetwork,
                     raise InputError(
                         f"{path}: a route goes from edge {a!r} to {b!r}, which are not "
                         "connected", source=source, field=f"demand.route_files[{i}]")
-            element.clear()
+            if not open_tags or open_tags[-1] == "routes":
+                element.clear()
 
 
 def check_sumo_loads_routes(scenario: Scenario, source: Path | None) -> None:
@@ -267,8 +283,12 @@ def check_sumo_loads_routes(scenario: Scenario, source: Path | None) -> None:
     with private_directory("cosim-check-") as work:
         files = ",".join(str(sumo_safe_path(p, work, f"routes-{i}-{p.name}"))
                          for i, p in enumerate(scenario.demand.route_files))
+        try:
+            sumo = sumo_binary("sumo")
+        except SumoError as exc:
+            raise RunError(str(exc)) from None
         done = run_tool([
-            sumo_binary("sumo"),
+            sumo,
             "--net-file", str(sumo_safe_path(scenario.network, work, "net.xml")),
             "--route-files", files,
             "--additional-files", str(write_cybercar_vtype(work, CYBERCAR_VCLASS)),

@@ -627,9 +627,11 @@ class Scenario(StrictModel):
             if steps < 1.0 - 1e-9:
                 raise ValueError(f"{name}: {value:g} s is shorter than one SUMO step "
                                  f"(step_length_s {h:g} s)")
-            if abs(steps - round(steps)) > 1e-6:  # float error is far smaller, even at 7 days
-                raise ValueError(f"{name}: {value:g} s is not a whole number of SUMO steps of "
-                                 f"{h:g} s (say {round(steps) * h:g} s)")
+            # a step length is a whole number of ticks to 1e-9 (`ticks_per_step`), so
+            # allow 1e-8 of the steps, and 1e-6 of a step at least: half a step is refused
+            if abs(steps - round(steps)) > max(1e-6, 1e-8 * steps):
+                raise ValueError(f"{name}: {value:.10g} s is not a whole number of SUMO steps "
+                                 f"of {h:g} s (say {round(steps) * h:.10g} s)")
         last_step_s = (round(self.duration_s / h) - 1) * h
         for i, car in enumerate(self.cybercars):
             if car.depart_s > last_step_s + 1e-9:

@@ -3,6 +3,7 @@ stop as a run does, results.csv and summary.md are written for what finished, no
 or tool is left running, and the same command then finishes the sweep with the results of
 an uninterrupted one."""
 
+import contextlib
 import csv
 import json
 import os
@@ -84,11 +85,14 @@ def _sumo_runs(tree: Descendants) -> bool:
     return False
 
 
-@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM])
-@pytest.mark.parametrize("where", ["demand", "stepping", "post-run"])
+@pytest.mark.parametrize(("where", "sig", "everyone"), [
+    *[(where, sig, False) for where in ("demand", "stepping", "post-run")
+      for sig in (signal.SIGINT, signal.SIGTERM)],
+    # a batch system at the end of a job's time: SIGTERM to every process of the job
+    ("stepping", signal.SIGTERM, True)])
 def test_an_interrupted_sweep_keeps_what_finished_and_resumes_to_the_same_results(
         tmp_path: Path, reference: tuple[Path, list[dict[str, str]]], where: str,
-        sig: signal.Signals) -> None:
+        sig: signal.Signals, everyone: bool) -> None:
     scenario, expected = reference
     out = tmp_path / "out"
     scratch = tmp_path / "tmp"
@@ -103,6 +107,10 @@ def test_an_interrupted_sweep_keeps_what_finished_and_resumes_to_the_same_result
         raise
     tree.look()
     os.killpg(process.pid, sig)  # as Ctrl-C in a terminal: the sweep's process group
+    if everyone:  # and each worker, and each tool they run, as a batch system would
+        for pid in list(tree.seen):
+            with contextlib.suppress(ProcessLookupError):
+                os.kill(pid, sig)
     stdout, err = process.communicate(timeout=120)
     assert process.returncode == 130, stdout + err
     assert err.startswith(f"interrupted by {sig.name}: ") and err.count("\n") == 1, err

@@ -28,16 +28,19 @@ from __future__ import annotations
 import importlib
 from typing import TYPE_CHECKING, Any
 
+# the module `aggregate` holds a function of its name: imported now, the package's name is
+# the function's, as it was before the lazy exports (the module is light)
+from cosim.sweep.aggregate import (
+    Aggregate,
+    Stats,
+    aggregate,
+    aggregation,
+    describe,
+    run_metrics,
+    t_quantile_975,
+)
+
 if TYPE_CHECKING:
-    from cosim.sweep.aggregate import (
-        Aggregate,
-        Stats,
-        aggregate,
-        aggregation,
-        describe,
-        run_metrics,
-        t_quantile_975,
-    )
     from cosim.sweep.checks import VariantChecker, inputs_digest
     from cosim.sweep.command import USAGE, add_parser, cmd_sweep
     from cosim.sweep.executors import (

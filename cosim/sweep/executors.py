@@ -39,7 +39,7 @@ from dataclasses import dataclass
 from typing import Any, Protocol
 
 from cosim.errors import InputError, RunError
-from cosim.interrupts import STOP_SIGNALS
+from cosim.interrupts import STOP_SIGNALS, patient
 from cosim.sweep.plan import RunSpec
 from cosim.sweep.worker import RunOutcome, execute, failed_outcome, one_line, stop_asked
 
@@ -151,13 +151,14 @@ class ProcessPool:
             for future in as_completed(futures):
                 seen.add(future)
                 spec = futures[future]
-                try:
-                    outcome = future.result()
-                except BrokenProcessPool:
+                failure = future.exception()  # a signal here is this process's own
+                if isinstance(failure, BrokenProcessPool):
                     broken.append(spec)
                     continue
-                except Exception as exc:
-                    outcome = failed_outcome(spec, f"{type(exc).__name__}: {exc}")
+                if failure is not None:  # the worker's: even an Interrupted is its run's
+                    outcome = failed_outcome(spec, f"{type(failure).__name__}: {failure}")
+                else:
+                    outcome = future.result()
                 finished += 1
                 report(outcome)
         except BaseException:
@@ -205,12 +206,15 @@ def _start_worker() -> None:
       it again.
     - It leaves the terminal's process group, so that Ctrl-C reaches the sweep alone: the
       sweep asks its workers to stop (`_stop`), once each.
-    - The stop signals are blocked until it can handle them (it starts with them blocked).
+    - The stop signals are blocked until it can handle them (it starts with them blocked),
+      and a repeated one is ignored (`cosim.interrupts.patient`): a batch system signals
+      every process of the job, and the sweep then asks its workers too.
     - SIGTERM between runs marks it stopping (`cosim.sweep.worker.stop_asked`): it starts
       no other run. During a run, the run handles it.
     """
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     signal.signal(signal.SIGTERM, stop_asked)
+    patient()
     if sys.platform.startswith("linux"):
         os.setpgid(0, 0)
         libc = ctypes.CDLL(None, use_errno=True)

@@ -132,16 +132,18 @@ def _sweep(specs: list[RunSpec], out: Path, sets: Sequence[tuple[str, Sequence[A
     notes: list[str] = []
     since = time.time()
     stops.phase = "running"
+    stopped_by = None
     try:
         with stops.interruptible():
             if pending:
                 notes = executor_for(workers, scheduler).run(pending, report)
-    except Interrupted:
-        pass
-    if stops.signal is not None:
+    except Interrupted as exc:
+        stopped_by = exc.signal_name
+    stopped_by = stops.signal or stopped_by
+    if stopped_by is not None:
         for spec in specs:
             if spec not in outcomes:
-                outcomes[spec] = unfinished_outcome(spec, stops.signal, since)
+                outcomes[spec] = unfinished_outcome(spec, stopped_by, since)
     stops.phase = "writing the outputs"
     in_order = [outcomes[spec] for spec in specs]
     scenario, swept = specs[0].scenario, sorted({s.seed for s in specs})
@@ -150,4 +152,4 @@ def _sweep(specs: list[RunSpec], out: Path, sets: Sequence[tuple[str, Sequence[A
         scenario=scenario, seeds=swept, sets=[(key, list(values)) for key, values in sets],
         outcomes=in_order, out_dir=out, results_csv=out / "results.csv",
         summary_md=out / "summary.md", plots=plots, wall_time_s=time.perf_counter() - start,
-        notes=notes, interrupted=stops.signal)
+        notes=notes, interrupted=stopped_by)

@@ -16,7 +16,7 @@ from types import FrameType
 from typing import Any
 
 from cosim.errors import InputError, RunError
-from cosim.interrupts import Interrupted, handling_stops
+from cosim.interrupts import Interrupted, Stops, handling_stops
 from cosim.sweep.checks import inputs_digest
 from cosim.sweep.plan import RunSpec
 
@@ -93,9 +93,10 @@ def already_done(spec: RunSpec) -> RunOutcome | None:
 
 
 def unfinished_outcome(spec: RunSpec, signal_name: str, since: float) -> RunOutcome:
-    """What became of a run that an interrupted sweep did not see finish: `INTERRUPTED`
-    if its directory holds a summary.json saying ``complete: false`` written since
-    `since` (a `time.time`: by this sweep's attempt), else `NOT_RUN`."""
+    """What became of a run that an interrupted sweep did not see finish, from the
+    summary.json its directory holds if it was written since `since` (a `time.time`: by
+    this sweep's attempt): `INTERRUPTED` if it says ``complete: false``, `OK` if it is
+    complete, else `NOT_RUN`."""
     path = spec.run_dir / "summary.json"
     try:
         fresh = path.stat().st_mtime >= since
@@ -105,6 +106,9 @@ def unfinished_outcome(spec: RunSpec, signal_name: str, since: float) -> RunOutc
     if isinstance(summary, dict) and summary.get("complete") is False:
         return RunOutcome(spec, INTERRUPTED, one_line(str(summary.get("reason"))),
                           _wall(summary))
+    done = _complete_summary(spec) if isinstance(summary, dict) else None
+    if done is not None:  # it ended just as the sweep stopped: a result all the same
+        return RunOutcome(spec, OK, None, _wall(done), done)
     return RunOutcome(spec, NOT_RUN, f"not run: the sweep was interrupted by {signal_name}")
 
 
@@ -118,37 +122,51 @@ def execute(spec: RunSpec) -> RunOutcome:
 
     A run directory with a complete summary.json of the same inputs is not run again
     (`SKIPPED_DONE`). Bad input, a failed run and any other exception give a `FAILED`
-    outcome with a one-line message; a run stopped by a signal, `INTERRUPTED`.
+    outcome with a one-line message; a run stopped by a signal, `INTERRUPTED`; a signal
+    before the run took its directory, `NOT_RUN`. Once a signal came, this process starts
+    no other run.
     """
-    with _PROCESS_LOCK, handling_stops() as stops:
-        start = time.perf_counter()
+    with _PROCESS_LOCK:
+        if _stopping:
+            return RunOutcome(spec, NOT_RUN, f"not run: the sweep was interrupted by "
+                                             f"{_stopping[0]}")
         try:
-            if _stopping:
-                return RunOutcome(spec, NOT_RUN,
-                                  f"not run: the sweep was interrupted by {_stopping[0]}")
-            done = already_done(spec)
-            if done is not None:
-                return done
-            from cosim.scenario import load_scenario
-            from cosim.simulation import run_scenario
+            with handling_stops() as stops, stops.deferred():
+                outcome = _execute(spec, stops)
+        except Interrupted as exc:  # while the handlers were being put in place
+            _stopping.append(exc.signal_name)
+            return RunOutcome(spec, NOT_RUN, f"not run: {exc}")
+        if stops.signal is not None:
+            _stopping.append(stops.signal)
+        return outcome
 
+
+def _execute(spec: RunSpec, stops: Stops) -> RunOutcome:
+    """`execute`, its signals deferred but while the run is prepared."""
+    start = time.perf_counter()
+    try:
+        done = already_done(spec)
+        if done is not None:
+            return done
+        from cosim.scenario import load_scenario
+        from cosim.simulation import Simulation
+
+        with stops.interruptible():
             stops.phase = "preparing the run"
             scenario = load_scenario(spec.scenario, spec.overrides)
-            run_scenario(scenario, spec.run_dir, source=spec.scenario)
-            summary = json.loads((spec.run_dir / "summary.json").read_text(encoding="utf-8"))
-            if summary.get("complete") is not True:  # stopped by a signal
-                return RunOutcome(spec, INTERRUPTED, one_line(str(summary.get("reason"))),
-                                  _wall(summary))
-            return RunOutcome(spec, OK, None, _wall(summary), summary)
-        except Interrupted as exc:  # before the run took its directory: nothing written
-            return RunOutcome(spec, NOT_RUN, f"not run: {exc}")
-        except InputError as exc:
-            error = exc.one_line()
-        except RunError as exc:
-            error = one_line(str(exc)) or "the run failed"
-        except Exception as exc:
-            error = one_line(f"{type(exc).__name__}: {exc}")
-        finally:
-            if stops.signal is not None:
-                _stopping.append(stops.signal)
-        return RunOutcome(spec, FAILED, error, time.perf_counter() - start)
+            simulation = Simulation(scenario, spec.run_dir, source=spec.scenario)
+        simulation.run()  # a signal from here on stops the run, which says so
+        summary = json.loads((spec.run_dir / "summary.json").read_text(encoding="utf-8"))
+        if summary.get("complete") is not True:  # stopped by a signal
+            return RunOutcome(spec, INTERRUPTED, one_line(str(summary.get("reason"))),
+                              _wall(summary))
+        return RunOutcome(spec, OK, None, _wall(summary), summary)
+    except Interrupted as exc:  # before the run took its directory: nothing written
+        return RunOutcome(spec, NOT_RUN, f"not run: {exc}")
+    except InputError as exc:
+        error = exc.one_line()
+    except RunError as exc:
+        error = one_line(str(exc)) or "the run failed"
+    except Exception as exc:
+        error = one_line(f"{type(exc).__name__}: {exc}")
+    return RunOutcome(spec, FAILED, error, time.perf_counter() - start)

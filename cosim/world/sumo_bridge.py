@@ -170,10 +170,14 @@ class SumoBridge:
         """
         try:
             self._start(net_file, route_files, step_length_s, seed, log_file, extra_args)
+            self._running = True
         except BaseException:
+            # SUMO may have started before this came (a signal is handled once libsumo's
+            # start returns): close it, if it runs (an error if not, ignored)
+            with contextlib.suppress(Exception):
+                self.api.close()
             self._exit_stack.close()
             raise
-        self._running = True
 
     def _start(self, net_file: Path, route_files: Sequence[Path], step_length_s: float,
                seed: int, log_file: Path, extra_args: Sequence[str]) -> None:
