@@ -158,7 +158,8 @@ def test_an_interrupted_tool_is_killed_with_what_it_started(tmp_path: Path) -> N
     pids = tmp_path / "pids"
     script = (
         "import subprocess, sys\n"
-        "child = subprocess.Popen([sys.executable, '-c', 'import time; time.sleep(600)'])\n"
+        "child = subprocess.Popen([sys.executable, '-c',\n"
+        "                          'import threading; threading.Event().wait(600)'])\n"
         f"open({str(pids)!r}, 'w').write(str(child.pid))\n"
         "child.wait()\n")
     timer = threading.Thread(target=_signal_once_written, args=(pids,), daemon=True)

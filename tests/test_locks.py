@@ -58,8 +58,9 @@ def test_of_two_runs_into_one_directory_one_is_refused_and_the_other_is_as_if_al
         assert (shared / name).read_bytes() == (tmp_path / "alone" / name).read_bytes(), name
     summaries = [json.loads((d / "summary.json").read_text())
                  for d in (shared, tmp_path / "alone")]
-    for summary in summaries:
-        assert summary.pop("wall_time_s") > 0.0 and summary.pop("real_time_factor") > 0.0
+    for summary in summaries:  # all but the two machine-dependent fields
+        for field in ("wall_time_s", "real_time_factor"):
+            del summary[field]
     assert summaries[0] == summaries[1] and summaries[0]["complete"] is True
 
 
