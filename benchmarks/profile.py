@@ -75,7 +75,7 @@ class Timers:
 
 def instrument(timers: Timers) -> None:
     """Wrap every component's entry point (see the module's description)."""
-    from cosim.agent import CybercarAgent
+    from cosim.agent import CybercarAgent, PathFollower
     from cosim.onboard.cybercar import OnboardComputer
     from cosim.results.writer import ColumnWriter, JsonlWriter
     from cosim.simulation import Simulation
@@ -97,19 +97,7 @@ def instrument(timers: Timers) -> None:
     timers.wrap(ColumnWriter, "append", "records")
     timers.wrap(JsonlWriter, "write", "records")
     timers.wrap(Simulation, "_react", "reaction")
-    follower = _follower_class()
-    if follower is not None:
-        timers.wrap(follower, "update", "follower")
-
-
-def _follower_class() -> Any:
-    """The class of the cybercars' path followers (for the metrics), if it can be found."""
-    from cosim import agent
-
-    for value in vars(agent).values():
-        if isinstance(value, type) and hasattr(value, "update") and "Follow" in value.__name__:
-            return value
-    return None
+    timers.wrap(PathFollower, "update", "follower")
 
 
 class Window:
