@@ -95,6 +95,7 @@ def instrument(timers: Timers) -> None:
     for task in ("perception", "localisation", "target_planning", "control"):
         timers.wrap(OnboardComputer, f"_{task}", f"onboard.{task}")
     timers.wrap(ColumnWriter, "append", "records")
+    timers.wrap(ColumnWriter, "extend", "records")
     timers.wrap(JsonlWriter, "write", "records")
     timers.wrap(Simulation, "_react", "reaction")
     timers.wrap(PathFollower, "update", "follower")

@@ -18,6 +18,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field, replace
 from enum import Enum
+from itertools import repeat
 
 import numpy as np
 
@@ -214,11 +215,10 @@ class CybercarAgent:
         """Record rows of the road users around the cybercar now (truth): their footprints."""
         u = self.users
         fp = u.footprints()
-        x, y, heading = fp.x.tolist(), fp.y.tolist(), fp.heading.tolist()
-        speed, length, width = fp.speed.tolist(), fp.length.tolist(), fp.width.tolist()
-        return [NeighbourRow(t_s, self.spec.id, other, kind, x[i], y[i], heading[i], speed[i],
-                             length[i], width[i])
-                for i, (other, kind) in enumerate(zip(u.ids, u.kinds, strict=True))]
+        n = len(fp)
+        return list(map(NeighbourRow, repeat(t_s, n), repeat(self.spec.id, n), u.ids, u.kinds,
+                        fp.x.tolist(), fp.y.tolist(), fp.heading.tolist(), fp.speed.tolist(),
+                        fp.length.tolist(), fp.width.tolist()))
 
     def observations(self) -> list[PoleObservation]:
         """Pole observations of the onboard software since the last call."""

@@ -22,13 +22,15 @@ from +x, speeds [m/s] along the heading.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
+from numba import njit
 from numpy.typing import ArrayLike, NDArray
 
-from cosim.geometry import FloatArray, rectangle_corners, rectangles_overlap
+from cosim.geometry import FloatArray, rectangle_corners
 
 BoolArray = NDArray[np.bool_]
 
@@ -204,49 +206,103 @@ def by_shape(a: Footprints, b: Footprints, out: FloatArray, rect_rect: PairFunct
     return out
 
 
-def _point_segment_distance(p: FloatArray, a: FloatArray, b: FloatArray) -> FloatArray:
-    """Distances from points p (..., 2) to segments [a, b] (..., 2), broadcast [m]."""
-    d = b - a
-    ap = p - a
-    dd = np.sum(d * d, axis=-1)
-    u = np.clip(np.sum(ap * d, axis=-1) / np.where(dd > 0, dd, 1.0), 0.0, 1.0)
-    foot = a + u[..., None] * d
-    return np.asarray(np.hypot(*np.moveaxis(p - foot, -1, 0)), dtype=np.float64)
-
-
-def _rect_rect_gap(a: Footprints, b: Footprints) -> FloatArray:
-    """0 where the rectangles overlap (separating axes), else the nearest corner-to-edge
-    distance of either to the other."""
-    ca, cb = a.corners(), b.corners()
-    ea, eb = np.roll(ca, -1, axis=1), np.roll(cb, -1, axis=1)
-    # corners of one against edges of the other: (N, 4 corners, 4 edges)
-    d1 = _point_segment_distance(ca[:, :, None, :], cb[:, None, :, :], eb[:, None, :, :])
-    d2 = _point_segment_distance(cb[:, :, None, :], ca[:, None, :, :], ea[:, None, :, :])
-    gap = np.minimum(d1.min(axis=(1, 2)), d2.min(axis=(1, 2)))
-    return np.asarray(np.where(rectangles_overlap(ca, cb), 0.0, gap), dtype=np.float64)
-
-
-def _rect_circle_gap(rect: Footprints, circ: Footprints) -> FloatArray:
-    """Distance from each circle to its rectangle, in the rectangle's frame."""
-    c, s = np.cos(rect.heading), np.sin(rect.heading)
-    dx, dy = circ.x - rect.x, circ.y - rect.y
-    px, py = c * dx + s * dy, -s * dx + c * dy
-    ox = np.maximum(np.abs(px) - 0.5 * rect.length, 0.0)
-    oy = np.maximum(np.abs(py) - 0.5 * rect.width, 0.0)
-    return np.asarray(np.maximum(np.hypot(ox, oy) - 0.5 * circ.width, 0.0), dtype=np.float64)
-
-
-def _circle_circle_gap(a: Footprints, b: Footprints) -> FloatArray:
-    return np.asarray(np.maximum(np.hypot(b.x - a.x, b.y - a.y) - 0.5 * (a.width + b.width),
-                                 0.0), dtype=np.float64)
-
-
 def footprint_gaps(a: Footprints, b: Footprints) -> FloatArray:
-    """Footprint-to-footprint distances of pairs (a[i], b[i]) [m], 0 where they overlap."""
+    """Footprint-to-footprint distances of pairs (a[i], b[i]) [m], 0 where they overlap.
+
+    Two rectangles: 0 where they overlap (separating axes), else the nearest corner-to-edge
+    distance of either to the other. A rectangle and a circle: the circle's distance to the
+    rectangle, in the rectangle's frame. Two circles: the distance between their rims.
+    """
     n = len(a)
     if len(b) != n:
         raise ValueError("a and b must hold the same number of footprints")
-    return by_shape(a, b, np.zeros(n), _rect_rect_gap, _rect_circle_gap, _circle_circle_gap)
+    if n == 0:
+        return np.zeros(0)
+    return _gaps_kernel(a.x, a.y, np.cos(a.heading), np.sin(a.heading), a.length, a.width,
+                        a.circle, b.x, b.y, np.cos(b.heading), np.sin(b.heading), b.length,
+                        b.width, b.circle)
+
+
+@njit(cache=True, nogil=True)
+def _corners(x: float, y: float, c: float, s: float, length: float, width: float
+             ) -> FloatArray:
+    """The corners of one rectangle, (4, 2), as `cosim.geometry.rectangle_corners`."""
+    hl, hw = 0.5 * length, 0.5 * width
+    ux, uy, vx, vy = c * hl, s * hl, -s * hw, c * hw
+    out = np.empty((4, 2))
+    out[0, 0], out[0, 1] = x + ux * 1.0 + vx * -1.0, y + uy * 1.0 + vy * -1.0
+    out[1, 0], out[1, 1] = x + ux * 1.0 + vx * 1.0, y + uy * 1.0 + vy * 1.0
+    out[2, 0], out[2, 1] = x + ux * -1.0 + vx * 1.0, y + uy * -1.0 + vy * 1.0
+    out[3, 0], out[3, 1] = x + ux * -1.0 + vx * -1.0, y + uy * -1.0 + vy * -1.0
+    return out
+
+
+@njit(cache=True, nogil=True)
+def _separated(poly: FloatArray, a: FloatArray, b: FloatArray) -> bool:
+    """Whether one of the first two edges' normals of `poly` separates rectangles a and b."""
+    for k in range(2):
+        ax, ay = -(poly[k + 1, 1] - poly[k, 1]), poly[k + 1, 0] - poly[k, 0]
+        a_lo, a_hi, b_lo, b_hi = np.inf, -np.inf, np.inf, -np.inf
+        for i in range(4):
+            pa = a[i, 0] * ax + a[i, 1] * ay
+            pb = b[i, 0] * ax + b[i, 1] * ay
+            a_lo, a_hi = min(a_lo, pa), max(a_hi, pa)
+            b_lo, b_hi = min(b_lo, pb), max(b_hi, pb)
+        if a_hi < b_lo or b_hi < a_lo:
+            return True
+    return False
+
+
+@njit(cache=True, nogil=True)
+def _corner_edge_distance(p: FloatArray, q: FloatArray) -> float:
+    """The nearest distance of a corner of rectangle p to an edge of rectangle q [m]."""
+    best = np.inf
+    for i in range(4):
+        for j in range(4):
+            k = (j + 1) % 4
+            dx, dy = q[k, 0] - q[j, 0], q[k, 1] - q[j, 1]
+            wx, wy = p[i, 0] - q[j, 0], p[i, 1] - q[j, 1]
+            dd = dx * dx + dy * dy
+            u = min(max((wx * dx + wy * dy) / (dd if dd > 0 else 1.0), 0.0), 1.0)
+            best = min(best, math.hypot(p[i, 0] - (q[j, 0] + u * dx),
+                                        p[i, 1] - (q[j, 1] + u * dy)))
+    return best
+
+
+@njit(cache=True, nogil=True)
+def _rect_circle(x: float, y: float, c: float, s: float, length: float, width: float,
+                 px: float, py: float, diameter: float) -> float:
+    dx, dy = px - x, py - y
+    ox = max(abs(c * dx + s * dy) - 0.5 * length, 0.0)
+    oy = max(abs(-s * dx + c * dy) - 0.5 * width, 0.0)
+    return max(math.hypot(ox, oy) - 0.5 * diameter, 0.0)
+
+
+@njit(cache=True, nogil=True)
+def _gaps_kernel(ax: FloatArray, ay: FloatArray, ac: FloatArray, as_: FloatArray,
+                 al: FloatArray, aw: FloatArray, acircle: BoolArray, bx: FloatArray,
+                 by: FloatArray, bc: FloatArray, bs: FloatArray, bl: FloatArray,
+                 bw: FloatArray, bcircle: BoolArray) -> FloatArray:
+    """`footprint_gaps` pair by pair (headings given by their cosines and sines)."""
+    out = np.zeros(ax.shape[0])
+    for i in range(ax.shape[0]):
+        if acircle[i] and bcircle[i]:
+            out[i] = max(math.hypot(bx[i] - ax[i], by[i] - ay[i]) - 0.5 * (aw[i] + bw[i]),
+                         0.0)
+        elif bcircle[i]:
+            out[i] = _rect_circle(ax[i], ay[i], ac[i], as_[i], al[i], aw[i], bx[i], by[i],
+                                  bw[i])
+        elif acircle[i]:
+            out[i] = _rect_circle(bx[i], by[i], bc[i], bs[i], bl[i], bw[i], ax[i], ay[i],
+                                  aw[i])
+        else:
+            ca = _corners(ax[i], ay[i], ac[i], as_[i], al[i], aw[i])
+            cb = _corners(bx[i], by[i], bc[i], bs[i], bl[i], bw[i])
+            if not (_separated(ca, ca, cb) or _separated(cb, ca, cb)):
+                out[i] = 0.0
+            else:
+                out[i] = min(_corner_edge_distance(ca, cb), _corner_edge_distance(cb, ca))
+    return out
 
 
 def touching(a: Footprints, b: Footprints) -> BoolArray:
@@ -272,11 +328,23 @@ def body_distance(body: Footprints, x_m: FloatArray, y_m: FloatArray) -> FloatAr
     any footprint)."""
     if len(body) == 0:
         return np.full(np.shape(x_m), np.inf)
-    dx = x_m[:, None] - body.x[None, :]
-    dy = y_m[:, None] - body.y[None, :]
-    c, s = np.cos(body.heading)[None, :], np.sin(body.heading)[None, :]
-    ox = np.abs(c * dx + s * dy) - 0.5 * body.length[None, :]
-    oy = np.abs(-s * dx + c * dy) - 0.5 * body.width[None, :]
-    outside = np.hypot(np.maximum(ox, 0.0), np.maximum(oy, 0.0))
-    inside = np.minimum(np.maximum(ox, oy), 0.0)
-    return np.asarray((outside + inside).min(axis=1), dtype=np.float64)
+    return _body_distance_kernel(body.x, body.y, np.cos(body.heading), np.sin(body.heading),
+                                 body.length, body.width,
+                                 np.asarray(x_m, dtype=np.float64).ravel(),
+                                 np.asarray(y_m, dtype=np.float64).ravel())
+
+
+@njit(cache=True, nogil=True)
+def _body_distance_kernel(bx: FloatArray, by: FloatArray, c: FloatArray, s: FloatArray,
+                          length: FloatArray, width: FloatArray, x: FloatArray,
+                          y: FloatArray) -> FloatArray:
+    """`body_distance` over rectangles at (bx, by) with headings of cosine c and sine s."""
+    out = np.full(x.shape[0], np.inf)
+    for i in range(x.shape[0]):
+        for j in range(bx.shape[0]):
+            dx, dy = x[i] - bx[j], y[i] - by[j]
+            ox = abs(c[j] * dx + s[j] * dy) - 0.5 * length[j]
+            oy = abs(-s[j] * dx + c[j] * dy) - 0.5 * width[j]
+            d = math.hypot(max(ox, 0.0), max(oy, 0.0)) + min(max(ox, oy), 0.0)
+            out[i] = min(out[i], d)
+    return out

@@ -409,8 +409,7 @@ class Simulation:
         self._around[car.id] = users
         for contact in car.observe(t, users, self.sites):
             self.log.write(contact)
-        for row in car.neighbour_rows(t):
-            self.neighbours.append(row)
+        self.neighbours.extend(car.neighbour_rows(t))
         return True
 
     def _tick(self, step: int, cars: Sequence[CybercarAgent]) -> None:

@@ -37,6 +37,7 @@ from dataclasses import dataclass
 
 import numpy as np
 from numba import njit
+from numpy.typing import NDArray
 
 from cosim.footprints import Outline
 from cosim.geometry import FloatArray
@@ -217,40 +218,64 @@ def clearance(path: PathMessage, progress_m: float, obstacles: list[Obstacle],
     # every obstacle that counts, each at its predicted positions: one projection for all
     if not obstacles:
         return best
-    steps = _prediction_steps(config.prediction_s)
-    hits = np.array([ob.hits for ob in obstacles])
-    speed = np.array([ob.speed_mps for ob in obstacles])
-    seen = np.array([ob.seen for ob in obstacles])
-    moving = (hits >= config.min_hits) & (speed > config.moving_above_mps)
-    # which predicted instants count: a moving obstacle all of them (from the next one if
-    # its points are in this scan), an unseen standing one where it is; a seen standing
-    # one none (its points speak for it)
-    use = np.zeros((len(obstacles), len(steps)), dtype=bool)
-    use[moving, 1:] = True
-    use[moving & ~seen, 0] = True
-    use[~moving & ~seen, 0] = True
-    if not use.any():
+    table = np.array([(ob.x_m, ob.y_m, ob.vx_mps, ob.vy_mps, ob.radius_m, ob.hits,
+                       ob.speed_mps, ob.seen) for ob in obstacles], dtype=np.float64)
+    x, y, r, which = _predicted_positions(table, _prediction_steps(config.prediction_s),
+                                          config.min_hits, config.moving_above_mps)
+    if not len(x):
         return best
-    x0 = np.array([ob.x_m for ob in obstacles])
-    y0 = np.array([ob.y_m for ob in obstacles])
-    vx = np.array([ob.vx_mps for ob in obstacles])
-    vy = np.array([ob.vy_mps for ob in obstacles])
-    radius = np.array([ob.radius_m for ob in obstacles])
-    which = np.nonzero(use)[0]
-    x = (x0[:, None] + vx[:, None] * steps[None, :])[use]
-    y = (y0[:, None] + vy[:, None] * steps[None, :])[use]
-    r = radius[which]
     along, across = corridor_coordinates(path, rear, end, x, y, half + float(r.max()))
-    inside = (across - r <= half) & (along + r > rear) & (along < end)
-    if not inside.any():
-        return best
-    gaps = np.full(len(obstacles), np.inf)
-    np.minimum.at(gaps, which[inside], along[inside] - r[inside] - front)
-    k = int(np.argmin(gaps))
-    gap = max(float(gaps[k]), 0.0)
-    if gap < best.gap_m:
+    k, gap = _nearest_gap(along, across, r, which, half, rear, end, front, len(obstacles))
+    if k >= 0 and max(gap, 0.0) < best.gap_m:
+        gap = max(gap, 0.0)
         best = Decision(allowed_speed(gap, config), gap, obstacles[k].id)
     return best
+
+
+@njit(cache=True, nogil=True)
+def _predicted_positions(table: FloatArray, steps: FloatArray, min_hits: int,
+                         moving_above_mps: float
+                         ) -> tuple[FloatArray, FloatArray, FloatArray, NDArray[np.intp]]:
+    """The predicted positions that count of the obstacles (rows of `table`: x, y, vx, vy,
+    radius, hits, speed, seen), with their radii and the row each comes from.
+
+    A moving obstacle counts at every predicted instant (from the next one if its points
+    are in this scan), an unseen standing one where it is; a seen standing one not at all
+    (its points speak for it)."""
+    n, m = table.shape[0], steps.shape[0]
+    x = np.empty(n * m)
+    y = np.empty(n * m)
+    r = np.empty(n * m)
+    which = np.empty(n * m, dtype=np.intp)
+    used = 0
+    for i in range(n):
+        moving = table[i, 5] >= min_hits and table[i, 6] > moving_above_mps
+        seen = table[i, 7] != 0.0
+        for j in range(m):
+            if (moving and (j > 0 or not seen)) or (j == 0 and not moving and not seen):
+                x[used] = table[i, 0] + table[i, 2] * steps[j]
+                y[used] = table[i, 1] + table[i, 3] * steps[j]
+                r[used] = table[i, 4]
+                which[used] = i
+                used += 1
+    return x[:used], y[:used], r[:used], which[:used]
+
+
+@njit(cache=True, nogil=True)
+def _nearest_gap(along: FloatArray, across: FloatArray, r: FloatArray,
+                 which: NDArray[np.intp], half: float, rear: float, end: float,
+                 front: float, n: int) -> tuple[int, float]:
+    """The obstacle whose predicted body comes nearest in the corridor, and its gap ahead
+    of the front bumper [m] ((-1, inf) if none enters the corridor)."""
+    gaps = np.full(n, np.inf)
+    for p in range(along.shape[0]):
+        if across[p] - r[p] <= half and along[p] + r[p] > rear and along[p] < end:
+            gaps[which[p]] = min(gaps[which[p]], along[p] - r[p] - front)
+    best, k = np.inf, -1
+    for i in range(n):
+        if gaps[i] < best:
+            best, k = gaps[i], i
+    return k, best
 
 
 _STEPS: dict[float, FloatArray] = {}

@@ -16,6 +16,7 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
+from numba import njit
 from numpy.typing import NDArray
 
 from cosim.geometry import FloatArray
@@ -140,69 +141,103 @@ def clusters(points: ScanPoints) -> list[Cluster]:
     """The points of a scan grouped into objects (neighbouring beams, close together)."""
     if len(points.beam) == 0:
         return []
-    gx, gy, r = points.x_m, points.y_m, points.range_m
-    dr = np.diff(r)
-    jump = np.abs(dr) > RANGE_JUMP_M
-    if jump.any():
-        slack = RAMP_TOLERANCE * np.abs(dr) + RAMP_NOISE_M
-        before = np.concatenate([[np.inf], dr[:-1]])
-        after = np.concatenate([dr[1:], [np.inf]])
-        ramp = (np.abs(dr - before) <= slack) | (np.abs(dr - after) <= slack)
-        jump &= ~ramp
-    gap = np.hypot(np.diff(gx), np.diff(gy)) > POINT_GAP_M
-    split = jump | gap | (np.diff(points.beam) > 2)
-    label = np.concatenate([[0], np.cumsum(split)])
-    n = int(label[-1]) + 1
-    count = np.bincount(label, minlength=n)
-    cx = np.bincount(label, weights=gx, minlength=n) / count
-    cy = np.bincount(label, weights=gy, minlength=n) / count
+    cx, cy, radius, count, ox, oy, first = _cluster_kernel(
+        points.x_m, points.y_m, points.range_m, points.beam, points.origin_x_m,
+        points.origin_y_m)
+    found = []
+    for c, (x, y, rad, k) in enumerate(zip(cx.tolist(), cy.tolist(), radius.tolist(),
+                                           count.tolist(), strict=True)):
+        a, b = int(first[c]), int(first[c + 1])
+        found.append(Cluster(x, y, rad, k, (ox[a:b], oy[a:b]) if b > a else None))
+    return found
+
+
+@njit(cache=True, nogil=True)
+def _cluster_kernel(gx: FloatArray, gy: FloatArray, r: FloatArray, beam: NDArray[np.intp],
+                    origin_x: float, origin_y: float
+                    ) -> tuple[FloatArray, FloatArray, FloatArray, NDArray[np.intp],
+                               FloatArray, FloatArray, NDArray[np.intp]]:
+    """`clusters` in one pass: the clusters' centres, radii and point counts, and their
+    outlines (`OUTLINE_STEP_M`), as offsets ox, oy with cluster c's outline at
+    first[c]:first[c + 1] (empty for a small, round body)."""
+    n_pts = len(gx)
+    # where one object ends and the next begins
+    label = np.zeros(n_pts, dtype=np.intp)
+    for i in range(n_pts - 1):
+        dr = r[i + 1] - r[i]
+        split = abs(dr) > RANGE_JUMP_M
+        if split:  # unless it is one step of a ramp
+            slack = RAMP_TOLERANCE * abs(dr) + RAMP_NOISE_M
+            before = r[i] - r[i - 1] if i > 0 else np.inf
+            after = r[i + 2] - r[i + 1] if i + 2 < n_pts else np.inf
+            if abs(dr - before) <= slack or abs(dr - after) <= slack:
+                split = False
+        if (math.hypot(gx[i + 1] - gx[i], gy[i + 1] - gy[i]) > POINT_GAP_M
+                or beam[i + 1] - beam[i] > 2):
+            split = True
+        label[i + 1] = label[i] + (1 if split else 0)
+    n = label[n_pts - 1] + 1
+    count = np.zeros(n, dtype=np.intp)
+    cx = np.zeros(n)
+    cy = np.zeros(n)
+    start = np.zeros(n, dtype=np.intp)
+    for i in range(n_pts):
+        c = label[i]
+        if count[c] == 0:
+            start[c] = i
+        count[c] += 1
+        cx[c] += gx[i]
+        cy[c] += gy[i]
+    for c in range(n):
+        cx[c] /= count[c]
+        cy[c] /= count[c]
     radius = np.zeros(n)
-    np.maximum.at(radius, label, np.hypot(gx - cx[label], gy - cy[label]))
-    if math.isfinite(points.origin_x_m):
+    for i in range(n_pts):
+        c = label[i]
+        radius[c] = max(radius[c], math.hypot(gx[i] - cx[c], gy[i] - cy[c]))
+    if math.isfinite(origin_x):
         # a small cluster is the near side of a round body: its returns' mean lies short
         # of the body's centre, and spreads wider than its radius
-        dx, dy = cx - points.origin_x_m, cy - points.origin_y_m
-        d = np.maximum(np.hypot(dx, dy), 1e-9)
-        body = radius / ARC_SPREAD
-        round_ = (radius < ROUND_BELOW_M) & (count >= 3)
-        shift = np.where(round_, ARC_MEAN_OFFSET * body, 0.0)
-        cx, cy = cx + shift * dx / d, cy + shift * dy / d
-        radius = np.where(round_, body, radius)
-    radius = np.maximum(radius, MIN_RADIUS_M)
-    outlines = _outlines(gx, gy, label, cx, cy, radius >= ROUND_BELOW_M)
-    return [Cluster(x, y, rad, k, outlines.get(c)) for c, (x, y, rad, k) in
-            enumerate(zip(cx.tolist(), cy.tolist(), radius.tolist(), count.tolist(),
-                          strict=True))]
-
-
-def _outlines(gx: FloatArray, gy: FloatArray, label: NDArray[np.intp], cx: FloatArray,
-              cy: FloatArray, large: NDArray[np.bool_]
-              ) -> dict[int, tuple[FloatArray, FloatArray]]:
-    """The outline of each `large` cluster: its first and last returns and one every
-    `OUTLINE_STEP_M` of the chain of returns between, as offsets from its centre."""
-    if not large.any():
-        return {}
-    step = np.hypot(np.diff(gx), np.diff(gy))
-    step[np.diff(label) != 0] = 0.0
-    along = np.concatenate([[0.0], np.cumsum(step)])
-    first = np.concatenate([[True], np.diff(label) != 0])
-    along -= np.maximum.accumulate(np.where(first, along, 0.0))  # from each cluster's start
-    bucket = np.floor(along / OUTLINE_STEP_M)
-    last = np.concatenate([np.diff(label) != 0, [True]])
-    keep = first | last | np.concatenate([[True], np.diff(bucket) != 0])
-    keep &= large[label]
-    out: dict[int, tuple[FloatArray, FloatArray]] = {}
-    idx = np.flatnonzero(keep)
-    for c, members in zip(*_groups(label[idx], idx), strict=True):
-        out[c] = (gx[members] - cx[c], gy[members] - cy[c])
-    return out
-
-
-def _groups(labels: NDArray[np.intp], idx: NDArray[np.intp]
-            ) -> tuple[list[int], list[NDArray[np.intp]]]:
-    """`idx` cut where its (sorted) `labels` change: the labels and their indices."""
-    starts = np.concatenate([[0], np.flatnonzero(np.diff(labels)) + 1])
-    return labels[starts].tolist(), np.split(idx, starts[1:])
+        for c in range(n):
+            dx, dy = cx[c] - origin_x, cy[c] - origin_y
+            d = max(math.hypot(dx, dy), 1e-9)
+            body = radius[c] / ARC_SPREAD
+            shift = 0.0
+            if radius[c] < ROUND_BELOW_M and count[c] >= 3:
+                shift = ARC_MEAN_OFFSET * body
+                radius[c] = body
+            cx[c] = cx[c] + shift * dx / d
+            cy[c] = cy[c] + shift * dy / d
+    for c in range(n):
+        radius[c] = max(radius[c], MIN_RADIUS_M)
+    # the outline of each larger cluster: its first and last returns, and one wherever
+    # the distance along its chain of returns enters another OUTLINE_STEP_M
+    along = np.zeros(n_pts)  # distance along the chain of returns, from the scan's start
+    for i in range(1, n_pts):
+        step = 0.0
+        if label[i] == label[i - 1]:
+            step = math.hypot(gx[i] - gx[i - 1], gy[i] - gy[i - 1])
+        along[i] = along[i - 1] + step
+    ox = np.empty(n_pts)
+    oy = np.empty(n_pts)
+    first = np.zeros(n + 1, dtype=np.intp)
+    kept = 0
+    for c in range(n):
+        first[c] = kept
+        if radius[c] < ROUND_BELOW_M:
+            continue
+        a = start[c]
+        b = a + count[c]
+        bucket = 0.0
+        for i in range(a, b):
+            now = math.floor((along[i] - along[a]) / OUTLINE_STEP_M)
+            if i == a or i == b - 1 or now != bucket:
+                ox[kept] = gx[i] - cx[c]
+                oy[kept] = gy[i] - cy[c]
+                kept += 1
+            bucket = now
+    first[n] = kept
+    return cx, cy, radius, count, ox[:kept], oy[:kept], first
 
 
 @dataclass(slots=True)

@@ -16,6 +16,7 @@ from dataclasses import dataclass
 from enum import Enum
 
 import numpy as np
+from numba import njit
 from numpy.typing import NDArray
 
 from cosim.geometry import FloatArray
@@ -135,19 +136,37 @@ def _mahalanobis2(pose_filter: PoseFilter, poles_xy: FloatArray, z: FloatArray,
     for all pairs at once: the pole Jacobian (eq. 9) touches (x, y, psi) only.
     """
     x, y, heading = pose_filter.pose
-    c, s = math.cos(heading), math.sin(heading)
-    dx, dy = poles_xy[:, 0] - x, poles_xy[:, 1] - y
-    hx, hy = c * dx + s * dy, -s * dx + c * dy
-    k = len(hx)
-    H = np.empty((k, 2, 3))
-    H[:, 0, 0], H[:, 0, 1], H[:, 0, 2] = -c, -s, hy
-    H[:, 1, 0], H[:, 1, 1], H[:, 1, 2] = s, -c, -hx
-    HPH = np.einsum("kij,jl,kml->kim", H, pose_filter.P[:3, :3], H)
-    S = HPH[None, :, :, :] + R[:, None, :, :]
-    r0 = z[:, None, 0] - hx[None, :]
-    r1 = z[:, None, 1] - hy[None, :]
-    a, b, cc, d = S[..., 0, 0], S[..., 0, 1], S[..., 1, 0], S[..., 1, 1]
-    out: FloatArray = (d * r0 * r0 - (b + cc) * r0 * r1 + a * r1 * r1) / (a * d - b * cc)
+    return _mahalanobis2_kernel(x, y, math.cos(heading), math.sin(heading),
+                                np.ascontiguousarray(pose_filter.P[:3, :3]),
+                                np.ascontiguousarray(poles_xy, dtype=np.float64), z, R)
+
+
+@njit(cache=True, nogil=True)
+def _mahalanobis2_kernel(x: float, y: float, c: float, s: float, P: FloatArray,
+                         poles_xy: FloatArray, z: FloatArray, R: FloatArray) -> FloatArray:
+    """`_mahalanobis2` for a pose (x, y) of heading cosine c and sine s, with P its 3 x 3
+    covariance: S = H P H^T + R for each pair, and r^T S^-1 r."""
+    k, n = poles_xy.shape[0], z.shape[0]
+    out = np.empty((n, k))
+    H = np.empty((2, 3))
+    HPH = np.empty((2, 2))
+    for q in range(k):
+        dx, dy = poles_xy[q, 0] - x, poles_xy[q, 1] - y
+        hx, hy = c * dx + s * dy, -s * dx + c * dy
+        H[0, 0], H[0, 1], H[0, 2] = -c, -s, hy
+        H[1, 0], H[1, 1], H[1, 2] = s, -c, -hx
+        for i in range(2):
+            for m in range(2):
+                acc = 0.0
+                for j in range(3):
+                    for col in range(3):
+                        acc += H[i, j] * P[j, col] * H[m, col]
+                HPH[i, m] = acc
+        for p in range(n):
+            a, b = HPH[0, 0] + R[p, 0, 0], HPH[0, 1] + R[p, 0, 1]
+            cc, d = HPH[1, 0] + R[p, 1, 0], HPH[1, 1] + R[p, 1, 1]
+            r0, r1 = z[p, 0] - hx, z[p, 1] - hy
+            out[p, q] = (d * r0 * r0 - (b + cc) * r0 * r1 + a * r1 * r1) / (a * d - b * cc)
     return out
 
 

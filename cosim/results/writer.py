@@ -242,6 +242,13 @@ class ColumnWriter:
         if len(self._rows) >= self._row_group_rows:
             self._flush()
 
+    def extend(self, rows: Sequence[Sequence[Any]]) -> None:
+        """Append rows, values in schema order (`append` for many at once)."""
+        self._rows.extend(rows)
+        self.rows += len(rows)
+        if len(self._rows) >= self._row_group_rows:
+            self._flush()
+
     def _flush(self) -> None:
         if not self._rows or self._writer is None:
             return

@@ -10,7 +10,7 @@ only, for the contacts and for the records alike.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -41,6 +41,9 @@ class RoadUsers:
     person_heading_rad: FloatArray
     person_radius_m: FloatArray
     person_speed_mps: FloatArray
+    _footprints: Footprints | None = field(default=None, init=False, repr=False)
+    """`footprints()`, made once: the contacts, the pedestrians' reaction and the records
+    all read it in the step."""
 
     @classmethod
     def empty(cls) -> RoadUsers:
@@ -65,9 +68,11 @@ class RoadUsers:
 
     def footprints(self) -> Footprints:
         """Every road user's footprint, vehicles first: rectangles, then the persons'
-        circles (of diameter twice their radius)."""
+        circles (of diameter twice their radius). Made once: treat it as read-only."""
+        if self._footprints is not None:
+            return self._footprints
         diameter = 2.0 * self.person_radius_m
-        return Footprints(
+        made = Footprints(
             _joined(self.vehicle_x_m, self.person_x_m),
             _joined(self.vehicle_y_m, self.person_y_m),
             _joined(self.vehicle_heading_rad, self.person_heading_rad),
@@ -75,6 +80,8 @@ class RoadUsers:
             _joined(self.vehicle_length_m, diameter), _joined(self.vehicle_width_m, diameter),
             np.concatenate([np.zeros(len(self.vehicle_ids), dtype=bool),
                             np.ones(len(self.person_ids), dtype=bool)]))
+        object.__setattr__(self, "_footprints", made)
+        return made
 
 
 def _joined(vehicles: FloatArray, persons: FloatArray) -> FloatArray:

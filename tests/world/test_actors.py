@@ -1,5 +1,6 @@
 """Scripted actors placed relative to a cybercar's path."""
 
+import dataclasses
 import math
 
 import numpy as np
@@ -133,8 +134,7 @@ def test_true_speeds_replace_what_sumo_infers() -> None:
     (ped,) = place({"type": "pedestrian_crossing", "at_path_distance_m": 100.0})
     ped.update(0.0, 1.0)
     seen = users([(ped.start_x, ped.start_y, 0.24)])
-    seen = type(seen)(**{**{f: getattr(seen, f) for f in seen.__dataclass_fields__},
-                         "person_ids": (ped.id,)})
+    seen = dataclasses.replace(seen, person_ids=(ped.id,))
     fixed = with_truth(seen, {ped.id: ped.state(1.0)})
     assert fixed.person_speed_mps[0] == pytest.approx(1.39)
     assert fixed.person_heading_rad[0] == pytest.approx(math.pi / 2)

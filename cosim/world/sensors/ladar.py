@@ -17,7 +17,7 @@ import numpy as np
 from numba import njit
 from numpy.typing import NDArray
 
-from cosim.geometry import FloatArray, rectangle_corners
+from cosim.geometry import FloatArray
 from cosim.messages import BoolArray, LadarScan
 from cosim.world.raycast import NO_HIT, Scene, cast_fan
 from cosim.world.road_users import RoadUsers
@@ -66,13 +66,6 @@ class ScanScene:
     reflective: BoolArray
 
 
-_NEXT_CORNER = np.array([1, 2, 3, 0])
-
-
-def _empty() -> FloatArray:
-    return np.zeros(0)
-
-
 def build_scene(x_m: float, y_m: float, radius_m: float, poles: TruePoles,
                 users: RoadUsers, reflective_persons: BoolArray | None = None) -> ScanScene:
     """The objects within `radius_m` of (x, y): poles, persons (circles), vehicles (sides).
@@ -80,31 +73,58 @@ def build_scene(x_m: float, y_m: float, radius_m: float, poles: TruePoles,
     Object indices run over the poles kept, then the persons, then the vehicles. Poles are
     reflective, and the persons flagged in `reflective_persons` (reflective jackets).
     """
-    near = (poles.x_m - x_m) ** 2 + (poles.y_m - y_m) ** 2 <= radius_m * radius_m
+    near = _near(poles.x_m, poles.y_m, x_m, y_m, radius_m * radius_m)
     px, py, pr = poles.x_m[near], poles.y_m[near], poles.radius_m[near]
     n_poles, n_persons, n_vehicles = len(px), len(users.person_ids), len(users.vehicle_ids)
     circle_x = np.concatenate([px, users.person_x_m])
     circle_y = np.concatenate([py, users.person_y_m])
     circle_r = np.concatenate([pr, users.person_radius_m])
-    if n_vehicles:
-        corners = rectangle_corners(users.vehicle_x_m, users.vehicle_y_m,
-                                    users.vehicle_heading_rad, users.vehicle_length_m,
-                                    users.vehicle_width_m)
-        a = corners.reshape(-1, 2)
-        b = corners[:, _NEXT_CORNER].reshape(-1, 2)
-        seg = (np.ascontiguousarray(a[:, 0]), np.ascontiguousarray(a[:, 1]),
-               np.ascontiguousarray(b[:, 0]), np.ascontiguousarray(b[:, 1]))
-        seg_owner = n_poles + n_persons + np.repeat(np.arange(n_vehicles), 4)
-    else:
-        seg = (_empty(), _empty(), _empty(), _empty())
-        seg_owner = np.zeros(0, dtype=np.int64)
-    scene = Scene(circle_x, circle_y, circle_r, np.arange(n_poles + n_persons), *seg,
-                  seg_owner.astype(np.int64))
+    heading = users.vehicle_heading_rad
+    seg = _vehicle_sides(users.vehicle_x_m, users.vehicle_y_m, np.cos(heading),
+                         np.sin(heading), users.vehicle_length_m, users.vehicle_width_m,
+                         n_poles + n_persons)
+    scene = Scene(circle_x, circle_y, circle_r, np.arange(n_poles + n_persons), *seg)
     reflective = np.zeros(n_poles + n_persons + n_vehicles, dtype=bool)
     reflective[:n_poles] = True
     if reflective_persons is not None:
         reflective[n_poles:n_poles + n_persons] = reflective_persons
     return ScanScene(scene, reflective)
+
+
+@njit(cache=True, nogil=True)
+def _near(x: FloatArray, y: FloatArray, cx: float, cy: float, radius2: float
+          ) -> BoolArray:
+    """Which points (x, y) lie within sqrt(radius2) of (cx, cy)."""
+    out = np.empty(x.shape[0], dtype=np.bool_)
+    for i in range(x.shape[0]):
+        out[i] = (x[i] - cx) ** 2 + (y[i] - cy) ** 2 <= radius2
+    return out
+
+
+@njit(cache=True, nogil=True)
+def _vehicle_sides(x: FloatArray, y: FloatArray, c: FloatArray, s: FloatArray,
+                   length: FloatArray, width: FloatArray, first_owner: int
+                   ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray,
+                              NDArray[np.int64]]:
+    """The four sides of each vehicle's rectangle (heading cosine c, sine s), corner k to
+    corner k + 1 of `cosim.geometry.rectangle_corners`, owned by first_owner + vehicle."""
+    n = x.shape[0]
+    ax, ay = np.empty(4 * n), np.empty(4 * n)
+    bx, by = np.empty(4 * n), np.empty(4 * n)
+    owner = np.empty(4 * n, dtype=np.int64)
+    along = (1.0, 1.0, -1.0, -1.0)
+    across = (-1.0, 1.0, 1.0, -1.0)
+    for i in range(n):
+        hl, hw = 0.5 * length[i], 0.5 * width[i]
+        ux, uy, vx, vy = c[i] * hl, s[i] * hl, -s[i] * hw, c[i] * hw
+        for k in range(4):
+            j = (k + 1) % 4
+            ax[4 * i + k] = x[i] + ux * along[k] + vx * across[k]
+            ay[4 * i + k] = y[i] + uy * along[k] + vy * across[k]
+            bx[4 * i + k] = x[i] + ux * along[j] + vx * across[j]
+            by[4 * i + k] = y[i] + uy * along[j] + vy * across[j]
+            owner[4 * i + k] = first_owner + i
+    return ax, ay, bx, by, owner
 
 
 class Ladar:

@@ -16,6 +16,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+from numba import njit
 
 from cosim.geometry import FloatArray
 from cosim.messages import ProximityReading
@@ -94,18 +95,29 @@ class ProximityRing:
              scene: ScanScene) -> ProximityReading:
         """One reading of every transducer for a body at pose (x, y, heading) of M."""
         p = self.params
-        ranges = np.full(len(self.layout), np.nan)
         c, s = math.cos(heading_rad), math.sin(heading_rad)
         ox = x_m + c * self._ray_x - s * self._ray_y
         oy = y_m + s * self._ray_x + c * self._ray_y
         hits, _ = cast_near(x_m, y_m, self._reach_m, ox, oy, heading_rad + self._ray_angle,
                             scene.scene, p.max_range_m)
-        per = hits.reshape(len(self.layout), p.rays)
-        seen = ~np.isnan(per).all(axis=1)
-        if seen.any():
-            ranges[seen] = np.nanmin(per[seen], axis=1)
         # one draw per transducer and reading, echo or not: the stream does not depend on
         # what is around
-        noisy = ranges + p.noise_m * self._rng.standard_normal(len(ranges))
-        noisy = np.where(np.isnan(ranges), np.nan, np.clip(noisy, p.blind_m, p.max_range_m))
+        noise = self._rng.standard_normal(len(self.layout))
+        noisy = _echoes(hits, p.rays, noise, p.noise_m, p.blind_m, p.max_range_m)
         return ProximityReading(t_s, noisy)
+
+
+@njit(cache=True, nogil=True)
+def _echoes(hits: FloatArray, rays: int, noise: FloatArray, noise_m: float, blind_m: float,
+            max_range_m: float) -> FloatArray:
+    """What each transducer reports of its rays' hits (NaN: no hit): the nearest hit, with
+    its noise, within the blind distance and the range; NaN when none came back."""
+    out = np.full(noise.shape[0], np.nan)
+    for t in range(noise.shape[0]):
+        nearest = np.nan
+        for k in range(t * rays, (t + 1) * rays):
+            if not math.isnan(hits[k]) and (math.isnan(nearest) or hits[k] < nearest):
+                nearest = hits[k]
+        if not math.isnan(nearest):
+            out[t] = min(max(nearest + noise_m * noise[t], blind_m), max_range_m)
+    return out
