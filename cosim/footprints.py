@@ -339,12 +339,21 @@ def _body_distance_kernel(bx: FloatArray, by: FloatArray, c: FloatArray, s: Floa
                           length: FloatArray, width: FloatArray, x: FloatArray,
                           y: FloatArray) -> FloatArray:
     """`body_distance` over rectangles at (bx, by) with headings of cosine c and sine s."""
-    out = np.full(x.shape[0], np.inf)
+    out = np.empty(x.shape[0])
     for i in range(x.shape[0]):
-        for j in range(bx.shape[0]):
-            dx, dy = x[i] - bx[j], y[i] - by[j]
-            ox = abs(c[j] * dx + s[j] * dy) - 0.5 * length[j]
-            oy = abs(-s[j] * dx + c[j] * dy) - 0.5 * width[j]
-            d = math.hypot(max(ox, 0.0), max(oy, 0.0)) + min(max(ox, oy), 0.0)
-            out[i] = min(out[i], d)
+        out[i] = point_body_distance(x[i], y[i], bx, by, c, s, length, width)
     return out
+
+
+@njit(cache=True, nogil=True)
+def point_body_distance(x: float, y: float, bx: FloatArray, by: FloatArray, c: FloatArray,
+                        s: FloatArray, length: FloatArray, width: FloatArray) -> float:
+    """`body_distance` of one point, for compiled callers: the rectangles at (bx, by) with
+    headings of cosine c and sine s, sides length x width [m] (inf for none)."""
+    best = np.inf
+    for j in range(bx.shape[0]):
+        dx, dy = x - bx[j], y - by[j]
+        ox = abs(c[j] * dx + s[j] * dy) - 0.5 * length[j]
+        oy = abs(-s[j] * dx + c[j] * dy) - 0.5 * width[j]
+        best = min(best, math.hypot(max(ox, 0.0), max(oy, 0.0)) + min(max(ox, oy), 0.0))
+    return best

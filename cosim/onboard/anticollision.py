@@ -145,23 +145,42 @@ def _segments(path: PathMessage) -> _Segments:
     return entry[1]
 
 
-def _along_and_across(path: PathMessage, s_from: float, s_to: float, x: FloatArray,
-                      y: FloatArray, reach_m: float = math.inf
+@njit(cache=True, nogil=True)
+def _along_and_across(s: FloatArray, ax: FloatArray, ay: FloatArray, ex: FloatArray,
+                      ey: FloatArray, inv_seg2: FloatArray, ds: FloatArray, s_from: float,
+                      s_to: float, x: FloatArray, y: FloatArray, reach_m: float
                       ) -> tuple[FloatArray, FloatArray]:
-    """Arc length and lateral offset of points near the stretch [s_from, s_to] of a path.
+    """Arc length and lateral offset of points near the stretch [s_from, s_to] of a path
+    (its segments as `_Segments` holds them).
 
     Points farther than `reach_m` from the stretch's bounding box are not projected: both
     their coordinates are inf.
     """
-    g = _segments(path)
-    lo = max(int(np.searchsorted(g.s, s_from)) - 1, 0)
-    hi = min(int(np.searchsorted(g.s, s_to)) + 1, len(g.s) - 1)
-    along = np.full(len(x), np.inf)
-    across = np.full(len(x), np.inf)
+    lo = max(int(np.searchsorted(s, s_from)) - 1, 0)
+    hi = min(int(np.searchsorted(s, s_to)) + 1, s.shape[0] - 1)
+    along = np.full(x.shape[0], np.inf)
+    across = np.full(x.shape[0], np.inf)
     if hi > lo:
-        _project_kernel(g.s, g.ax, g.ay, g.ex, g.ey, g.inv_seg2, g.ds, lo, hi,
-                        np.ascontiguousarray(x, dtype=np.float64),
-                        np.ascontiguousarray(y, dtype=np.float64), reach_m, along, across)
+        _project_kernel(s, ax, ay, ex, ey, inv_seg2, ds, lo, hi, x, y, reach_m, along,
+                        across)
+    return along, across
+
+
+@njit(cache=True, nogil=True)
+def _corridor(s: FloatArray, ax: FloatArray, ay: FloatArray, ex: FloatArray,
+              ey: FloatArray, inv_seg2: FloatArray, ds: FloatArray, loop: bool,
+              length_m: float, start_m: float, end_m: float, x: FloatArray, y: FloatArray,
+              reach_m: float) -> tuple[FloatArray, FloatArray]:
+    """`corridor_coordinates` on a path's segments."""
+    along, across = _along_and_across(s, ax, ay, ex, ey, inv_seg2, ds, start_m - 1.0, end_m,
+                                      x, y, reach_m)
+    if loop and end_m > length_m:  # the corridor runs on past the seam
+        along2, across2 = _along_and_across(s, ax, ay, ex, ey, inv_seg2, ds, 0.0,
+                                            end_m - length_m, x, y, reach_m)
+        for p in range(x.shape[0]):
+            if across2[p] < across[p]:
+                along[p] = along2[p] + length_m
+                across[p] = across2[p]
     return along, across
 
 
@@ -211,9 +230,9 @@ def clearance(path: PathMessage, progress_m: float, obstacles: list[Obstacle],
     best = FREE
     if points is not None and len(points.x_m):
         along, across = corridor_coordinates(path, rear, end, points.x_m, points.y_m, half)
-        inside = (across <= half) & (along > rear) & (along < end)
-        if inside.any():
-            gap = max(float(along[inside].min()) - front, 0.0)
+        nearest = _nearest_inside(along, across, half, rear, end)
+        if nearest < math.inf:
+            gap = max(nearest - front, 0.0)
             best = Decision(allowed_speed(gap, config), gap, None)
     # every obstacle that counts, each at its predicted positions: one projection for all
     if not obstacles:
@@ -230,6 +249,17 @@ def clearance(path: PathMessage, progress_m: float, obstacles: list[Obstacle],
         gap = max(gap, 0.0)
         best = Decision(allowed_speed(gap, config), gap, obstacles[k].id)
     return best
+
+
+@njit(cache=True, nogil=True)
+def _nearest_inside(along: FloatArray, across: FloatArray, half: float, rear: float,
+                    end: float) -> float:
+    """The least arc length of the points inside the corridor [m] (inf if none)."""
+    nearest = np.inf
+    for p in range(along.shape[0]):
+        if across[p] <= half and rear < along[p] < end:
+            nearest = min(nearest, along[p])
+    return nearest
 
 
 @njit(cache=True, nogil=True)
@@ -323,10 +353,7 @@ def corridor_coordinates(path: PathMessage, start_m: float, end_m: float, x: Flo
                           ) -> tuple[FloatArray, FloatArray]:
     """Arc length and distance from the path of points, over the corridor's stretch (inf
     for points beyond `reach_m` of it, which cannot be in the corridor)."""
-    along, across = _along_and_across(path, start_m - 1.0, end_m, x, y, reach_m)
-    if path.loop and end_m > path.length_m:  # the corridor runs on past the seam
-        along2, across2 = _along_and_across(path, 0.0, end_m - path.length_m, x, y, reach_m)
-        nearer = across2 < across
-        along = np.where(nearer, along2 + path.length_m, along)
-        across = np.where(nearer, across2, across)
-    return along, across
+    g = _segments(path)
+    return _corridor(g.s, g.ax, g.ay, g.ex, g.ey, g.inv_seg2, g.ds, path.loop, path.length_m,
+                     start_m, end_m, np.ascontiguousarray(x, dtype=np.float64),
+                     np.ascontiguousarray(y, dtype=np.float64), reach_m)

@@ -126,15 +126,33 @@ class ScanPoints:
 def obstacle_points(scan: LadarScan, pose: PoseEstimate, mount_x_m: float,
                     mount_y_m: float) -> ScanPoints:
     """The returns of a scan that are not reflective (not poles), in the net frame."""
-    beam = np.flatnonzero(np.isfinite(scan.ranges_m) & ~scan.reflective)
-    r = scan.ranges_m[beam]
-    bearing = scan.angle_min_rad + scan.angle_step_rad * beam
+    x, y, r, beam = _points_kernel(scan.ranges_m, scan.reflective, scan.angle_min_rad,
+                                   scan.angle_step_rad, pose.x_m, pose.y_m, pose.heading_rad,
+                                   mount_x_m, mount_y_m)
     c, s = math.cos(pose.heading_rad), math.sin(pose.heading_rad)
-    lx = mount_x_m + r * np.cos(bearing)
-    ly = mount_y_m + r * np.sin(bearing)
-    return ScanPoints(scan.t_s, pose.x_m + c * lx - s * ly, pose.y_m + s * lx + c * ly, r,
-                      beam, pose.x_m + c * mount_x_m - s * mount_y_m,
+    return ScanPoints(scan.t_s, x, y, r, beam, pose.x_m + c * mount_x_m - s * mount_y_m,
                       pose.y_m + s * mount_x_m + c * mount_y_m)
+
+
+@njit(cache=True, nogil=True)
+def _points_kernel(ranges: FloatArray, reflective: NDArray[np.bool_], angle_min: float,
+                   angle_step: float, x: float, y: float, heading: float, mount_x: float,
+                   mount_y: float
+                   ) -> tuple[FloatArray, FloatArray, FloatArray, NDArray[np.intp]]:
+    """`obstacle_points`: the net-frame points, ranges and beams of the returns that are
+    not reflective."""
+    beam = np.flatnonzero(np.isfinite(ranges) & ~reflective)
+    n = beam.shape[0]
+    gx, gy, r = np.empty(n), np.empty(n), np.empty(n)
+    c, s = math.cos(heading), math.sin(heading)
+    for k in range(n):
+        r[k] = ranges[beam[k]]
+        bearing = angle_min + angle_step * beam[k]
+        lx = mount_x + r[k] * math.cos(bearing)
+        ly = mount_y + r[k] * math.sin(bearing)
+        gx[k] = x + c * lx - s * ly
+        gy[k] = y + s * lx + c * ly
+    return gx, gy, r, beam
 
 
 def clusters(points: ScanPoints) -> list[Cluster]:
@@ -240,6 +258,36 @@ def _cluster_kernel(gx: FloatArray, gy: FloatArray, r: FloatArray, beam: NDArray
     return cx, cy, radius, count, ox[:kept], oy[:kept], first
 
 
+@njit(cache=True, nogil=True)
+def _associate(tx: FloatArray, ty: FloatArray, reach: FloatArray, cx: FloatArray,
+               cy: FloatArray) -> tuple[NDArray[np.intp], NDArray[np.intp]]:
+    """Track-cluster pairs, nearest first, each track and each cluster used once (greedy),
+    a cluster within `reach` of a track's predicted centre only: the tracks and the
+    clusters paired, in the order they were."""
+    n, m = tx.shape[0], cx.shape[0]
+    key = np.empty(n * m)
+    within = 0
+    for i in range(n):
+        for k in range(m):
+            d = math.hypot(tx[i] - cx[k], ty[i] - cy[k])
+            key[i * m + k] = d if d <= reach[i] else np.inf
+            within += d <= reach[i]
+    order = np.argsort(key, kind="mergesort")
+    track_used = np.zeros(n, dtype=np.bool_)
+    cluster_used = np.zeros(m, dtype=np.bool_)
+    tracks = np.empty(min(n, m), dtype=np.intp)
+    clusters = np.empty(min(n, m), dtype=np.intp)
+    pairs = 0
+    for flat in order[:within]:
+        i, k = flat // m, flat % m
+        if track_used[i] or cluster_used[k]:
+            continue
+        track_used[i] = cluster_used[k] = True
+        tracks[pairs], clusters[pairs] = i, k
+        pairs += 1
+    return tracks[:pairs], clusters[:pairs]
+
+
 @dataclass(slots=True)
 class _Track:
     """A constant-velocity filter on (x, vx) and (y, vy).
@@ -279,23 +327,14 @@ class ObstacleTracker:
         used_tracks: set[int] = set()
         used_clusters: set[int] = set()
         if self._tracks and found:
-            # nearest pairs first, each track and each cluster used once (greedy)
-            tx = np.array([t.x for t in self._tracks])
-            ty = np.array([t.y for t in self._tracks])
-            reach = self.config.gate_m + np.array([t.radius for t in self._tracks])
-            cx = np.array([c.x_m for c in found])
-            cy = np.array([c.y_m for c in found])
-            distance = np.hypot(tx[:, None] - cx[None, :], ty[:, None] - cy[None, :])
-            within = distance <= reach[:, None]
-            order = np.argsort(np.where(within, distance, np.inf), axis=None, kind="stable")
-            n_within = int(within.sum())
-            for flat in order[:n_within].tolist():
-                i, k = divmod(flat, len(found))
-                if i in used_tracks or k in used_clusters:
-                    continue
+            tracks, clusters_ = _associate(
+                np.array([t.x for t in self._tracks]), np.array([t.y for t in self._tracks]),
+                self.config.gate_m + np.array([t.radius for t in self._tracks]),
+                np.array([c.x_m for c in found]), np.array([c.y_m for c in found]))
+            for i, k in zip(tracks.tolist(), clusters_.tolist(), strict=True):
                 self._correct(self._tracks[i], found[k])
-                used_tracks.add(i)
-                used_clusters.add(k)
+            used_tracks.update(tracks.tolist())
+            used_clusters.update(clusters_.tolist())
         for i, track in enumerate(self._tracks):
             if i not in used_tracks:
                 track.missed += 1

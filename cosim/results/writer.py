@@ -243,11 +243,16 @@ class ColumnWriter:
             self._flush()
 
     def extend(self, rows: Sequence[Sequence[Any]]) -> None:
-        """Append rows, values in schema order (`append` for many at once)."""
-        self._rows.extend(rows)
-        self.rows += len(rows)
-        if len(self._rows) >= self._row_group_rows:
+        """Append rows, values in schema order (`append` for many at once: the same row
+        groups)."""
+        start = 0
+        while len(rows) - start >= self._row_group_rows - len(self._rows):
+            end = start + self._row_group_rows - len(self._rows)
+            self._rows.extend(rows[start:end])
             self._flush()
+            start = end
+        self._rows.extend(rows[start:] if start else rows)
+        self.rows += len(rows)
 
     def _flush(self) -> None:
         if not self._rows or self._writer is None:

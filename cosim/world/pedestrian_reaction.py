@@ -54,8 +54,9 @@ from dataclasses import dataclass, field
 from typing import Protocol
 
 import numpy as np
+from numba import njit
 
-from cosim.footprints import Footprints, body_distance
+from cosim.footprints import Footprints, body_distance, point_body_distance
 from cosim.geometry import FloatArray
 from cosim.world.road_users import RoadUsers
 
@@ -121,24 +122,37 @@ def free_distance(body: Footprints, x_m: FloatArray, y_m: FloatArray,
     """How far each point may move along its heading before it comes within `keep_m` of a
     body [m], at most `limit_m` (`limit_m` when it never does); 0 for a point within
     `keep_m` already that is not moving away."""
-    ux, uy = np.cos(heading_rad), np.sin(heading_rad)
-    d0 = body_distance(body, x_m, y_m) - keep_m
-    travelled = np.zeros_like(x_m)
-    active = d0 > TRACE_TOLERANCE_M
-    gap = d0.copy()
-    for _ in range(TRACE_ITERATIONS):
-        if not active.any():
-            break
-        travelled = np.where(active, np.minimum(travelled + gap, limit_m), travelled)
-        px, py = x_m + travelled * ux, y_m + travelled * uy
-        gap = body_distance(body, px, py) - keep_m
-        active &= (gap > TRACE_TOLERANCE_M) & (travelled < limit_m)
-    free = np.where(d0 > TRACE_TOLERANCE_M, travelled, 0.0)
-    # one already within keep_m may walk on if its step takes it away from the body
-    eps = 1e-3
-    ahead = body_distance(body, x_m + eps * ux, y_m + eps * uy)
-    leaving = (d0 <= TRACE_TOLERANCE_M) & (ahead > d0 + keep_m + 0.5 * eps)
-    return np.asarray(np.where(leaving, limit_m, free), dtype=np.float64)
+    return _free_distance_kernel(body.x, body.y, np.cos(body.heading), np.sin(body.heading),
+                                 body.length, body.width, x_m, y_m, np.cos(heading_rad),
+                                 np.sin(heading_rad), keep_m, limit_m)
+
+
+@njit(cache=True, nogil=True)
+def _free_distance_kernel(bx: FloatArray, by: FloatArray, bc: FloatArray, bs: FloatArray,
+                          length: FloatArray, width: FloatArray, x: FloatArray,
+                          y: FloatArray, ux: FloatArray, uy: FloatArray, keep: FloatArray,
+                          limit: float) -> FloatArray:
+    """`free_distance` point by point, the bodies' headings given by cosine and sine, the
+    points' by their unit vectors (ux, uy): sphere tracing along each heading."""
+    out = np.empty(x.shape[0])
+    for i in range(x.shape[0]):
+        d0 = point_body_distance(x[i], y[i], bx, by, bc, bs, length, width) - keep[i]
+        if d0 > TRACE_TOLERANCE_M:
+            travelled, gap = 0.0, d0
+            for _ in range(TRACE_ITERATIONS):
+                travelled = min(travelled + gap, limit)
+                gap = point_body_distance(x[i] + travelled * ux[i], y[i] + travelled * uy[i],
+                                          bx, by, bc, bs, length, width) - keep[i]
+                if not (gap > TRACE_TOLERANCE_M and travelled < limit):
+                    break
+            out[i] = travelled
+        else:
+            # one already within keep_m may walk on if its step takes it away from the body
+            eps = 1e-3
+            ahead = point_body_distance(x[i] + eps * ux[i], y[i] + eps * uy[i], bx, by, bc,
+                                        bs, length, width)
+            out[i] = limit if ahead > d0 + keep[i] + 0.5 * eps else 0.0
+    return out
 
 
 def swept_zones(bodies: Footprints, yield_time_s: float) -> Footprints | None:
