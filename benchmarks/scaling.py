@@ -4,7 +4,8 @@ Two series on scenarios/rush_hour.yaml, each point measured as in overhead.py (S
 and the co-simulation in alternation, fresh processes, the window from the first
 departure to the end):
 
-- cybercars: 1, 5, 10 and 20 at the scenario's pedestrian demand;
+- cybercars: 1, 5, 10, 20 and 50 at the scenario's pedestrian demand (past the file's ten,
+  its cybercars again, 20 s later per round);
 - pedestrians: low, medium and high demand (0.25, 0.5 and 1 x the scenario's) with 10
   cybercars.
 
@@ -15,7 +16,7 @@ number of cybercars, and of the per-cybercar cost against the road users near it
 whether the cost is linear in cybercars and follows what is near them rather than the
 total. Writes a JSON result and a PNG plot.
 
-    python benchmarks/scaling.py [--duration 420] [--repeats 1] [--out FILE.json]
+    python benchmarks/scaling.py [--duration 480] [--repeats 1] [--out FILE.json]
 """
 
 from __future__ import annotations
@@ -29,7 +30,7 @@ import numpy as np
 from overhead import DEFAULT_SCENARIO, machine, measure, valid, variant, write_json
 
 ROOT = Path(__file__).resolve().parent.parent
-CARS = (1, 5, 10, 20)
+CARS = (1, 5, 10, 20, 50)
 DENSITIES = {"low": 0.25, "medium": 0.5, "high": 1.0}
 DENSITY_CARS = 10
 """Cybercars of the pedestrian-density series."""
@@ -104,7 +105,9 @@ def plot(rows: dict[str, list[dict[str, Any]]], out: Path) -> None:
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--scenario", type=Path, default=DEFAULT_SCENARIO)
-    parser.add_argument("--duration", type=float, default=420.0)
+    parser.add_argument("--duration", type=float, default=480.0,
+                        help="the scenario's duration_s [s] (default 480: the fifth round of "
+                             "rush_hour's cybercars leaves at 380-420 s)")
     parser.add_argument("--repeats", type=int, default=1)
     parser.add_argument("--seed", type=int, default=1)
     parser.add_argument("--cars", default=",".join(map(str, CARS)),
