@@ -126,7 +126,7 @@ def test_step_responses_benchmark_smoke(tmp_path: Path) -> None:
 @pytest.mark.slow
 def test_profile_benchmark_smoke(tmp_path: Path) -> None:
     out = tmp_path / "profile.json"
-    done = _bench("profile.py", "--scenario", str(ROOT / "scenarios" / "demo.yaml"),
+    done = _bench("step_profile.py", "--scenario", str(ROOT / "scenarios" / "demo.yaml"),
                   "--duration", "40", "--out", str(out))
     assert done.returncode == 0, done.stdout + done.stderr
     result = json.loads(out.read_text())
@@ -138,3 +138,42 @@ def test_profile_benchmark_smoke(tmp_path: Path) -> None:
     # measured from the first departure (20 s) to the end, in steps of 0.1 s
     assert result["steps"] == round((40.0 - result["window_start_s"]) / 0.1)
     assert "total" in done.stdout
+
+
+@pytest.mark.slow
+def test_profile_benchmark_takes_a_variant_and_refuses_a_bad_one(tmp_path: Path) -> None:
+    out = tmp_path / "profile.json"
+    done = _bench("step_profile.py", "--scenario", str(ROOT / "scenarios" / "demo.yaml"),
+                  "--duration", "40", "--set", "demand.pedestrian_reaction.enabled=false",
+                  "--out", str(out))
+    assert done.returncode == 0, done.stdout + done.stderr
+    result = json.loads(out.read_text())
+    assert result["overrides"] == {"demand.pedestrian_reaction.enabled": False}
+    assert result["ms_per_step"]["reaction"] < 0.05  # the reaction does nothing when off
+    bad = _bench("step_profile.py", "--scenario", str(ROOT / "scenarios" / "demo.yaml"),
+                 "--duration", "40", "--set", "demand.no_such_field=1")
+    assert bad.returncode == 2
+    assert bad.stderr.count("\n") == 1 and "no_such_field" in bad.stderr
+
+
+@pytest.mark.slow
+def test_coupling_benchmark_smoke(tmp_path: Path) -> None:
+    out = tmp_path / "coupling.json"
+    done = _bench("coupling.py", "--scenario", str(ROOT / "scenarios" / "demo.yaml"),
+                  "--duration", "60", "--repeats", "1", "--out", str(out))
+    assert done.returncode == 0, done.stdout + done.stderr
+    result = json.loads(out.read_text())
+    assert result["window_s"] == 40.0  # from the first departure (20 s) to the end
+    assert set(result["modes"]) == {"placed", "coupled"}
+    placed, coupled = result["modes"]["placed"], result["modes"]["coupled"]
+    # the parts add up to the measured window, and only the coupled mode reads SUMO
+    for mode in ("placed", "coupled"):
+        run = result["runs"][mode][0]
+        parts = run["ms_per_step"]
+        assert sum(parts.values()) * run["steps"] / 1e3 == pytest.approx(
+            run["window_wall_s"], rel=1e-9)
+        assert min(parts.values()) >= 0.0
+    assert placed["ms_per_step"]["bridge_read"] == 0.0
+    assert coupled["ms_per_step"]["bridge_read"] > 0.0
+    assert coupled["near_objects_mean"] > 0.0 and placed["near_objects_mean"] == 0.0
+    assert "coupled" in done.stdout and "ratio" in done.stdout

@@ -21,6 +21,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from numba import njit
 
 from cosim.geometry import FloatArray
 
@@ -30,6 +31,7 @@ GYRO_SCALE = 8
 """Position of the gyro's scale-factor error."""
 
 
+@njit(cache=True, nogil=True)
 def heading_increment_std(distance_m: float, increment_rad: float, steering_noise_rad: float,
                           wheelbase_m: float, turn_fraction: float,
                           floor_rad: float = 1e-6) -> float:

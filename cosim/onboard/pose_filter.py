@@ -113,6 +113,8 @@ class PoseFilter:
         self._q_constant[BIAS, BIAS] = model.gyro_bias_walk_radps_per_sqrt_s**2 * dt_s
         self._q_constant[EX, EX] = self._q_constant[EY, EY] = (
             model.gps_bias_std_m**2 * (1.0 - self._phi_gps**2))
+        self._q_position = model.position_noise_m_per_sqrt_m**2
+        """Position noise per metre travelled [m^2/m]."""
 
     # ------------------------------------------------------------------ set-up
 
@@ -133,18 +135,13 @@ class PoseFilter:
 
     def predict(self, t_s: float, distance_m: float, heading_increment_rad: float) -> None:
         """Eq. 2-3 and 7: move the nominal pose by one odometry increment, grow P."""
-        F, Q = self.transition(distance_m, heading_increment_rad)
-        dt, phi = self.dt_s, self._phi_gps
-        x, y, psi, _, bias, k, ex, ey, gyro_scale = self.nominal.tolist()
-        dl = distance_m * (1.0 + k)
-        dpsi = heading_increment_rad * (1.0 + k)
-        mid = psi + 0.5 * dpsi
-        c, s = math.cos(mid), math.sin(mid)
-        self._odometric[0] += dl * c
-        self._odometric[1] += dl * s
-        self.nominal = np.array([x + dl * c, y + dl * s, wrap_angle(psi + dpsi), dpsi / dt,
-                                 bias, k, ex * phi, ey * phi, gyro_scale])
-        self.P = _propagate(self.P, F, Q)
+        m = self.model
+        self.nominal, self.P, dx, dy = _predict(
+            self.nominal, self.P, self._q_constant, distance_m, heading_increment_rad,
+            self.dt_s, self._phi_gps, m.steering_noise_rad, m.wheelbase_m,
+            m.turn_noise_fraction, self._q_position)
+        self._odometric[0] += dx
+        self._odometric[1] += dy
         self._history.append((t_s, self._odometric[0], self._odometric[1]))
 
     def transition(self, distance_m: float, heading_increment_rad: float
@@ -157,7 +154,7 @@ class PoseFilter:
         g_psi, g_omega = hf.increment_error_gain(dt)
         return _transition(float(self.nominal[PSI]), float(self.nominal[SCALE]), distance_m,
                            heading_increment_rad, dt, self._phi_gps, e_std, g_psi, g_omega,
-                           m.position_noise_m_per_sqrt_m**2 * abs(distance_m),
+                           self._q_position * abs(distance_m),
                            1e-10 * abs(distance_m), self._q_constant)
 
     # ------------------------------------------------------------------ updates
@@ -353,6 +350,33 @@ def _propagate(P: FloatArray, F: FloatArray, Q: FloatArray) -> FloatArray:
                 acc += FP[i, k] * F[j, k]
             out[i, j] += acc
     return out
+
+
+@njit(cache=True, nogil=True)
+def _predict(nominal: FloatArray, P: FloatArray, q_constant: FloatArray, distance: float,
+             increment: float, dt: float, phi: float, steering_noise: float,
+             wheelbase: float, turn_fraction: float, q_position: float
+             ) -> tuple[FloatArray, FloatArray, float, float]:
+    """`PoseFilter.predict` in one call: the new nominal state and P, and the odometric
+    track's step (dx, dy) [m]."""
+    e_std = hf.heading_increment_std(distance, increment, steering_noise, wheelbase,
+                                     turn_fraction)
+    F, Q = _transition(nominal[PSI], nominal[SCALE], distance, increment, dt, phi, e_std, 1.0,
+                       1.0 / dt, q_position * abs(distance), 1e-10 * abs(distance),
+                       q_constant)
+    k = nominal[SCALE]
+    dl = distance * (1.0 + k)
+    dpsi = increment * (1.0 + k)
+    mid = nominal[PSI] + 0.5 * dpsi
+    c, s = math.cos(mid), math.sin(mid)
+    out = nominal.copy()
+    out[X] = nominal[X] + dl * c
+    out[Y] = nominal[Y] + dl * s
+    out[PSI] = (nominal[PSI] + dpsi + math.pi) % (2.0 * math.pi) - math.pi  # wrap_angle
+    out[OMEGA] = dpsi / dt
+    out[EX] = nominal[EX] * phi
+    out[EY] = nominal[EY] * phi
+    return out, _propagate(P, F, Q), dl * c, dl * s
 
 
 @njit(cache=True, nogil=True)

@@ -52,7 +52,7 @@ the road. That happens only on a path it cannot follow, and the progress watchdo
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 
 from cosim.geometry import arc_move, to_vehicle_frame, wrap_angle
 from cosim.messages import ActuatorCommand
@@ -138,7 +138,7 @@ def predicted_pose(pose: PoseEstimate, steering_rad: float, speed_mps: float,
     and speed), with the same uncertainty."""
     x, y, heading = arc_move(pose.x_m, pose.y_m, pose.heading_rad, speed_mps * horizon_s,
                              math.tan(steering_rad) / wheelbase_m)
-    return replace(pose, x_m=x, y_m=y, heading_rad=heading)
+    return PoseEstimate(pose.t_s, x, y, heading, pose.covariance)
 
 
 class Controller:

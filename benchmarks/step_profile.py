@@ -20,8 +20,8 @@ Timers nest: a component's time excludes the components called inside it, so the
 up to the whole step. Each timer costs 0.66 us per call (about 460 calls per step on
 rush_hour: 0.3 ms of 28 ms).
 
-    python benchmarks/profile.py [--scenario scenarios/rush_hour.yaml] [--duration 600]
-        [--out benchmarks/profile.json]
+    python benchmarks/step_profile.py [--scenario scenarios/rush_hour.yaml] [--duration 600]
+        [--set KEY=VALUE ...] [--out benchmarks/step_profile.json]
 """
 
 from __future__ import annotations
@@ -35,6 +35,8 @@ import tempfile
 import time
 from pathlib import Path
 from typing import Any
+
+import yaml
 
 ROOT = Path(__file__).resolve().parent.parent
 DEFAULT_SCENARIO = ROOT / "scenarios" / "rush_hour.yaml"
@@ -117,12 +119,16 @@ class Window:
             self.timers.on = True
 
 
-def profile(scenario_file: Path, duration_s: float | None) -> dict[str, Any]:
-    """Run the scenario once, timed (see the module's description)."""
+def profile(scenario_file: Path, duration_s: float | None,
+            overrides: dict[str, Any] | None = None) -> dict[str, Any]:
+    """Run the scenario once, timed (see the module's description), with `overrides` of
+    its fields (dotted keys, as `cosim run --set`)."""
     from cosim.scenario import load_scenario
     from cosim.simulation import Simulation
 
-    overrides = {"duration_s": duration_s} if duration_s is not None else {}
+    overrides = dict(overrides or {})
+    if duration_s is not None:
+        overrides["duration_s"] = duration_s
     scenario = load_scenario(scenario_file, overrides)
     start_s = min((c.depart_s for c in scenario.cybercars), default=0.0)
     timers = Timers()
@@ -139,6 +145,7 @@ def profile(scenario_file: Path, duration_s: float | None) -> dict[str, Any]:
         "scenario": str(scenario_file.relative_to(ROOT)) if scenario_file.is_relative_to(ROOT)
         else str(scenario_file),
         "duration_s": scenario.duration_s,
+        "overrides": {k: v for k, v in overrides.items() if k != "duration_s"},
         "window_start_s": start_s,
         "steps": steps,
         "cybercars": len(scenario.cybercars),
@@ -158,9 +165,24 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--duration", type=float, default=600.0,
                         help="the scenario's duration_s [s] (default 600: rush_hour's "
                              "cybercars leave at 300 s)")
+    parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                        help="override a scenario field (dotted key, YAML value), e.g. "
+                             "demand.pedestrian_reaction.enabled=false")
     parser.add_argument("--out", type=Path, help="write the result as JSON to this file")
     args = parser.parse_args(argv)
-    result = profile(args.scenario.resolve(), args.duration)
+    overrides: dict[str, Any] = {}
+    for item in args.set:
+        key, sep, value = item.partition("=")
+        if not sep or not key:
+            parser.error(f"--set {item!r}: expected KEY=VALUE")
+        overrides[key] = yaml.safe_load(value)
+    from cosim.errors import InputError
+
+    try:
+        result = profile(args.scenario.resolve(), args.duration, overrides)
+    except InputError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
     width = max(len(k) for k in result["ms_per_step"])
     print(f"{result['scenario']}: {result['steps']} steps measured, {result['cybercars']} "
           f"cybercars, up to {result['max_persons']} persons and {result['max_vehicles']} "
