@@ -90,7 +90,7 @@ def instrument(timers: Timers) -> None:
     for name in ("place", "keep_route", "insert", "remove"):
         timers.wrap(SumoBridge, name, "bridge_place")
     timers.wrap(CybercarAgent, "observe", "contacts")
-    timers.wrap(CybercarAgent, "neighbour_rows", "records")
+    timers.wrap(CybercarAgent, "neighbour_columns", "records")
     timers.wrap(CybercarBody, "sense", "sensors")
     timers.wrap(CybercarBody, "actuate", "physics")
     timers.wrap(OnboardComputer, "receive", "onboard.intake")
@@ -98,6 +98,7 @@ def instrument(timers: Timers) -> None:
         timers.wrap(OnboardComputer, f"_{task}", f"onboard.{task}")
     timers.wrap(ColumnWriter, "append", "records")
     timers.wrap(ColumnWriter, "extend", "records")
+    timers.wrap(ColumnWriter, "extend_columns", "records")
     timers.wrap(JsonlWriter, "write", "records")
     timers.wrap(Simulation, "_react", "reaction")
     timers.wrap(PathFollower, "update", "follower")

@@ -16,14 +16,16 @@ side.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass, field, replace
 from enum import Enum
-from itertools import repeat
+from typing import Any
 
 import numpy as np
 
 from cosim.clock import Clock
 from cosim.footprints import PEDESTRIAN
+from cosim.geometry import FloatArray
 from cosim.metrics.collisions import classify
 from cosim.onboard.cybercar import OnboardComputer
 from cosim.onboard.localisation import PoleObservation
@@ -32,7 +34,6 @@ from cosim.results.records import (
     Arrival,
     Collision,
     Departure,
-    NeighbourRow,
     PoleSeen,
     TrajectoryRow,
     finite_or_none,
@@ -211,14 +212,14 @@ class CybercarAgent:
             est[5], est[6], tel.steering_cmd_rad, tel.speed_cmd_mps,
             gap if math.isfinite(gap) else math.nan, tel.emergency)
 
-    def neighbour_rows(self, t_s: float) -> list[NeighbourRow]:
-        """Record rows of the road users around the cybercar now (truth): their footprints."""
+    def neighbour_columns(self, t_s: float) -> tuple[Sequence[Any] | FloatArray, ...]:
+        """The road users around the cybercar now (truth), their footprints, as the columns
+        of neighbours.parquet (the fields of `NeighbourRow`, in order)."""
         u = self.users
         fp = u.footprints()
         n = len(fp)
-        return list(map(NeighbourRow, repeat(t_s, n), repeat(self.spec.id, n), u.ids, u.kinds,
-                        fp.x.tolist(), fp.y.tolist(), fp.heading.tolist(), fp.speed.tolist(),
-                        fp.length.tolist(), fp.width.tolist()))
+        return (np.full(n, t_s), [self.spec.id] * n, u.ids, u.kinds, fp.x, fp.y, fp.heading,
+                fp.speed, fp.length, fp.width)
 
     def observations(self) -> list[PoleObservation]:
         """Pole observations of the onboard software since the last call."""

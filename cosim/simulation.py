@@ -409,7 +409,7 @@ class Simulation:
         self._around[car.id] = users
         for contact in car.observe(t, users, self.sites):
             self.log.write(contact)
-        self.neighbours.extend(car.neighbour_rows(t))
+        self.neighbours.extend_columns(car.neighbour_columns(t))
         return True
 
     def _tick(self, step: int, cars: Sequence[CybercarAgent]) -> None:

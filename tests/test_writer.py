@@ -2,8 +2,10 @@
 leaves neither a temporary file nor a finished-looking output behind."""
 
 import errno
+import math
 from pathlib import Path
 
+import numpy as np
 import pyarrow as pa
 import pyarrow.parquet as pq
 import pytest
@@ -68,3 +70,30 @@ def test_rows_appended_in_batches_make_the_same_file_as_rows_appended_one_by_one
     assert many.rows == 1000
     assert pq.ParquetFile(tmp_path / "many.parquet").metadata.num_row_groups == 16
     assert (tmp_path / "many.parquet").read_bytes() == (tmp_path / "one.parquet").read_bytes()
+
+
+def test_rows_appended_as_columns_make_the_same_file_as_rows_appended_one_by_one(
+        tmp_path: Path) -> None:
+    """`extend_columns` (numpy arrays and sequences, many rows at a time) cuts the same row
+    groups and writes the same bytes as `append`; mixing rows and columns is refused."""
+    schema = pa.schema([("t", pa.float64()), ("id", pa.string()), ("x", pa.float64())])
+    rows = [(0.1 * k, f"p{k % 7}", math.sin(k)) for k in range(1000)]
+    one = ColumnWriter(tmp_path / "one.parquet", schema, row_group_rows=64)
+    for row in rows:
+        one.append(row)
+    one.close()
+    cols = ColumnWriter(tmp_path / "cols.parquet", schema, row_group_rows=64)
+    start = 0
+    for size in [0, 1, 63, 64, 65, 200, 7] * 2:  # 800 rows, the last 200 as lists
+        part = rows[start:start + size]
+        cols.extend_columns((np.array([r[0] for r in part]), tuple(r[1] for r in part),
+                             np.array([r[2] for r in part])))
+        start += size
+    cols.extend_columns(tuple(list(c) for c in zip(*rows[start:], strict=True)))
+    with pytest.raises(ValueError, match="rows after columns"):
+        cols.append(rows[0])
+    with pytest.raises(ValueError, match="3 columns of lengths"):
+        cols.extend_columns((np.zeros(2), ("a",), np.zeros(2)))
+    cols.close()
+    assert cols.rows == 1000
+    assert (tmp_path / "cols.parquet").read_bytes() == (tmp_path / "one.parquet").read_bytes()

@@ -10,6 +10,7 @@ a planted symlink included, and never writes through it. A run killed half-way l
 from __future__ import annotations
 
 import contextlib
+import itertools
 import json
 import math
 import os
@@ -18,6 +19,7 @@ from collections.abc import Iterator, Mapping, Sequence
 from pathlib import Path
 from typing import Any, Protocol, TextIO
 
+import numpy as np
 import pyarrow as pa
 import pyarrow.parquet as pq
 
@@ -188,6 +190,13 @@ def _reading(path: Path) -> Iterator[None]:
         raise InputError(f"cannot be read ({exc})", source=path) from None
 
 
+def _joined(parts: list[Sequence[Any] | np.ndarray]) -> Sequence[Any] | np.ndarray:
+    """One column from its parts: an array if they are all arrays, else a list."""
+    if all(isinstance(p, np.ndarray) for p in parts):
+        return np.concatenate(parts)
+    return list(itertools.chain.from_iterable(parts))
+
+
 class JsonlWriter:
     """Appends one JSON object per line; the file appears under its name on `close`."""
 
@@ -220,6 +229,9 @@ class ColumnWriter:
 
     Rows are kept as they come (one list append in the hot loop), turned into columns and
     handed to Arrow every `row_group_rows` rows; the file appears under its name on `close`.
+    A writer fed with columns instead (`extend_columns`: numpy arrays or sequences, many
+    rows at a time) keeps them as they come and joins them once per row group; it writes
+    the same file as one fed the same rows one by one.
     """
 
     def __init__(self, path: Path, schema: pa.Schema, row_group_rows: int = 65_536) -> None:
@@ -231,12 +243,16 @@ class ColumnWriter:
         self._writer: pq.ParquetWriter | None = pq.ParquetWriter(
             self._file, schema, compression="zstd")
         self._rows: list[Sequence[Any]] = []
+        self._chunks: list[Sequence[Sequence[Any] | np.ndarray]] = []
+        self._chunk_rows = 0
         self._width = len(schema.names)
         self._row_group_rows = row_group_rows
         self.rows = 0
 
     def append(self, row: Sequence[Any]) -> None:
         """Append one row, values in schema order."""
+        if self._chunks:
+            raise ValueError(f"{self.path.name}: rows after columns")
         self._rows.append(row)
         self.rows += 1
         if len(self._rows) >= self._row_group_rows:
@@ -245,6 +261,8 @@ class ColumnWriter:
     def extend(self, rows: Sequence[Sequence[Any]]) -> None:
         """Append rows, values in schema order (`append` for many at once: the same row
         groups)."""
+        if self._chunks:
+            raise ValueError(f"{self.path.name}: rows after columns")
         start = 0
         while len(rows) - start >= self._row_group_rows - len(self._rows):
             end = start + self._row_group_rows - len(self._rows)
@@ -254,7 +272,44 @@ class ColumnWriter:
         self._rows.extend(rows[start:] if start else rows)
         self.rows += len(rows)
 
+    def extend_columns(self, columns: Sequence[Sequence[Any] | np.ndarray]) -> None:
+        """Append rows given as columns in schema order, all of one length (numpy arrays,
+        or sequences of values)."""
+        if self._rows:
+            raise ValueError(f"{self.path.name}: columns after rows")
+        lengths = {len(c) for c in columns}
+        if len(columns) != self._width or len(lengths) > 1:
+            raise ValueError(f"{self.path.name}: {len(columns)} columns of lengths "
+                             f"{sorted(lengths)} for {self._width} columns of one length")
+        n = lengths.pop() if lengths else 0
+        if n == 0:
+            return
+        self._chunks.append(columns)
+        self._chunk_rows += n
+        self.rows += n
+        while self._chunk_rows >= self._row_group_rows:
+            self._flush_columns(self._row_group_rows)
+
+    def _flush_columns(self, rows: int) -> None:
+        """Write the first `rows` buffered rows of the columns as one row group."""
+        joined = [_joined([chunk[j] for chunk in self._chunks]) for j in range(self._width)]
+        rest = self._chunk_rows - rows
+        self._chunks = [[col[rows:] for col in joined]] if rest else []
+        self._chunk_rows = rest
+        self._write([col[:rows] for col in joined])
+
+    def _write(self, columns: Sequence[Sequence[Any] | np.ndarray]) -> None:
+        assert self._writer is not None
+        table = pa.Table.from_arrays(
+            [pa.array(col, type=field.type) for col, field in zip(columns, self.schema,
+                                                                   strict=True)],
+            schema=self.schema)
+        with writing(self.path):
+            self._writer.write_table(table)
+
     def _flush(self) -> None:
+        if self._chunk_rows and self._writer is not None:
+            self._flush_columns(self._chunk_rows)
         if not self._rows or self._writer is None:
             return
         rows, self._rows = self._rows, []
@@ -262,13 +317,7 @@ class ColumnWriter:
         if bad is not None:
             raise ValueError(f"{self.path.name}: a row of {len(bad)} values for "
                              f"{self._width} columns")
-        columns = list(zip(*rows, strict=True))
-        table = pa.Table.from_arrays(
-            [pa.array(col, type=field.type) for col, field in zip(columns, self.schema,
-                                                                   strict=True)],
-            schema=self.schema)
-        with writing(self.path):
-            self._writer.write_table(table)
+        self._write(list(zip(*rows, strict=True)))
 
     def close(self) -> None:
         """Write what is buffered and give the file its final name (idempotent); if that
