@@ -286,22 +286,51 @@ def _gaps_kernel(ax: FloatArray, ay: FloatArray, ac: FloatArray, as_: FloatArray
     """`footprint_gaps` pair by pair (headings given by their cosines and sines)."""
     out = np.zeros(ax.shape[0])
     for i in range(ax.shape[0]):
-        if acircle[i] and bcircle[i]:
-            out[i] = max(math.hypot(bx[i] - ax[i], by[i] - ay[i]) - 0.5 * (aw[i] + bw[i]),
-                         0.0)
-        elif bcircle[i]:
-            out[i] = _rect_circle(ax[i], ay[i], ac[i], as_[i], al[i], aw[i], bx[i], by[i],
-                                  bw[i])
-        elif acircle[i]:
-            out[i] = _rect_circle(bx[i], by[i], bc[i], bs[i], bl[i], bw[i], ax[i], ay[i],
-                                  aw[i])
-        else:
-            ca = _corners(ax[i], ay[i], ac[i], as_[i], al[i], aw[i])
-            cb = _corners(bx[i], by[i], bc[i], bs[i], bl[i], bw[i])
-            if not (_separated(ca, ca, cb) or _separated(cb, ca, cb)):
-                out[i] = 0.0
-            else:
-                out[i] = min(_corner_edge_distance(ca, cb), _corner_edge_distance(cb, ca))
+        out[i] = _pair_gap(ax[i], ay[i], ac[i], as_[i], al[i], aw[i], acircle[i], bx[i],
+                           by[i], bc[i], bs[i], bl[i], bw[i], bcircle[i])
+    return out
+
+
+@njit(cache=True, nogil=True)
+def _pair_gap(ax: float, ay: float, ac: float, as_: float, al: float, aw: float,
+              acircle: bool, bx: float, by: float, bc: float, bs: float, bl: float,
+              bw: float, bcircle: bool) -> float:
+    """The gap between two footprints [m] (see `footprint_gaps`)."""
+    if acircle and bcircle:
+        return max(math.hypot(bx - ax, by - ay) - 0.5 * (aw + bw), 0.0)
+    if bcircle:
+        return _rect_circle(ax, ay, ac, as_, al, aw, bx, by, bw)
+    if acircle:
+        return _rect_circle(bx, by, bc, bs, bl, bw, ax, ay, aw)
+    ca = _corners(ax, ay, ac, as_, al, aw)
+    cb = _corners(bx, by, bc, bs, bl, bw)
+    if not (_separated(ca, ca, cb) or _separated(cb, ca, cb)):
+        return 0.0
+    return min(_corner_edge_distance(ca, cb), _corner_edge_distance(cb, ca))
+
+
+def rectangle_gaps(x_m: float, y_m: float, heading_rad: float, length_m: float,
+                   width_m: float, others: Footprints, index: NDArray[np.intp]
+                   ) -> FloatArray:
+    """`footprint_gaps` of one rectangle, centred on (x, y), against the footprints
+    others[index] [m]: the same distances, without building the pairs."""
+    return _rectangle_gaps_kernel(x_m, y_m, math.cos(heading_rad), math.sin(heading_rad),
+                                  length_m, width_m, others.x, others.y,
+                                  np.cos(others.heading), np.sin(others.heading),
+                                  others.length, others.width, others.circle,
+                                  np.asarray(index, dtype=np.intp))
+
+
+@njit(cache=True, nogil=True)
+def _rectangle_gaps_kernel(x: float, y: float, c: float, s: float, length: float,
+                           width: float, bx: FloatArray, by: FloatArray, bc: FloatArray,
+                           bs: FloatArray, bl: FloatArray, bw: FloatArray,
+                           bcircle: BoolArray, index: NDArray[np.intp]) -> FloatArray:
+    out = np.empty(index.shape[0])
+    for k in range(index.shape[0]):
+        j = index[k]
+        out[k] = _pair_gap(x, y, c, s, length, width, False, bx[j], by[j], bc[j], bs[j],
+                           bl[j], bw[j], bcircle[j])
     return out
 
 

@@ -12,7 +12,10 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from numba import njit
+from numpy.typing import NDArray
 
+from cosim.geometry import FloatArray
 from cosim.messages import LadarScan
 
 RUN_RANGE_JUMP_M = 0.15
@@ -36,13 +39,29 @@ def pole_detections(scan: LadarScan, pole_radius_m: float) -> list[PoleDetection
     reflective = scan.reflective
     if not reflective.any():
         return []
-    ranges = scan.ranges_m
-    index = np.flatnonzero(reflective)
-    breaks = (np.diff(index) > 1) | (np.abs(np.diff(ranges[index])) > RUN_RANGE_JUMP_M)
-    run = np.concatenate([[0], np.cumsum(breaks)])
-    beams = np.bincount(run)
-    centre = np.bincount(run, weights=index.astype(np.float64)) / beams
-    mean_range = np.bincount(run, weights=ranges[index]) / beams
+    mean_range, centre, beams = _runs(scan.ranges_m, reflective)
     bearing = scan.angle_min_rad + scan.angle_step_rad * centre
     return [PoleDetection(r + pole_radius_m, b, n) for r, b, n in
             zip(mean_range.tolist(), bearing.tolist(), beams.tolist(), strict=True)]
+
+
+@njit(cache=True, nogil=True)
+def _runs(ranges: FloatArray, reflective: NDArray[np.bool_]
+          ) -> tuple[FloatArray, FloatArray, NDArray[np.intp]]:
+    """The runs of reflective beams: mean range, mean beam index and beams of each."""
+    index = np.flatnonzero(reflective)
+    n = index.shape[0]
+    total_range = np.zeros(n)
+    total_index = np.zeros(n)
+    beams = np.zeros(n, dtype=np.intp)
+    run = 0
+    for k in range(n):
+        if k > 0 and (index[k] - index[k - 1] > 1
+                      or abs(ranges[index[k]] - ranges[index[k - 1]]) > RUN_RANGE_JUMP_M):
+            run += 1
+        beams[run] += 1
+        total_index[run] += float(index[k])
+        total_range[run] += ranges[index[k]]
+    runs = run + 1 if n else 0
+    return (total_range[:runs] / beams[:runs], total_index[:runs] / beams[:runs],
+            beams[:runs])

@@ -76,11 +76,14 @@ class ContactMonitor:
         if len(near) == 0:
             self.touching = set()
             return []
-        body = outline.footprints(state.x_m, state.y_m, state.heading_rad, state.speed_mps)
-        body_each = body.take(np.zeros(len(near), dtype=np.intp))
-        hit = near[footprints.touching(body_each, others.take(near))]
-        closing = closing_speeds(state, params, body.corners()[0], others.x[hit],
-                                 others.y[hit])
+        gaps = footprints.rectangle_gaps(cx, cy, state.heading_rad, outline.length_m,
+                                         outline.width_m, others, near)
+        hit = near[gaps <= footprints.TOUCH_M]
+        if len(hit) == 0:
+            self.touching = set()
+            return []
+        corners = outline.corners(state.x_m, state.y_m, state.heading_rad)
+        closing = closing_speeds(state, params, corners, others.x[hit], others.y[hit])
         ids, kinds = users.ids, users.kinds
         now = {ids[i]: Contact(ids[i], kinds[i], state.speed_mps, float(others.speed[i]),
                                float(toward))
