@@ -280,6 +280,42 @@ def cast_fan(ox: float, oy: float, first_rad: float, step_rad: float, dx: FloatA
     return _finish(best, owner, max_range_m)
 
 
+def cast_fan_at(ox: float, oy: float, heading_rad: float, bearings_rad: FloatArray,
+                step_rad: float, scene: Scene, max_range_m: float
+                ) -> tuple[FloatArray, IntArray]:
+    """`cast_fan` of a scanner at (ox, oy) facing `heading_rad`, its beams at
+    `bearings_rad` (evenly spaced by `step_rad`) from its axis: the angles, the beams'
+    directions and the cast in one compiled call."""
+    if not len(bearings_rad) or step_rad <= 0.0 or scene.empty:
+        return (np.full(len(bearings_rad), np.nan),
+                np.full(len(bearings_rad), NO_HIT, dtype=np.int64))
+    return _fan_at_kernel(ox, oy, heading_rad, bearings_rad, step_rad, scene.circle_x,
+                          scene.circle_y, scene.circle_r, scene.circle_owner,
+                          scene.segment_ax, scene.segment_ay, scene.segment_bx,
+                          scene.segment_by, scene.segment_owner, max_range_m)
+
+
+@njit(cache=True, nogil=True)
+def _fan_at_kernel(ox: float, oy: float, heading: float, bearings: FloatArray, step: float,
+                   cx: FloatArray, cy: FloatArray, cr: FloatArray, cown: IntArray,
+                   sax: FloatArray, say: FloatArray, sbx: FloatArray, sby: FloatArray,
+                   sown: IntArray, max_range: float) -> tuple[FloatArray, IntArray]:
+    n = bearings.shape[0]
+    dx, dy = np.empty(n), np.empty(n)
+    for k in range(n):
+        angle = heading + bearings[k]
+        dx[k], dy[k] = math.cos(angle), math.sin(angle)
+    best = np.full(n, np.inf)
+    owner = np.full(n, NO_HIT, dtype=np.int64)
+    _fan_kernel(ox, oy, heading + bearings[0], step, dx, dy, cx, cy, cr, cown, sax, say,
+                sbx, sby, sown, max_range, best, owner)
+    for k in range(n):  # `_finish`
+        if not best[k] <= max_range:
+            best[k] = np.nan
+            owner[k] = NO_HIT
+    return best, owner
+
+
 def cast_near(x_m: float, y_m: float, reach_m: float, ox: FloatArray, oy: FloatArray,
               angles_rad: FloatArray, scene: Scene, max_range_m: float
               ) -> tuple[FloatArray, IntArray]:

@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from cosim.world.raycast import NO_HIT, Scene, cast, cast_fan, cast_near
+from cosim.world.raycast import NO_HIT, Scene, cast, cast_fan, cast_fan_at, cast_near
 
 
 def random_scene(rng: np.random.Generator) -> Scene:
@@ -27,6 +27,24 @@ def test_the_fan_caster_gives_the_references_ranges_to_the_last_bit(seed: int) -
         angles = first + step * np.arange(count)
         ref_r, ref_o = cast(ox, oy, angles, scene, 20.0)
         r, o = cast_fan(ox, oy, first, step, np.cos(angles), np.sin(angles), scene, 20.0)
+        assert np.array_equal(r, ref_r, equal_nan=True)
+        assert np.array_equal(o, ref_o)
+
+
+@pytest.mark.parametrize("seed", range(3))
+def test_the_scanner_s_fan_from_its_heading_gives_the_reference_s_ranges(seed: int) -> None:
+    """`cast_fan_at` (the angles and directions made in the compiled call) casts the same
+    beams as the reference, to the last bit, empty scenes included."""
+    rng = np.random.default_rng(50 + seed)
+    for k in range(100):
+        scene = random_scene(rng) if k % 10 else random_scene(np.random.default_rng(0))
+        ox, oy = rng.uniform(-3, 3, 2)
+        heading = rng.uniform(-10, 10)
+        step = math.radians(float(rng.choice([0.25, 0.5, 1.0])))
+        count = int(rng.integers(1, min(722, int(2 * math.pi / step) + 2)))  # a full turn
+        bearings = -0.5 * step * (count - 1) + step * np.arange(count, dtype=np.float64)
+        ref_r, ref_o = cast(ox, oy, heading + bearings, scene, 20.0)
+        r, o = cast_fan_at(ox, oy, heading, bearings, step, scene, 20.0)
         assert np.array_equal(r, ref_r, equal_nan=True)
         assert np.array_equal(o, ref_o)
 

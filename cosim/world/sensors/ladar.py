@@ -19,7 +19,7 @@ from numpy.typing import NDArray
 
 from cosim.geometry import FloatArray
 from cosim.messages import BoolArray, LadarScan
-from cosim.world.raycast import NO_HIT, Scene, cast_fan
+from cosim.world.raycast import NO_HIT, Scene, cast_fan_at
 from cosim.world.road_users import RoadUsers
 
 
@@ -148,9 +148,8 @@ class Ladar:
         """One scan from a vehicle at pose (x, y, heading) of M."""
         p = self.params
         ox, oy = self.origin(x_m, y_m, heading_rad)
-        angles = heading_rad + self._bearings
-        ranges, owner = cast_fan(ox, oy, float(angles[0]), p.step_rad, np.cos(angles),
-                                 np.sin(angles), scene.scene, p.max_range_m)
+        ranges, owner = cast_fan_at(ox, oy, heading_rad, self._bearings, p.step_rad,
+                                    scene.scene, p.max_range_m)
         noise = self._rng.standard_normal(len(ranges))
         noisy = np.empty(len(ranges))
         reflective: NDArray[np.bool_] = np.zeros(len(ranges), dtype=bool)
