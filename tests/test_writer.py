@@ -50,16 +50,21 @@ def test_a_text_output_appears_whole_under_its_name(tmp_path: Path) -> None:
     assert (tmp_path / "summary.md").read_text() == "# Sweep\n"
 
 
+def one_by_one(path: Path, schema: pa.Schema, rows: list[tuple[object, ...]]) -> None:
+    """The reference file: `rows` appended one at a time, in row groups of 64."""
+    writer = ColumnWriter(path, schema, row_group_rows=64)
+    for row in rows:
+        writer.append(row)
+    writer.close()
+
+
 def test_rows_appended_in_batches_make_the_same_file_as_rows_appended_one_by_one(
         tmp_path: Path) -> None:
     """`extend` cuts the same row groups as `append` (64 rows here), wherever its batches
     fall: the records do not depend on how the simulation hands its rows over."""
     schema = pa.schema([("t", pa.float64()), ("id", pa.string())])
     rows = [(0.1 * k, f"p{k % 7}") for k in range(1000)]
-    one = ColumnWriter(tmp_path / "one.parquet", schema, row_group_rows=64)
-    for row in rows:
-        one.append(row)
-    one.close()
+    one_by_one(tmp_path / "one.parquet", schema, rows)
     many = ColumnWriter(tmp_path / "many.parquet", schema, row_group_rows=64)
     start = 0
     for size in [0, 1, 63, 64, 65, 200, 7] * 10:
@@ -78,10 +83,7 @@ def test_rows_appended_as_columns_make_the_same_file_as_rows_appended_one_by_one
     groups and writes the same bytes as `append`; mixing rows and columns is refused."""
     schema = pa.schema([("t", pa.float64()), ("id", pa.string()), ("x", pa.float64())])
     rows = [(0.1 * k, f"p{k % 7}", math.sin(k)) for k in range(1000)]
-    one = ColumnWriter(tmp_path / "one.parquet", schema, row_group_rows=64)
-    for row in rows:
-        one.append(row)
-    one.close()
+    one_by_one(tmp_path / "one.parquet", schema, rows)
     cols = ColumnWriter(tmp_path / "cols.parquet", schema, row_group_rows=64)
     start = 0
     for size in [0, 1, 63, 64, 65, 200, 7] * 2:  # 800 rows, the last 200 as lists
