@@ -97,7 +97,6 @@ def instrument(timers: Timers) -> None:
     for task in ("perception", "localisation", "target_planning", "control"):
         timers.wrap(OnboardComputer, f"_{task}", f"onboard.{task}")
     timers.wrap(ColumnWriter, "append", "records")
-    timers.wrap(ColumnWriter, "extend", "records")
     timers.wrap(ColumnWriter, "extend_columns", "records")
     timers.wrap(JsonlWriter, "write", "records")
     timers.wrap(Simulation, "_react", "reaction")

@@ -334,11 +334,6 @@ def _rectangle_gaps_kernel(x: float, y: float, c: float, s: float, length: float
     return out
 
 
-def touching(a: Footprints, b: Footprints) -> BoolArray:
-    """Whether the footprints of each pair (a[i], b[i]) overlap or touch (see `TOUCH_M`)."""
-    return np.asarray(footprint_gaps(a, b) <= TOUCH_M)
-
-
 def signed_distances(fp: Footprints, px_m: float, py_m: float) -> FloatArray:
     """Signed distance of a point to each footprint [m]: negative inside, 0 on the border."""
     dx, dy = px_m - fp.x, py_m - fp.y

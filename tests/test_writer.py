@@ -7,7 +7,6 @@ from pathlib import Path
 
 import numpy as np
 import pyarrow as pa
-import pyarrow.parquet as pq
 import pytest
 
 from cosim.results.writer import ColumnWriter, JsonlWriter, close_all, write_text, writing
@@ -56,25 +55,6 @@ def one_by_one(path: Path, schema: pa.Schema, rows: list[tuple[object, ...]]) ->
     for row in rows:
         writer.append(row)
     writer.close()
-
-
-def test_rows_appended_in_batches_make_the_same_file_as_rows_appended_one_by_one(
-        tmp_path: Path) -> None:
-    """`extend` cuts the same row groups as `append` (64 rows here), wherever its batches
-    fall: the records do not depend on how the simulation hands its rows over."""
-    schema = pa.schema([("t", pa.float64()), ("id", pa.string())])
-    rows = [(0.1 * k, f"p{k % 7}") for k in range(1000)]
-    one_by_one(tmp_path / "one.parquet", schema, rows)
-    many = ColumnWriter(tmp_path / "many.parquet", schema, row_group_rows=64)
-    start = 0
-    for size in [0, 1, 63, 64, 65, 200, 7] * 10:
-        many.extend(rows[start:start + size])
-        start += size
-    many.extend(rows[start:])
-    many.close()
-    assert many.rows == 1000
-    assert pq.ParquetFile(tmp_path / "many.parquet").metadata.num_row_groups == 16
-    assert (tmp_path / "many.parquet").read_bytes() == (tmp_path / "one.parquet").read_bytes()
 
 
 def test_rows_appended_as_columns_make_the_same_file_as_rows_appended_one_by_one(

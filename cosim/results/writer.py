@@ -258,20 +258,6 @@ class ColumnWriter:
         if len(self._rows) >= self._row_group_rows:
             self._flush()
 
-    def extend(self, rows: Sequence[Sequence[Any]]) -> None:
-        """Append rows, values in schema order (`append` for many at once: the same row
-        groups)."""
-        if self._chunks:
-            raise ValueError(f"{self.path.name}: rows after columns")
-        start = 0
-        while len(rows) - start >= self._row_group_rows - len(self._rows):
-            end = start + self._row_group_rows - len(self._rows)
-            self._rows.extend(rows[start:end])
-            self._flush()
-            start = end
-        self._rows.extend(rows[start:] if start else rows)
-        self.rows += len(rows)
-
     def extend_columns(self, columns: Sequence[Sequence[Any] | np.ndarray]) -> None:
         """Append rows given as columns in schema order, all of one length (numpy arrays,
         or sequences of values)."""

@@ -4,8 +4,8 @@ SUMO's own collision check does not see our vehicles' real footprints, so contac
 computed here, geometrically, from the true pose of the cybercar and SUMO's state of the
 others, with the footprint geometry the safety metrics use after the run
 (`cosim.footprints`): the cybercar and vehicles are oriented rectangles, persons are
-circles, and touching counts (`cosim.footprints.touching`). A contact is reported once,
-when it begins.
+circles, and touching counts (a gap of at most `cosim.footprints.TOUCH_M`). A contact is
+reported once, when it begins.
 """
 
 from __future__ import annotations
