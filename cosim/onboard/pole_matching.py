@@ -174,12 +174,17 @@ def _verdict(detection: PoleDetection, candidates: np.ndarray, d2: FloatArray, g
              z: FloatArray, R: FloatArray) -> Match:
     if len(candidates) == 0:
         return Match(detection, Verdict.NO_CANDIDATE, None, math.inf, z, R)
-    order = np.argsort(d2, kind="stable")
-    best = int(order[0])
+    values = d2.tolist()
+    if any(math.isnan(v) for v in values):  # as a stable sort orders them: NaN last
+        order = np.argsort(d2, kind="stable")
+        best, second = int(order[0]), (float(d2[order[1]]) if len(order) > 1 else math.inf)
+    else:  # the first of the smallest, and the next smallest, without sorting
+        best = values.index(min(values))
+        second = min(values[:best] + values[best + 1:], default=math.inf)
     pole, distance = int(candidates[best]), float(d2[best])
     if distance > gate:
         return Match(detection, Verdict.OUTSIDE_GATE, pole, distance, z, R)
-    if len(order) > 1 and d2[order[1]] <= gate:
+    if second <= gate:
         return Match(detection, Verdict.AMBIGUOUS, pole, distance, z, R)
     return Match(detection, Verdict.MATCHED, pole, distance, z, R)
 

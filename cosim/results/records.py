@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Iterator, Mapping
-from dataclasses import asdict, dataclass, field
+from dataclasses import dataclass, field, fields
 from pathlib import Path
 from typing import Any, ClassVar, NamedTuple, get_type_hints
 
@@ -105,6 +105,10 @@ NEIGHBOUR_SCHEMA = _schema(NeighbourRow)
 # ---------------------------------------------------------------------- events
 
 
+_EVENT_FIELDS: dict[type, tuple[str, ...]] = {}
+"""The fields of each kind of event but `t`, in order (`Event.record`)."""
+
+
 @dataclass(frozen=True)
 class Event:
     """An event of a run; `type` names its kind in events.jsonl."""
@@ -114,9 +118,20 @@ class Event:
     """When [s]."""
 
     def record(self) -> dict[str, Any]:
-        """The JSON object of events.jsonl: `t`, `type`, then the other fields in order."""
-        data = asdict(self)
-        return {"t": data.pop("t"), "type": self.TYPE, **data}
+        """The JSON object of events.jsonl: `t`, `type`, then the other fields in order.
+
+        An event's fields are numbers, strings, None and lists of strings, so the values
+        are taken as they are (`dataclasses.asdict` would deep-copy each: a pole event is
+        written at every scan).
+        """
+        names = _EVENT_FIELDS.get(type(self))
+        if names is None:
+            names = _EVENT_FIELDS[type(self)] = tuple(f.name for f in fields(self)
+                                                      if f.name != "t")
+        data = {"t": self.t, "type": self.TYPE}
+        for name in names:
+            data[name] = getattr(self, name)
+        return data
 
 
 @dataclass(frozen=True)
