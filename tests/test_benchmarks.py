@@ -177,3 +177,30 @@ def test_coupling_benchmark_smoke(tmp_path: Path) -> None:
     assert coupled["ms_per_step"]["bridge_read"] > 0.0
     assert coupled["near_objects_mean"] > 0.0 and placed["near_objects_mean"] == 0.0
     assert "coupled" in done.stdout and "ratio" in done.stdout
+
+
+@pytest.mark.slow
+def test_sumo_step_benchmark_replays_the_same_traffic(tmp_path: Path) -> None:
+    out = tmp_path / "sumo_step.json"
+    done = _bench("sumo_step.py", "--scenario", str(ROOT / "scenarios" / "demo.yaml"),
+                  "--duration", "60", "--gaps", "spin@0.5,sleep@1", "--block", "5",
+                  "--churn-mb", "1", "--out", str(out))
+    assert done.returncode == 0, done.stdout + done.stderr
+    result = json.loads(out.read_text())
+    # every checked result of the replays (departures, counts, collisions) is the recording's
+    assert result["replay_mismatches"] == 0
+    assert result["calls_recorded"] > 600  # at least one call per step besides the step
+    assert set(result["sumo_step_ms"]) == {"alone (whole loop)", "cosim", "replay"}
+    assert min(result["sumo_step_ms"].values()) > 0.0
+    assert set(result["gaps"]) == {"spin@0.5", "sleep@1"}
+    # 40 s from the first departure: 400 steps, 40 pairs of 5-step blocks
+    assert [g["pairs"] for g in result["gaps"].values()] == [40, 40]
+    spin, sleep = result["gaps"]["spin@0.5"], result["gaps"]["sleep@1"]
+    assert spin["gap_ms"] == pytest.approx(0.5 * sleep["gap_ms"], rel=1e-12)
+    assert result["gap_ms_per_step"] == pytest.approx(sleep["gap_ms"], rel=1e-12)
+    assert sleep["gap_ms"] > 0.0  # the co-simulation works between its steps
+    assert all(g["ratio"] > 0.0 and g["ratio_stderr"] >= 0.0 for g in result["gaps"].values())
+    assert "warning" not in done.stdout
+    bad = _bench("sumo_step.py", "--scenario", str(ROOT / "scenarios" / "demo.yaml"),
+                 "--gaps", "nap@1")
+    assert bad.returncode == 2 and "--gaps" in bad.stderr
