@@ -66,8 +66,9 @@ CLEAR_OF_LANE_ENDS_M = 3.0
 """A person is moved (`SumoBridge.step_person_aside`) only this far from both ends of its
 lane [m]: within 1.5 m of an end, libsumo 1.28 may crash in the next step."""
 _PERSON_VARS = (tc.VAR_POSITION, tc.VAR_ANGLE, tc.VAR_SPEED, tc.VAR_TYPE)
-_VEHICLE_VARS = (tc.VAR_POSITION, tc.VAR_ANGLE, tc.VAR_SPEED, tc.VAR_LENGTH, tc.VAR_WIDTH,
-                 tc.VAR_VEHICLECLASS)
+_VEHICLE_VARS = (tc.VAR_POSITION, tc.VAR_ANGLE, tc.VAR_SPEED)
+"""What is read of the vehicles around a cybercar at every step; their length, width and
+class do not change and are read once per vehicle (`SumoBridge._fixed`)."""
 
 
 def sumo_version() -> str:
@@ -147,6 +148,8 @@ class SumoBridge:
         self._own_speed: dict[str, float] = {}
         """The walking speed of each person slowed down now, its own (`limit_person`)."""
         self._params: dict[str, VehicleParams] = {}
+        self._fixed: dict[str, tuple[float, float, str]] = {}
+        """Length, width and class of each vehicle seen around a cybercar (`neighbours`)."""
         self._ours: set[str] = set()
         """Cybercars and scripted actors: road users whose collisions cosim measures."""
         self._colliding: set[frozenset[str]] = set()
@@ -592,21 +595,23 @@ class SumoBridge:
         for oid, values in results.items():
             if oid == car_id:
                 continue
-            if tc.VAR_VEHICLECLASS in values:
-                xf, yf = values[tc.VAR_POSITION]
-                h = heading_rad(values[tc.VAR_ANGLE])
-                length = float(values[tc.VAR_LENGTH])
-                cx, cy = footprint_centre(xf, yf, h, length)
-                vids.append(oid)
-                vrows.append((cx, cy, h, length, float(values[tc.VAR_WIDTH]),
-                              float(values[tc.VAR_SPEED])))
-                vclass.append(str(values[tc.VAR_VEHICLECLASS]))
-            elif tc.VAR_TYPE in values:
+            if tc.VAR_TYPE in values:
                 x, y = values[tc.VAR_POSITION]
                 pids.append(oid)
                 prows.append((x, y, heading_rad(values[tc.VAR_ANGLE]),
                               self._radius_of_person_type(values[tc.VAR_TYPE]),
                               float(values[tc.VAR_SPEED])))
+            elif tc.VAR_POSITION in values:
+                fixed = self._fixed.get(oid)
+                if fixed is None:
+                    fixed = self._fixed[oid] = self._fixed_attributes(oid)
+                length, width, kind = fixed
+                xf, yf = values[tc.VAR_POSITION]
+                h = heading_rad(values[tc.VAR_ANGLE])
+                cx, cy = footprint_centre(xf, yf, h, length)
+                vids.append(oid)
+                vrows.append((cx, cy, h, length, width, float(values[tc.VAR_SPEED])))
+                vclass.append(kind)
         v = np.array(vrows, dtype=np.float64).reshape(-1, 6)
         p = np.array(prows, dtype=np.float64).reshape(-1, 5)
         return RoadUsers(vehicle_ids=tuple(vids), vehicle_x_m=v[:, 0], vehicle_y_m=v[:, 1],
@@ -615,6 +620,12 @@ class SumoBridge:
                          vehicle_class=tuple(vclass), person_ids=tuple(pids),
                          person_x_m=p[:, 0], person_y_m=p[:, 1], person_heading_rad=p[:, 2],
                          person_radius_m=p[:, 3], person_speed_mps=p[:, 4])
+
+    def _fixed_attributes(self, vehicle_id: str) -> tuple[float, float, str]:
+        """A vehicle's length [m], width [m] and vehicle class, which stay as they are."""
+        vehicle = self.api.vehicle
+        return (float(vehicle.getLength(vehicle_id)), float(vehicle.getWidth(vehicle_id)),
+                str(vehicle.getVehicleClass(vehicle_id)))
 
     def lane_of(self, road_user_id: str, *, person: bool) -> tuple[str, float | None]:
         """Where SUMO has a road user now, for the contacts: the id of its lane ('' when it

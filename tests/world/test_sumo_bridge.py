@@ -233,3 +233,32 @@ def test_collisions_of_a_cybercar_are_not_sumos_own(bridge: SumoBridge) -> None:
         reported += len(api.simulation.getCollisions())
     assert reported > 0
     assert bridge.sumo_collisions == 0
+
+
+def test_the_vehicles_around_a_cybercar_have_sumos_size_class_and_pose(
+        bridge: SumoBridge) -> None:
+    # a standing cybercar; a car and a scripted van (5.5 x 2.2 m) come by, seen every step
+    bridge.insert("cc", ["w2c"], 150.0, 198.4, 0.0, 0.0, PARAMS, 30.0)
+    bridge.add_vehicle("car", ["w2c", "c2e", "e2x"], depart_pos_m=10.0, depart_speed_mps=5.0)
+    bridge.add_scripted_vehicle("van", "e2c", 160.0, 201.6, math.pi, 5.5, 2.2)
+    api = bridge.api
+    seen = set()
+    for _ in range(40):
+        bridge.place("cc", 150.0, 198.4, 0.0, 0.0)
+        bridge.step()
+        users = bridge.neighbours("cc")
+        assert "cc" not in users.vehicle_ids
+        for k, vid in enumerate(users.vehicle_ids):
+            seen.add(vid)
+            assert users.vehicle_length_m[k] == api.vehicle.getLength(vid)
+            assert users.vehicle_width_m[k] == api.vehicle.getWidth(vid)
+            assert users.vehicle_class[k] == api.vehicle.getVehicleClass(vid)
+            assert users.vehicle_speed_mps[k] == api.vehicle.getSpeed(vid)
+            cx, cy, heading, _, _ = bridge.vehicle_footprint(vid)
+            assert (users.vehicle_x_m[k], users.vehicle_y_m[k]) == pytest.approx((cx, cy),
+                                                                                  abs=1e-9)
+            assert users.vehicle_heading_rad[k] == pytest.approx(heading, abs=1e-12)
+    assert seen == {"car", "van"}
+    k = bridge.neighbours("cc").vehicle_ids.index("van")
+    assert (bridge.neighbours("cc").vehicle_length_m[k],
+            bridge.neighbours("cc").vehicle_width_m[k]) == (5.5, 2.2)
