@@ -316,6 +316,48 @@ def _fan_at_kernel(ox: float, oy: float, heading: float, bearings: FloatArray, s
     return best, owner
 
 
+def cast_near_at(x_m: float, y_m: float, heading_rad: float, reach_m: float,
+                 ray_x_m: FloatArray, ray_y_m: FloatArray, ray_angle_rad: FloatArray,
+                 scene: Scene, max_range_m: float) -> tuple[FloatArray, IntArray]:
+    """`cast_near` of rays fixed to a body at pose (x, y, heading): ray k starts at
+    (ray_x[k], ray_y[k]) in the body's frame and points `ray_angle[k]` from its axis. The
+    rays are placed in the net frame and cast in one compiled call, with the arithmetic of
+    placing them with numpy first (``x + c * ray_x - s * ray_y``)."""
+    n = len(ray_angle_rad)
+    if not n or scene.empty:
+        return np.full(n, np.nan), np.full(n, NO_HIT, dtype=np.int64)
+    return _near_at_kernel(x_m, y_m, heading_rad, reach_m, ray_x_m, ray_y_m, ray_angle_rad,
+                           scene.circle_x, scene.circle_y, scene.circle_r, scene.circle_owner,
+                           scene.segment_ax, scene.segment_ay, scene.segment_bx,
+                           scene.segment_by, scene.segment_owner, max_range_m)
+
+
+@njit(cache=True, nogil=True)
+def _near_at_kernel(x: float, y: float, heading: float, reach: float, rx: FloatArray,
+                    ry: FloatArray, rangle: FloatArray, cx: FloatArray, cy: FloatArray,
+                    cr: FloatArray, cown: IntArray, sax: FloatArray, say: FloatArray,
+                    sbx: FloatArray, sby: FloatArray, sown: IntArray, max_range: float
+                    ) -> tuple[FloatArray, IntArray]:
+    n = rangle.shape[0]
+    c, s = math.cos(heading), math.sin(heading)
+    ox, oy = np.empty(n), np.empty(n)
+    dx, dy = np.empty(n), np.empty(n)
+    for k in range(n):
+        ox[k] = x + c * rx[k] - s * ry[k]
+        oy[k] = y + s * rx[k] + c * ry[k]
+        angle = heading + rangle[k]
+        dx[k], dy[k] = math.cos(angle), math.sin(angle)
+    best = np.full(n, np.inf)
+    owner = np.full(n, NO_HIT, dtype=np.int64)
+    _rays_near_kernel(x, y, reach, ox, oy, dx, dy, cx, cy, cr, cown, sax, say, sbx, sby, sown,
+                      best, owner)
+    for k in range(n):  # `_finish`
+        if not best[k] <= max_range:
+            best[k] = np.nan
+            owner[k] = NO_HIT
+    return best, owner
+
+
 def cast_near(x_m: float, y_m: float, reach_m: float, ox: FloatArray, oy: FloatArray,
               angles_rad: FloatArray, scene: Scene, max_range_m: float
               ) -> tuple[FloatArray, IntArray]:

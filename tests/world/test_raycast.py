@@ -5,7 +5,15 @@ import math
 import numpy as np
 import pytest
 
-from cosim.world.raycast import NO_HIT, Scene, cast, cast_fan, cast_fan_at, cast_near
+from cosim.world.raycast import (
+    NO_HIT,
+    Scene,
+    cast,
+    cast_fan,
+    cast_fan_at,
+    cast_near,
+    cast_near_at,
+)
 
 
 def random_scene(rng: np.random.Generator) -> Scene:
@@ -47,6 +55,29 @@ def test_the_scanner_s_fan_from_its_heading_gives_the_reference_s_ranges(seed: i
         r, o = cast_fan_at(ox, oy, heading, bearings, step, scene, 20.0)
         assert np.array_equal(r, ref_r, equal_nan=True)
         assert np.array_equal(o, ref_o)
+
+
+@pytest.mark.parametrize("seed", range(3))
+def test_rays_fixed_to_a_body_are_placed_and_cast_as_with_numpy(seed: int) -> None:
+    """`cast_near_at` (the rays placed in the net frame in the compiled call) gives what
+    placing them with numpy and casting them with `cast_near` gives, to the last bit."""
+    rng = np.random.default_rng(200 + seed)
+    hits = 0
+    for k in range(100):
+        scene = random_scene(rng) if k % 10 else random_scene(np.random.default_rng(0))
+        n = int(rng.integers(1, 90))
+        rx, ry = rng.uniform(-1.5, 1.5, n), rng.uniform(-1, 1, n)
+        ra = rng.uniform(-math.pi, math.pi, n)
+        x, y = rng.uniform(-5, 5, 2)
+        heading = rng.uniform(-10, 10)
+        c, s = math.cos(heading), math.sin(heading)
+        ref_r, ref_o = cast_near(x, y, 6.0, x + c * rx - s * ry, y + s * rx + c * ry,
+                                 heading + ra, scene, 4.0)
+        r, o = cast_near_at(x, y, heading, 6.0, rx, ry, ra, scene, 4.0)
+        assert np.array_equal(r, ref_r, equal_nan=True)
+        assert np.array_equal(o, ref_o)
+        hits += int(np.isfinite(r).sum())
+    assert hits > 100  # the rays met something, often
 
 
 @pytest.mark.parametrize("seed", range(3))

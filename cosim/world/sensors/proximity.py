@@ -21,7 +21,7 @@ from numba import njit
 from cosim.geometry import FloatArray
 from cosim.messages import ProximityReading
 from cosim.world.physics import VehicleParams
-from cosim.world.raycast import cast_near
+from cosim.world.raycast import cast_near_at
 from cosim.world.sensors.ladar import ScanScene
 
 GROUPS = ("front", "left", "right", "rear")
@@ -95,11 +95,8 @@ class ProximityRing:
              scene: ScanScene) -> ProximityReading:
         """One reading of every transducer for a body at pose (x, y, heading) of M."""
         p = self.params
-        c, s = math.cos(heading_rad), math.sin(heading_rad)
-        ox = x_m + c * self._ray_x - s * self._ray_y
-        oy = y_m + s * self._ray_x + c * self._ray_y
-        hits, _ = cast_near(x_m, y_m, self._reach_m, ox, oy, heading_rad + self._ray_angle,
-                            scene.scene, p.max_range_m)
+        hits, _ = cast_near_at(x_m, y_m, heading_rad, self._reach_m, self._ray_x, self._ray_y,
+                               self._ray_angle, scene.scene, p.max_range_m)
         # one draw per transducer and reading, echo or not: the stream does not depend on
         # what is around
         noise = self._rng.standard_normal(len(self.layout))
