@@ -73,22 +73,54 @@ def build_scene(x_m: float, y_m: float, radius_m: float, poles: TruePoles,
     Object indices run over the poles kept, then the persons, then the vehicles. Poles are
     reflective, and the persons flagged in `reflective_persons` (reflective jackets).
     """
-    near = _near(poles.x_m, poles.y_m, x_m, y_m, radius_m * radius_m)
-    px, py, pr = poles.x_m[near], poles.y_m[near], poles.radius_m[near]
-    n_poles, n_persons, n_vehicles = len(px), len(users.person_ids), len(users.vehicle_ids)
-    circle_x = np.concatenate([px, users.person_x_m])
-    circle_y = np.concatenate([py, users.person_y_m])
-    circle_r = np.concatenate([pr, users.person_radius_m])
-    heading = users.vehicle_heading_rad
-    seg = _vehicle_sides(users.vehicle_x_m, users.vehicle_y_m, np.cos(heading),
-                         np.sin(heading), users.vehicle_length_m, users.vehicle_width_m,
-                         n_poles + n_persons)
-    scene = Scene(circle_x, circle_y, circle_r, np.arange(n_poles + n_persons), *seg)
-    reflective = np.zeros(n_poles + n_persons + n_vehicles, dtype=bool)
+    (circle_x, circle_y, circle_r, circle_owner, ax, ay, bx, by, segment_owner,
+     n_poles) = _scene_kernel(poles.x_m, poles.y_m, poles.radius_m, x_m, y_m,
+                              radius_m * radius_m, users.person_x_m, users.person_y_m,
+                              users.person_radius_m, users.vehicle_x_m, users.vehicle_y_m,
+                              users.vehicle_heading_rad, users.vehicle_length_m,
+                              users.vehicle_width_m)
+    scene = Scene(circle_x, circle_y, circle_r, circle_owner, ax, ay, bx, by, segment_owner)
+    n_persons = len(users.person_ids)
+    reflective = np.zeros(n_poles + n_persons + len(users.vehicle_ids), dtype=bool)
     reflective[:n_poles] = True
     if reflective_persons is not None:
         reflective[n_poles:n_poles + n_persons] = reflective_persons
     return ScanScene(scene, reflective)
+
+
+@njit(cache=True, nogil=True)
+def _scene_kernel(pole_x: FloatArray, pole_y: FloatArray, pole_r: FloatArray, cx: float,
+                  cy: float, radius2: float, person_x: FloatArray, person_y: FloatArray,
+                  person_r: FloatArray, vehicle_x: FloatArray, vehicle_y: FloatArray,
+                  vehicle_heading: FloatArray, vehicle_length: FloatArray,
+                  vehicle_width: FloatArray
+                  ) -> tuple[FloatArray, FloatArray, FloatArray, NDArray[np.int64], FloatArray,
+                             FloatArray, FloatArray, FloatArray, NDArray[np.int64], int]:
+    """`build_scene`'s primitives in one call: the circles (the poles within
+    sqrt(radius2) of (cx, cy), then the persons), their owners, the vehicles' sides, and
+    how many poles were kept."""
+    near = _near(pole_x, pole_y, cx, cy, radius2)
+    n_poles = 0
+    for i in range(near.shape[0]):
+        n_poles += near[i]
+    n_persons = person_x.shape[0]
+    n = n_poles + n_persons
+    circle_x, circle_y, circle_r = np.empty(n), np.empty(n), np.empty(n)
+    k = 0
+    for i in range(near.shape[0]):
+        if near[i]:
+            circle_x[k], circle_y[k], circle_r[k] = pole_x[i], pole_y[i], pole_r[i]
+            k += 1
+    for i in range(n_persons):
+        circle_x[k], circle_y[k], circle_r[k] = person_x[i], person_y[i], person_r[i]
+        k += 1
+    m = vehicle_heading.shape[0]
+    c, s = np.empty(m), np.empty(m)
+    for i in range(m):
+        c[i], s[i] = math.cos(vehicle_heading[i]), math.sin(vehicle_heading[i])
+    ax, ay, bx, by, owner = _vehicle_sides(vehicle_x, vehicle_y, c, s, vehicle_length,
+                                           vehicle_width, n)
+    return (circle_x, circle_y, circle_r, np.arange(n), ax, ay, bx, by, owner, n_poles)
 
 
 @njit(cache=True, nogil=True)

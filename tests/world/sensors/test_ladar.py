@@ -5,6 +5,7 @@ import math
 import numpy as np
 import pytest
 
+from cosim.geometry import rectangle_corners
 from cosim.world.raycast import NO_HIT, Scene, cast
 from cosim.world.road_users import RoadUsers
 from cosim.world.sensors.ladar import Ladar, LadarParams, TruePoles, build_scene
@@ -152,3 +153,37 @@ def test_cast_reports_the_owner_of_each_hit() -> None:
     assert ranges[1] == pytest.approx(4.5)
     assert owner.tolist() == [2, 7, NO_HIT]
     assert np.isnan(ranges[2])
+
+
+@pytest.mark.parametrize("seed", range(3))
+def test_the_scene_holds_the_poles_in_reach_then_the_persons_then_the_vehicles_sides(
+        seed: int) -> None:
+    rng = np.random.default_rng(seed)
+    for k in range(50):
+        n_poles, n_persons, n_vehicles = rng.integers(0, 30), rng.integers(0, 12), k % 6
+        true_poles = TruePoles(rng.uniform(-40, 40, n_poles), rng.uniform(-40, 40, n_poles),
+                               rng.uniform(0.02, 0.1, n_poles))
+        persons = rng.uniform([-20, -20, 0.2], [20, 20, 0.4], (n_persons, 3))
+        vehicles = rng.uniform([-20, -20, -4, 3, 1.5], [20, 20, 4, 6, 2.2], (n_vehicles, 5))
+        around = users([tuple(p) for p in persons], [tuple(v) for v in vehicles])
+        jackets = rng.random(n_persons) < 0.5
+        seen = build_scene(1.0, -2.0, 25.0, true_poles, around, jackets)
+        s = seen.scene
+        kept = np.flatnonzero(np.hypot(true_poles.x_m - 1.0, true_poles.y_m + 2.0) <= 25.0)
+        assert np.array_equal(s.circle_x, np.concatenate([true_poles.x_m[kept], persons[:, 0]]))
+        assert np.array_equal(s.circle_y, np.concatenate([true_poles.y_m[kept], persons[:, 1]]))
+        assert np.array_equal(s.circle_r, np.concatenate([true_poles.radius_m[kept],
+                                                          persons[:, 2]]))
+        assert np.array_equal(s.circle_owner, np.arange(len(kept) + n_persons))
+        # each vehicle's four sides, corner k to corner k + 1 of its rectangle
+        corners = rectangle_corners(vehicles[:, 0], vehicles[:, 1], vehicles[:, 2],
+                                    vehicles[:, 3], vehicles[:, 4]).reshape(-1, 4, 2)
+        ends = np.roll(corners, -1, axis=1)
+        assert np.allclose(s.segment_ax, corners[:, :, 0].ravel(), rtol=0, atol=1e-12)
+        assert np.allclose(s.segment_ay, corners[:, :, 1].ravel(), rtol=0, atol=1e-12)
+        assert np.allclose(s.segment_bx, ends[:, :, 0].ravel(), rtol=0, atol=1e-12)
+        assert np.allclose(s.segment_by, ends[:, :, 1].ravel(), rtol=0, atol=1e-12)
+        assert np.array_equal(s.segment_owner,
+                              len(kept) + n_persons + np.repeat(np.arange(n_vehicles), 4))
+        assert np.array_equal(seen.reflective, np.concatenate(
+            [np.ones(len(kept), bool), jackets, np.zeros(n_vehicles, bool)]))
