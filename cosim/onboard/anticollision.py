@@ -326,9 +326,9 @@ def nearest_echo(reading: ProximityReading | None, config: AnticollisionConfig,
     none)."""
     if reading is None or not config.proximity_groups:
         return math.inf
-    near = [r for r, g in zip(reading.ranges_m, config.proximity_groups, strict=True)
+    near = [r for r, g in zip(reading.ranges_m.tolist(), config.proximity_groups, strict=True)
             if g in groups and not math.isnan(r)]
-    return float(min(near)) if near else math.inf
+    return min(near) if near else math.inf
 
 
 def proximity_guard(clear: Decision, reading: ProximityReading | None, speed_mps: float,
