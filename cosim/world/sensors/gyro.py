@@ -47,11 +47,10 @@ class Gyro:
     def read(self, t_s: float, true_rate_radps: float) -> GyroReading:
         """One reading; the bias walks by one base period first."""
         p = self.params
-        draws = self._rng.standard_normal(2)
-        self.bias_radps += p.bias_walk_radps_per_sqrt_s * math.sqrt(self.dt_s) * float(draws[0])
-        value = self.scale * true_rate_radps + self.bias_radps + p.noise_std_radps * float(
-            draws[1])
-        if any(start <= t_s < end for start, end in p.stuck_s):
+        walk, noise = self._rng.standard_normal(2).tolist()
+        self.bias_radps += p.bias_walk_radps_per_sqrt_s * math.sqrt(self.dt_s) * walk
+        value = self.scale * true_rate_radps + self.bias_radps + p.noise_std_radps * noise
+        if p.stuck_s and any(start <= t_s < end for start, end in p.stuck_s):
             value = self._last
         self._last = value
         return GyroReading(t_s, value)
