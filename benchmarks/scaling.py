@@ -22,6 +22,7 @@ total. Writes a JSON result and a PNG plot.
 from __future__ import annotations
 
 import argparse
+import json
 import sys
 from pathlib import Path
 from typing import Any
@@ -80,15 +81,20 @@ def plot(rows: dict[str, list[dict[str, Any]]], out: Path) -> None:
     left.set_title("extra cost against the number of cybercars")
     left.legend()
     left.grid(alpha=0.3)
-    for series, marker in (("cybercars", "o"), ("pedestrians", "^")):
-        pts = rows[series]
+    # each point named by what its series varies: the cybercars (their crowd is the same),
+    # or the persons in the network
+    series = (("cybercars", "o", "{cybercars}", "cybercars series (labels: cybercars)"),
+              ("pedestrians", "^", "{max_persons} persons", "pedestrians series"))
+    for name, marker, text, legend in series:
+        pts = rows[name]
         right.scatter([r["near_objects_mean"] for r in pts],
                       [r["wall_ms_per_cybercar_second"] for r in pts], marker=marker,
-                      label=f"{series} series")
+                      label=legend)
         for r in pts:
-            right.annotate(f"{r['max_persons']} persons", (r["near_objects_mean"],
-                                                            r["wall_ms_per_cybercar_second"]),
-                           fontsize=7, xytext=(3, 3), textcoords="offset points")
+            right.annotate(text.format(**r), (r["near_objects_mean"],
+                                              r["wall_ms_per_cybercar_second"]),
+                           fontsize=7, xytext=(6, 0), textcoords="offset points",
+                           va="center")
     right.set_xlabel("road users within 30 m of a cybercar (mean)")
     right.set_ylabel("wall ms per simulated cybercar-second")
     right.set_title("per-cybercar cost against what is near it")
@@ -117,7 +123,11 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--density-cars", type=int, default=DENSITY_CARS,
                         help="cybercars of the second series")
     parser.add_argument("--out", type=Path, default=ROOT / "benchmarks" / "scaling.json")
+    parser.add_argument("--replot", action="store_true",
+                        help="draw the plot again from the results in --out, without running")
     args = parser.parse_args(argv)
+    if args.replot:
+        return replot(args.out)
     try:
         cars = [int(c) for c in args.cars.split(",")]
         densities = {d: DENSITIES[d] for d in args.densities.split(",")}
@@ -160,6 +170,19 @@ def main(argv: list[str] | None = None) -> int:
     plot(rows, png)
     write_json(args.out, {"series": rows, "fits": fits, "duration_s": args.duration,
                           "repeats": args.repeats, "machine": machine()})
+    print(f"plot in {png}")
+    return 0
+
+
+def replot(results: Path) -> int:
+    """The plot of earlier results (a scaling.json), next to them."""
+    try:
+        rows = json.loads(results.read_text(encoding="utf-8"))["series"]
+    except (OSError, ValueError, KeyError, TypeError) as exc:
+        print(f"error: {results}: not the results of a scaling run ({exc})", file=sys.stderr)
+        return 2
+    png = results.with_suffix(".png")
+    plot(rows, png)
     print(f"plot in {png}")
     return 0
 

@@ -204,3 +204,16 @@ def test_sumo_step_benchmark_replays_the_same_traffic(tmp_path: Path) -> None:
     bad = _bench("sumo_step.py", "--scenario", str(ROOT / "scenarios" / "demo.yaml"),
                  "--gaps", "nap@1")
     assert bad.returncode == 2 and "--gaps" in bad.stderr
+
+
+def test_the_scaling_plot_is_drawn_again_from_its_results(tmp_path: Path) -> None:
+    results = tmp_path / "scaling.json"
+    results.write_text((ROOT / "benchmarks" / "scaling.json").read_text())
+    done = _bench("scaling.py", "--replot", "--out", str(results))
+    assert done.returncode == 0, done.stdout + done.stderr
+    png = (tmp_path / "scaling.png").read_bytes()
+    assert png.startswith(b"\x89PNG") and len(png) > 20_000
+    results.write_text('{"fits": {}}')
+    bad = _bench("scaling.py", "--replot", "--out", str(results))
+    assert bad.returncode == 2
+    assert bad.stderr.count("\n") == 1 and "scaling.json" in bad.stderr
