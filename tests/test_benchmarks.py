@@ -206,6 +206,7 @@ def test_sumo_step_benchmark_replays_the_same_traffic(tmp_path: Path) -> None:
     assert bad.returncode == 2 and "--gaps" in bad.stderr
 
 
+@pytest.mark.slow
 def test_the_scaling_plot_is_drawn_again_from_its_results(tmp_path: Path) -> None:
     results = tmp_path / "scaling.json"
     results.write_text((ROOT / "benchmarks" / "scaling.json").read_text())
