@@ -152,7 +152,7 @@ def record(scenario_file: str, overrides: dict[str, Any], work: str) -> dict[str
         sim = Simulation(scenario, Path(run_dir), source=Path(scenario_file),
                          progress=lambda _t, _d: ends.append(time.perf_counter()))
         sim.run()
-    calls = [c for c in recorder.calls if c[1] != "close"]
+    calls = recorder.calls
     with open(files / "calls.pickle", "wb") as f:
         pickle.dump({"start": recorder.start_args, "calls": calls}, f)
     h = scenario.step_length_s
@@ -176,7 +176,6 @@ def replay(work: str, gap: str, gap_s: list[float], churn_mb: float, block: int
     libsumo.start(log["start"])
     step_s: list[float] = []
     mismatches = 0
-    first_mismatch: int | None = None
     try:
         for domain, name, args, kwargs, seen in log["calls"]:
             if name == "simulationStep":
@@ -193,13 +192,10 @@ def replay(work: str, gap: str, gap_s: list[float], churn_mb: float, block: int
                 got = _seen(result) if name in CHECKED else None
             except Exception as exc:
                 got = ("raised", type(exc).__name__)
-            if got != seen:
-                mismatches += 1
-                if first_mismatch is None:
-                    first_mismatch = len(step_s)
+            mismatches += got != seen
     finally:
         libsumo.close()
-    return {"sumo_step_s": step_s, "mismatches": mismatches, "first_mismatch": first_mismatch}
+    return {"sumo_step_s": step_s, "mismatches": mismatches}
 
 
 def _between(gap: str, seconds: float, buffer: Any) -> None:

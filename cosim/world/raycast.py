@@ -296,6 +296,15 @@ def cast_fan_at(ox: float, oy: float, heading_rad: float, bearings_rad: FloatArr
 
 
 @njit(cache=True, nogil=True)
+def _finish_in_place(best: FloatArray, owner: IntArray, max_range: float) -> None:
+    """`_finish` in a compiled kernel: NaN and no owner where nothing was met in range."""
+    for k in range(best.shape[0]):
+        if not best[k] <= max_range:
+            best[k] = np.nan
+            owner[k] = NO_HIT
+
+
+@njit(cache=True, nogil=True)
 def _fan_at_kernel(ox: float, oy: float, heading: float, bearings: FloatArray, step: float,
                    cx: FloatArray, cy: FloatArray, cr: FloatArray, cown: IntArray,
                    sax: FloatArray, say: FloatArray, sbx: FloatArray, sby: FloatArray,
@@ -309,10 +318,7 @@ def _fan_at_kernel(ox: float, oy: float, heading: float, bearings: FloatArray, s
     owner = np.full(n, NO_HIT, dtype=np.int64)
     _fan_kernel(ox, oy, heading + bearings[0], step, dx, dy, cx, cy, cr, cown, sax, say,
                 sbx, sby, sown, max_range, best, owner)
-    for k in range(n):  # `_finish`
-        if not best[k] <= max_range:
-            best[k] = np.nan
-            owner[k] = NO_HIT
+    _finish_in_place(best, owner, max_range)
     return best, owner
 
 
@@ -351,10 +357,7 @@ def _near_at_kernel(x: float, y: float, heading: float, reach: float, rx: FloatA
     owner = np.full(n, NO_HIT, dtype=np.int64)
     _rays_near_kernel(x, y, reach, ox, oy, dx, dy, cx, cy, cr, cown, sax, say, sbx, sby, sown,
                       best, owner)
-    for k in range(n):  # `_finish`
-        if not best[k] <= max_range:
-            best[k] = np.nan
-            owner[k] = NO_HIT
+    _finish_in_place(best, owner, max_range)
     return best, owner
 
 

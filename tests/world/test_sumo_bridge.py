@@ -259,6 +259,6 @@ def test_the_vehicles_around_a_cybercar_have_sumos_size_class_and_pose(
                                                                                   abs=1e-9)
             assert users.vehicle_heading_rad[k] == pytest.approx(heading, abs=1e-12)
     assert seen == {"car", "van"}
-    k = bridge.neighbours("cc").vehicle_ids.index("van")
-    assert (bridge.neighbours("cc").vehicle_length_m[k],
-            bridge.neighbours("cc").vehicle_width_m[k]) == (5.5, 2.2)
+    users = bridge.neighbours("cc")
+    k = users.vehicle_ids.index("van")
+    assert (users.vehicle_length_m[k], users.vehicle_width_m[k]) == (5.5, 2.2)
