@@ -180,13 +180,15 @@ def sumo_kernels(warmup_s: float, repeats: int, steps: int) -> dict[str, float]:
     from cosim.compile import vehicle_params
     from cosim.prepare import prepare
     from cosim.scenario import load_scenario
-    from cosim.simulation import SENSING_RADIUS_M
+    from cosim.simulation import sensing_radii
     from cosim.world.demand import generate_demand
     from cosim.world.sumo_bridge import SumoBridge
+    from cosim.world.vehicle import sensor_reach_m
 
     scenario = load_scenario(DEFAULT_SCENARIO, {"duration_s": warmup_s + steps * 0.1 + 60,
                                                  "cybercars.*.depart_s": 0.0})
-    plan = prepare(scenario).cybercars[0].planned
+    car = prepare(scenario).cybercars[0]
+    plan = car.planned
     params = vehicle_params(scenario.cybercars[0].vehicle)
     bridge = SumoBridge()
     with tempfile.TemporaryDirectory(prefix="cosim-kernels-") as work:
@@ -202,7 +204,10 @@ def sumo_kernels(warmup_s: float, repeats: int, steps: int) -> dict[str, float]:
             m = plan.message
             k = 40
             x, y, h = float(m.x_m[k]), float(m.y_m[k]), float(m.heading_rad[k])
-            bridge.insert("bench", plan.route_edges, x, y, h, 0.0, params, SENSING_RADIUS_M)
+            radii = sensing_radii(sensor_reach_m(car.body),
+                                  params.max_speed_mps * scenario.step_length_s,
+                                  bridge.largest_person_m, bridge.largest_vehicle_m)
+            bridge.insert("bench", plan.route_edges, x, y, h, 0.0, params, *radii)
             bridge.step()
             start = time.perf_counter()
             for _ in range(steps):

@@ -68,6 +68,7 @@ from cosim.world.road_users import RoadUsers
 from cosim.world.scripted import ScriptedActors
 from cosim.world.sumo_bridge import GuiLaunch, SumoBridge, sumo_version
 from cosim.world.sumo_tools import SumoError
+from cosim.world.vehicle import sensor_reach_m
 
 GENERATING_DEMAND, STARTING_SUMO, RUNNING = "generating demand", "starting SUMO", "running"
 MEASURING, PLOTTING, WRITING = "measuring safety", "drawing the plots", "writing the summary"
@@ -117,14 +118,35 @@ def clear_outputs(run_dir: Path) -> None:
             path.unlink()
 
 
-SENSING_RADIUS_M = 30.0
-"""Radius of the context subscriptions around each cybercar [m]."""
+TTC_RADIUS_M = 30.0
+"""The vehicles within this distance of a cybercar are always read and recorded, whatever
+its sensors' reach [m]: the safety metrics need them. On rush_hour (10 cybercars, 1,200 s)
+every TTC below 1.5 s with a vehicle starts within 19 m, and a car closing at 50 km/h
+against a cybercar at 5 m/s covers 28 m in those 1.5 s."""
+
+
+def sensing_radii(reach_m: float, moved_m: float, largest_person_m: float,
+                  largest_vehicle_m: float) -> tuple[float, float]:
+    """How far around a cybercar SUMO's persons and vehicles are read at each step [m].
+
+    What the sensors can see decides: a road user is read if any part of it can come
+    within `reach_m` of the cybercar's SUMO position before the next read, the cybercar
+    having moved up to `moved_m` by then (the road users stand where they were read until
+    the next read). A person's SUMO position is its centre, `largest_person_m` its largest
+    radius; a vehicle's position is its front bumper, and its body reaches up to
+    `largest_vehicle_m` from there. Vehicles are read within `TTC_RADIUS_M` at least.
+
+    Returns:
+        (persons' radius, vehicles' radius) [m].
+    """
+    sensed = reach_m + moved_m
+    return sensed + largest_person_m, max(TTC_RADIUS_M, sensed + largest_vehicle_m)
 
 WALL_CLOCK_FIELDS = ("wall_time_s", "real_time_factor")
 """Fields of summary.json that depend on the machine, not on the scenario and seed."""
 
-__all__ = ["TRAJECTORY_SCHEMA", "WALL_CLOCK_FIELDS", "Simulation", "StepObserver",
-           "run_scenario"]
+__all__ = ["TRAJECTORY_SCHEMA", "TTC_RADIUS_M", "WALL_CLOCK_FIELDS", "Simulation",
+           "StepObserver", "run_scenario", "sensing_radii"]
 
 
 ProgressCallback = Callable[[float, float], None]
@@ -238,6 +260,11 @@ class Simulation:
         self.reaction = (PedestrianReaction(reaction, scenario.step_length_s)
                          if reaction is not None else None)
         self._around: dict[str, RoadUsers] = {}
+        self._radii: dict[str, tuple[float, float]] = {}
+        """The radii each driving cybercar's surroundings are read within (persons,
+        vehicles) [m]."""
+        self._sizes = (0.0, 0.0)
+        """The bridge's largest person and vehicle when the radii were last set."""
         self._stops = Stops()
         self._closed: str | None = None  # what ended a live view's run early
 
@@ -387,6 +414,7 @@ class Simulation:
         for actor in self.actors.move(t_next, self.bridge, self._time_to_arrival):
             self.log.write(ActorStart(t_next, actor.id, actor.cybercar))
         self.bridge.step()
+        self._widen_radii()
         self._count()
         for observer in self.observers:
             observer.after_sumo_step(t_next, [c for c in self.cars if c.body is not None])
@@ -399,8 +427,9 @@ class Simulation:
             body = car.body
             assert body is not None
             start = body.state
+            radii = self._radii[car.id] = self._sensing_radii(car)
             self.bridge.insert(car.id, car.follower.remaining_route(), start.x_m, start.y_m,
-                               start.heading_rad, 0.0, body.params, SENSING_RADIUS_M)
+                               start.heading_rad, 0.0, body.params, *radii)
             self.log.write(departure)
             return True
         if car.status is not Status.DRIVING:
@@ -411,6 +440,28 @@ class Simulation:
             self.log.write(contact)
         self.neighbours.extend_columns(car.neighbour_columns(t))
         return True
+
+    def _sensing_radii(self, car: CybercarAgent) -> tuple[float, float]:
+        bridge = self.bridge
+        moved = car.prepared.body.vehicle.max_speed_mps * self.scenario.step_length_s
+        return sensing_radii(sensor_reach_m(car.prepared.body), moved, bridge.largest_person_m,
+                             bridge.largest_vehicle_m)
+
+    def _widen_radii(self) -> None:
+        """Read farther around the cybercars when SUMO has inserted a road user larger than
+        any before it (a bus, a tram)."""
+        sizes = (self.bridge.largest_person_m, self.bridge.largest_vehicle_m)
+        if sizes == self._sizes:
+            return
+        self._sizes = sizes
+        for car in self.cars:
+            old = self._radii.get(car.id)
+            if old is None or car.status is not Status.DRIVING:
+                continue
+            new = self._sensing_radii(car)
+            if new != old:
+                self._radii[car.id] = new
+                self.bridge.subscribe(car.id, *new)
 
     def _tick(self, step: int, cars: Sequence[CybercarAgent]) -> None:
         """The base ticks of one step, every cybercar in turn within each tick."""

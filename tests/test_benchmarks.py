@@ -180,6 +180,27 @@ def test_coupling_benchmark_smoke(tmp_path: Path) -> None:
 
 
 @pytest.mark.slow
+def test_the_coupling_benchmark_compares_reading_radii_within_one_run(tmp_path: Path) -> None:
+    out = tmp_path / "radii.json"
+    # rush_hour's first minute of cybercars, in the crowd (the demo's streets are empty)
+    done = _bench("coupling.py", "--duration", "360", "--radii", "30,30", "5,5", "none",
+                  "--block", "5", "--out", str(out))
+    assert done.returncode == 0, done.stdout + done.stderr
+    result = json.loads(out.read_text())
+    by_radii = {str(c["radii"]): c for c in result["comparison"]}
+    small, none = by_radii["[5.0, 5.0]"], by_radii["None"]
+    # 60 s of cybercars in blocks of 5 steps, each value a third of them
+    assert small["pairs"] >= 30 and none["pairs"] >= 30
+    assert small["objects_per_step_against"] > 20.0
+    assert small["objects_per_step"] < small["objects_per_step_against"]
+    assert none["objects_per_step"] == 0.0 and none["objects_per_step_against"] > 0.0
+    assert none["read_ratio"][0] < 0.2  # nothing read: the read is a call that returns {}
+    assert "against persons 30 m, vehicles 30 m" in done.stdout
+    bad = _bench("coupling.py", "--radii", "30,x", "none")
+    assert bad.returncode == 2 and "PERSONS,VEHICLES" in bad.stderr
+
+
+@pytest.mark.slow
 def test_sumo_step_benchmark_replays_the_same_traffic(tmp_path: Path) -> None:
     out = tmp_path / "sumo_step.json"
     done = _bench("sumo_step.py", "--scenario", str(ROOT / "scenarios" / "demo.yaml"),

@@ -140,7 +140,7 @@ def records_before(table: pq.ParquetFile | Path, t_s: float) -> str:
 def test_a_run_stopped_early_is_the_beginning_of_the_full_run(tiny_run: Path,
                                                               tmp_path: Path) -> None:
     scenario_file = tiny_run.parent / "tiny.yaml"
-    stop = 40.0
+    stop = 60.0  # the road users come within the sensors' reach after 40 s
     cut = tmp_path / "cut"
     summary = run_scenario(load_scenario(scenario_file, {"stop_at_s": stop}), cut,
                            source=scenario_file)

@@ -155,6 +155,14 @@ class SumoBridge:
         self._colliding: set[frozenset[str]] = set()
         self.sumo_collisions = 0
         """Collisions among SUMO's own road users so far (see `step`)."""
+        self._reach_of_type: dict[str, float] = {}
+        self._types_seen: set[str] = set()
+        self.largest_vehicle_m = 0.0
+        """The farthest a vehicle's body reaches from its SUMO position (the front bumper's
+        centre), among every vehicle SUMO has inserted so far: its length and half width
+        combined [m] (see `step`)."""
+        self.largest_person_m = 0.0
+        """The radius of the largest person SUMO has inserted so far [m] (see `step`)."""
 
     # ------------------------------------------------------------------ lifecycle
 
@@ -259,6 +267,33 @@ class SumoBridge:
             raise SumoError(_one_line(exc)) from None  # libsumo's own fatal error
         self._fresh.clear()
         self._count_collisions()
+        self._note_sizes()
+
+    def _note_sizes(self) -> None:
+        """Keep `largest_vehicle_m` and `largest_person_m` up to date: the vehicles SUMO
+        inserted in the last step (their types' sizes, read once per type), and the
+        pedestrian types loaded so far (SUMO does not list every person it inserts)."""
+        api = self.api
+        for vehicle_id in api.simulation.getDepartedIDList():
+            params = self._params.get(vehicle_id)
+            if params is not None:
+                reach = math.hypot(params.length_m, 0.5 * params.width_m)
+            else:
+                type_id = api.vehicle.getTypeID(vehicle_id)
+                reach = self._reach_of_type.get(type_id, -1.0)
+                if reach < 0.0:
+                    reach = self._reach_of_type[type_id] = math.hypot(
+                        api.vehicletype.getLength(type_id),
+                        0.5 * api.vehicletype.getWidth(type_id))
+            self.largest_vehicle_m = max(self.largest_vehicle_m, reach)
+        types = api.vehicletype.getIDCount()
+        if types != len(self._types_seen):
+            for type_id in api.vehicletype.getIDList():
+                if type_id not in self._types_seen:
+                    self._types_seen.add(type_id)
+                    if api.vehicletype.getVehicleClass(type_id) == "pedestrian":
+                        self.largest_person_m = max(self.largest_person_m,
+                                                    self._radius_of_person_type(type_id))
 
     def _count_collisions(self) -> None:
         """Add the step's new collisions among SUMO's own road users to `sumo_collisions`.
@@ -285,8 +320,10 @@ class SumoBridge:
 
     def insert(self, car_id: str, route: Sequence[str], x_m: float, y_m: float,
                heading: float, speed_mps: float, params: VehicleParams,
-               sensing_radius_m: float) -> None:
-        """Put a cybercar into SUMO at the pose of its M, now.
+               person_radius_m: float, vehicle_radius_m: float | None = None) -> None:
+        """Put a cybercar into SUMO at the pose of its M, now, and read the persons and the
+        vehicles around it within these radii at every step (`subscribe`; the vehicles'
+        radius is the persons' when None).
 
         Raises:
             SumoError: SUMO refused the vehicle.
@@ -308,10 +345,21 @@ class SumoBridge:
         self._ours.add(car_id)
         self._params[car_id] = params
         self.place(car_id, x_m, y_m, heading, speed_mps)
-        self.api.vehicle.subscribeContext(car_id, tc.CMD_GET_PERSON_VARIABLE, sensing_radius_m,
+        self.subscribe(car_id, person_radius_m,
+                       person_radius_m if vehicle_radius_m is None else vehicle_radius_m)
+
+    def subscribe(self, car_id: str, person_radius_m: float, vehicle_radius_m: float) -> None:
+        """Read, at every step from now on, the persons whose SUMO position lies within
+        `person_radius_m` of the cybercar's, and the vehicles within `vehicle_radius_m`
+        (`neighbours`); replaces the radii of an earlier call (SUMO would keep a
+        subscription of another radius beside the new one)."""
+        vehicle = self.api.vehicle
+        for domain in (tc.CMD_GET_PERSON_VARIABLE, tc.CMD_GET_VEHICLE_VARIABLE):
+            vehicle.unsubscribeContext(car_id, domain, 0.0)
+        self.api.vehicle.subscribeContext(car_id, tc.CMD_GET_PERSON_VARIABLE, person_radius_m,
                                          list(_PERSON_VARS))
         self.api.vehicle.subscribeContext(car_id, tc.CMD_GET_VEHICLE_VARIABLE,
-                                         sensing_radius_m, list(_VEHICLE_VARS))
+                                         vehicle_radius_m, list(_VEHICLE_VARS))
 
     def place(self, car_id: str, x_m: float, y_m: float, heading: float, speed_mps: float,
               lane_hint: str = "") -> None:
@@ -584,7 +632,8 @@ class SumoBridge:
     # ------------------------------------------------------------------ surroundings
 
     def neighbours(self, car_id: str) -> RoadUsers:
-        """Persons and vehicles within the sensing radius of a cybercar (itself excluded)."""
+        """Persons and vehicles within the radii of a cybercar's subscription (itself
+        excluded; see `subscribe`)."""
         results: dict[str, dict[int, Any]] = self.api.vehicle.getContextSubscriptionResults(
             car_id)
         vids: list[str] = []

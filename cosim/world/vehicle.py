@@ -78,6 +78,18 @@ def placed_at_start(config: BodyConfig, x_m: float, y_m: float, heading_rad: flo
                         heading_rad + config.placement_heading_std_rad * float(dh))
 
 
+def sensor_reach_m(config: BodyConfig) -> float:
+    """The farthest from the vehicle's SUMO position (the centre of its front bumper) that
+    its scanner or its proximity ring can see a surface [m]."""
+    front = config.vehicle.rear_axle_to_front_m
+    ladar = config.ladar
+    reach = ladar.max_range_m + math.hypot(ladar.mount_x_m - front, ladar.mount_y_m)
+    if config.proximity is not None:
+        reach = max(reach, config.proximity.max_range_m + max(
+            math.hypot(t.x_m - front, t.y_m) for t in ring_layout(config.vehicle)))
+    return reach
+
+
 class CybercarBody:
     """Ground truth of one cybercar: physics plus the sensors that observe it.
 

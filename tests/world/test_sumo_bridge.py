@@ -262,3 +262,30 @@ def test_the_vehicles_around_a_cybercar_have_sumos_size_class_and_pose(
     users = bridge.neighbours("cc")
     k = users.vehicle_ids.index("van")
     assert (users.vehicle_length_m[k], users.vehicle_width_m[k]) == (5.5, 2.2)
+
+
+def test_persons_and_vehicles_are_read_within_their_own_radii(bridge: SumoBridge) -> None:
+    # a standing cybercar, a person 15 m ahead of its front bumper, a van 25 m ahead
+    front_x = 150.0 + PARAMS.rear_axle_to_front_m
+    bridge.insert("cc", ["w2c"], 150.0, 198.4, 0.0, 0.0, PARAMS, 10.0, 30.0)
+    bridge.add_person("walker", "w2c", front_x + 15.0, 196.0, 0.0, 0.6)
+    bridge.add_scripted_vehicle("van", "w2c", front_x + 25.0 - 2.75, 198.4, 0.0, 5.5, 2.2)
+
+    def seen() -> tuple[set[str], set[str]]:
+        bridge.place("cc", 150.0, 198.4, 0.0, 0.0)
+        bridge.move_person("walker", front_x + 15.0, 196.0, 0.0)
+        bridge.move_vehicle("van", front_x + 25.0 - 2.75, 198.4, 0.0, 0.0, 5.5)
+        bridge.step()
+        users = bridge.neighbours("cc")
+        return set(users.person_ids), set(users.vehicle_ids)
+
+    for _ in range(3):
+        persons, vehicles = seen()
+    assert (persons, vehicles) == (set(), {"van"})
+    # every road user inserted so far counts towards the largest sizes
+    assert bridge.largest_vehicle_m == pytest.approx(math.hypot(5.5, 1.1))
+    assert bridge.largest_person_m == pytest.approx(0.3)
+    bridge.subscribe("cc", 20.0, 20.0)  # replaces the radii
+    assert seen() == ({"walker"}, set())
+    bridge.subscribe("cc", 14.0, 26.0)
+    assert seen() == (set(), {"van"})
