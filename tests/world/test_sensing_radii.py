@@ -12,7 +12,7 @@ from cosim.prepare import prepare
 from cosim.scenario import load_scenario
 from cosim.simulation import TTC_RADIUS_M, run_scenario, sensing_radii
 from cosim.world.vehicle import sensor_reach_m
-from tests.conftest import SCENARIOS
+from tests.conftest import SCENARIOS, TINY_NET
 
 CPLA = SCENARIOS / "anticollision" / "cpla.yaml"
 
@@ -57,3 +57,48 @@ def test_a_long_range_scanner_sees_as_far_as_its_range(tmp_path: Path) -> None:
     # a fixed reading radius would cut at
     assert first_gap_m(tmp_path, 50.0) > 48.0
     assert 18.0 < first_gap_m(tmp_path, 20.0) <= 20.0
+
+
+BUS_ROUTES = """<routes>
+    <vType id="bus12" vClass="bus" length="15.0" width="2.5"/>
+    <vehicle id="bus" type="bus12" depart="2" departSpeed="max">
+        <route edges="w2c c2e e2x"/>
+    </vehicle>
+</routes>
+"""
+
+
+def test_a_bus_longer_than_any_before_widens_the_vehicles_radius(tmp_path: Path) -> None:
+    # a 15 m bus comes up behind a standing cybercar: it is read from 20.6 m + its 15.2 m
+    # (its rear can be in the scanner's view then), not from 30 m
+    (tmp_path / "bus.rou.xml").write_text(BUS_ROUTES)
+    scenario_file = tmp_path / "bus.yaml"
+    scenario_file.write_text(f"""\
+name: bus
+network: {TINY_NET}
+poles: {TINY_NET.parent / "poles.geojson"}
+duration_s: 20
+demand: {{route_files: [bus.rou.xml]}}
+cybercars:
+  - id: cc0
+    route: {{edges: [c2e, e2x]}}
+    depart_s: 2
+""")
+    scenario = load_scenario(scenario_file)
+    run_scenario(scenario, tmp_path / "run")
+    body = prepare(scenario).cybercars[0].body
+    wanted = sensing_radii(sensor_reach_m(body), body.vehicle.max_speed_mps * 0.1, 0.24,
+                           math.hypot(15.0, 1.25))[1]
+    assert wanted == pytest.approx(35.65, abs=0.01)
+    ego = pq.read_table(tmp_path / "run" / "trajectories.parquet").to_pandas()
+    ego = ego[ego.cybercar == "cc0"].set_index("t")
+    bus = pq.read_table(tmp_path / "run" / "neighbours.parquet").to_pandas()
+    bus = bus[bus.other == "bus"]
+    assert len(bus) > 0
+    at = ego.reindex(bus.t, method="nearest")
+    a = body.vehicle.rear_axle_to_front_m
+    front_x = bus.x.to_numpy() + 0.5 * bus.length.to_numpy() * np.cos(bus.heading.to_numpy())
+    front_y = bus.y.to_numpy() + 0.5 * bus.length.to_numpy() * np.sin(bus.heading.to_numpy())
+    gap = np.hypot(front_x - (at.x.to_numpy() + a * np.cos(at.heading.to_numpy())),
+                   front_y - (at.y.to_numpy() + a * np.sin(at.heading.to_numpy())))
+    assert 30.5 < gap.max() <= wanted + 1e-6
