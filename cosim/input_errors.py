@@ -22,9 +22,10 @@ from cosim.yaml_input import line_of, read_yaml
 def input_error(exc: ValidationError, root: type[BaseModel], path: Path,
                 node: yaml.Node | None) -> InputError:
     """The first of the errors of validating the file at `path` (parsed as `node`) as a
-    `root`, with how many more there are.
+    `root`, naming the other fields at fault.
 
-    An unknown key comes first: it is usually the misspelling of the field reported missing.
+    An unknown key comes first: it is usually the misspelling of the field reported missing,
+    which is then not reported again.
     """
     errors = _best_members(root, exc.errors())
     errors.sort(key=lambda e: e["type"] != "extra_forbidden")
@@ -36,9 +37,43 @@ def input_error(exc: ValidationError, root: type[BaseModel], path: Path,
         inner = _parse_path(named.group(1))
         if inner[:len(loc)] == loc:
             loc, message = inner, message[named.end():]
-    more = f" [+{len(errors) - 1} more]" if len(errors) > 1 else ""
-    return InputError(message + more, source=path, field=field_path(loc) or None,
+    others = _other_fields(root, errors, loc)
+    if others:
+        listed = ", ".join(others[:3])
+        if len(others) > 3:
+            listed += f" and {len(others) - 3} other field{'s' if len(others) > 4 else ''}"
+        message += f" (also wrong: {listed})"
+    return InputError(message, source=path, field=field_path(loc) or None,
                       line=line_of(node, loc))
+
+
+def _other_fields(root: type[BaseModel], errors: Sequence[Any], first: list[int | str]
+                  ) -> list[str]:
+    """The fields of `errors` at fault besides `first` (the field of ``errors[0]``), once
+    each, in order. A required field reported missing where an unknown key beside it
+    misspells it is the same mistake, and so are the errors of the other members of a
+    union the first error is in (the alternatives the input did not choose)."""
+    misspelt = set()
+    for error in errors:
+        if error["type"] == "extra_forbidden":
+            loc, _ = _without_members(root, [k for k in error["loc"]
+                                             if isinstance(k, int | str)])
+            close = _closest(str(loc[-1]), _known_keys(root, error))
+            if close is not None:
+                misspelt.add(field_path([*loc[:-1], close]))
+    _, chosen = _without_members(root, [k for k in errors[0]["loc"] if isinstance(k, int | str)])
+    out: list[str] = []
+    for error in errors[1:]:
+        loc, members = _without_members(root, [k for k in error["loc"]
+                                               if isinstance(k, int | str)])
+        name = field_path(loc)
+        alternative = any(site == at and member != which for site, member in members
+                          for at, which in chosen)  # another member of the first's union
+        if (loc == first or name in out or alternative or not name
+                or (error["type"] == "missing" and name in misspelt)):
+            continue
+        out.append(name)
+    return out
 
 
 def with_line(exc: InputError) -> InputError:
@@ -116,27 +151,31 @@ def _without_members(root: type[BaseModel], loc: Sequence[int | str]
     return kept, members
 
 
-def _model_at(root: type[BaseModel], loc: Sequence[int | str]) -> type[BaseModel] | None:
-    """The schema section that holds the field at `loc` (for "did you mean" hints).
+def _known_keys(root: type[BaseModel], error: Mapping[str, Any]) -> list[str]:
+    """The keys the schema section holding the field of `error` accepts (for "did you
+    mean" hints and the list of expected keys).
 
     In a union, pydantic's location names the member after the field: by its `type` for a
-    registered kind, by its class name otherwise.
+    registered kind (that member's keys), by its class name otherwise (a trigger: the keys
+    of every member, for the input says nothing of which one it meant).
     """
+    loc = [k for k in error["loc"] if isinstance(k, int | str)]
     models = [root]
     for key in loc[:-1]:
         if isinstance(key, int):
             continue
-        named = [m for m in models if key in (getattr(m, "kind", None), m.__name__)]
-        if named:
-            models = named
+        if any(key == getattr(m, "kind", None) for m in models):
+            models = [m for m in models if key == getattr(m, "kind", None)]
             continue
+        if any(key == m.__name__ for m in models):
+            continue  # an untagged union: all its members stay
         field = models[0].model_fields.get(key)
         if field is None:
-            return None
+            return []
         models = list(_sections_of(field.annotation))
         if not models:
-            return None
-    return models[0]
+            return []
+    return sorted({name for m in models for name in m.model_fields})
 
 
 def _sections_of(annotation: object) -> Iterator[type[BaseModel]]:
@@ -165,8 +204,7 @@ def _describe(root: type[BaseModel], error: Mapping[str, Any]) -> str:
     loc = [k for k in error["loc"] if isinstance(k, int | str)]
     kind = error["type"]
     if kind == "extra_forbidden":
-        model = _model_at(root, loc)
-        known = sorted(model.model_fields) if model is not None else []
+        known = _known_keys(root, error)
         close = _closest(str(loc[-1]), known)
         hint = f" (did you mean {close!r}?)" if close else ""
         return f"unknown key{hint}; expected one of: {', '.join(known)}"

@@ -4,6 +4,7 @@ Each file says on its first line what the message must contain (`# expect: ...`)
 message must also name the file, and the field or line when there is one.
 """
 
+import re
 from pathlib import Path
 
 import pytest
@@ -32,3 +33,6 @@ def test_a_malformed_input_is_refused_in_one_line(path: Path,
     assert err.startswith("error: ") and "Traceback" not in err
     assert expected in err, err
     assert path.name in err or "data/" in err, err
+    # other fields at fault are named, never counted; no class name of the schema leaks
+    assert "more]" not in err, err
+    assert not re.search(r"\b[A-Z][a-z]+(?:[A-Z][a-z]+)+(?:Spec|Trigger|Model)\b", err), err

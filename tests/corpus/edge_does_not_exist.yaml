@@ -1,4 +1,4 @@
-# expect: nowhere
+# expect: edge_does_not_exist.yaml:10: cybercars[0].route.edges[1]: edge 'nowhere' does not exist in tiny.net.xml
 name: corpus
 network: ../../networks/tiny/tiny.net.xml
 poles: ../../networks/tiny/poles.geojson

@@ -1,4 +1,4 @@
-# expect: no cybercar 'cc9'
+# expect: event_names_no_cybercar.yaml:13: events[0].cybercar: no cybercar 'cc9' (cybercars: cc0)
 name: corpus
 network: ../../networks/tiny/tiny.net.xml
 poles: ../../networks/tiny/poles.geojson
