@@ -53,8 +53,10 @@ def per_call(fn: Callable[[], Any], repeats: int, min_batch_s: float = 0.05) -> 
     return statistics.median(samples)
 
 
-def crowd(x: float, y: float, heading: float, seed: int) -> tuple[Any, Any]:
-    """10 poles, 15 pedestrians and 5 cars within 3-20 m of (x, y), mostly ahead."""
+def crowd(x: float, y: float, heading: float, seed: int, persons: int = 15,
+          vehicles: int = 5) -> tuple[Any, Any]:
+    """10 poles, `persons` pedestrians and `vehicles` cars within 3-20 m of (x, y), mostly
+    ahead."""
     from cosim.world.road_users import RoadUsers
     from cosim.world.sensors.ladar import TruePoles
 
@@ -67,16 +69,18 @@ def crowd(x: float, y: float, heading: float, seed: int) -> tuple[Any, Any]:
 
     px, py = around(10, 3.0, 20.0)
     poles = TruePoles(px, py, np.full(10, 0.025))
-    qx, qy = around(15, 3.0, 20.0)
-    vx, vy = around(5, 6.0, 20.0)
-    z5, z15 = np.zeros(5), np.zeros(15)
-    users = RoadUsers(vehicle_ids=tuple(f"car{i}" for i in range(5)), vehicle_x_m=vx,
-                      vehicle_y_m=vy, vehicle_heading_rad=rng.uniform(-3, 3, 5),
-                      vehicle_length_m=np.full(5, 4.5), vehicle_width_m=np.full(5, 1.8),
-                      vehicle_speed_mps=z5, vehicle_class=("passenger",) * 5,
-                      person_ids=tuple(f"ped{i}" for i in range(15)), person_x_m=qx,
-                      person_y_m=qy, person_heading_rad=z15, person_radius_m=np.full(15, 0.3),
-                      person_speed_mps=np.full(15, 1.3))
+    qx, qy = around(persons, 3.0, 20.0)
+    vx, vy = around(vehicles, 6.0, 20.0)
+    zv, zp = np.zeros(vehicles), np.zeros(persons)
+    users = RoadUsers(vehicle_ids=tuple(f"car{i}" for i in range(vehicles)), vehicle_x_m=vx,
+                      vehicle_y_m=vy, vehicle_heading_rad=rng.uniform(-3, 3, vehicles),
+                      vehicle_length_m=np.full(vehicles, 4.5),
+                      vehicle_width_m=np.full(vehicles, 1.8), vehicle_speed_mps=zv,
+                      vehicle_class=("passenger",) * vehicles,
+                      person_ids=tuple(f"ped{i}" for i in range(persons)), person_x_m=qx,
+                      person_y_m=qy, person_heading_rad=zp,
+                      person_radius_m=np.full(persons, 0.3),
+                      person_speed_mps=np.full(persons, 1.3))
     return poles, users
 
 
@@ -94,7 +98,7 @@ def onboard_kernels(repeats: int) -> dict[str, float]:
     from cosim.world.central import plan_path
     from cosim.world.faults import NO_FAULTS
     from cosim.world.network import load_network
-    from cosim.world.raycast import cast_fan
+    from cosim.world.raycast import cast_fan, cast_near_at
     from cosim.world.sensors.ladar import build_scene
     from poles_gis.database import PoleDatabase
     from poles_gis.pole import Pole
@@ -136,6 +140,18 @@ def onboard_kernels(repeats: int) -> dict[str, float]:
     if ring is not None:
         out["proximity_reading_s"] = per_call(lambda: ring.read(0.0, x0, y0, h0, scene),
                                               repeats)
+    # the compiled casts alone in a crowd as dense as rush_hour's (74 road users read
+    # around a cybercar on average, `coupling.py --radii`)
+    dense_poles, dense_users = crowd(x0, y0, h0, seed=8, persons=55, vehicles=20)
+    dense = build_scene(x0, y0, 23.0, dense_poles, dense_users)
+    out["dense_objects"] = float(len(dense.reflective))
+    out["ray_cast_dense_s"] = per_call(lambda: cast_fan(ox, oy, first, p.step_rad, dx, dy,
+                                                        dense.scene, p.max_range_m), repeats)
+    if ring is not None:
+        rays = ring.ray_geometry()
+        out["ring_cast_dense_s"] = per_call(
+            lambda: cast_near_at(x0, y0, h0, *rays, dense.scene, ring.params.max_range_m),
+            repeats)
     # the pose filter, on a belief at the truth
     loc = agent.onboard.config.localisation
     f = PoseFilter(loc.model, clock.dt_s)
@@ -233,6 +249,8 @@ def sumo_kernels(warmup_s: float, repeats: int, steps: int) -> dict[str, float]:
 ROWS = [
     ("ladar_scan_s", "LADAR scan ({ladar_beams:.0f} beams, {scene_objects:.0f} objects)"),
     ("ray_cast_s", "  of which the ray cast"),
+    ("ray_cast_dense_s", "ray cast alone, in a crowd ({dense_objects:.0f} objects)"),
+    ("ring_cast_dense_s", "proximity ring's cast alone, in that crowd"),
     ("scene_build_s", "scene around the scanner"),
     ("proximity_reading_s", "proximity-ring reading (12 transducers)"),
     ("filter_predict_s", "filter prediction (9 states)"),

@@ -265,7 +265,7 @@ def report(result: dict[str, Any]) -> str:
         f"one cybercar         {_fmt(r['cybercar_seconds_per_wall_second'])} simulated "
         f"cybercar-seconds per wall-second ({_fmt(r['wall_ms_per_cybercar_second'])} ms per "
         f"cybercar-second; {r['cybercar_seconds']:.0f} cybercar-seconds driven, "
-        f"{r['near_objects_mean']:.0f} road users within 30 m on average)",
+        f"{r['near_objects_mean']:.0f} road users read around a cybercar on average)",
         *([f"coupling floor       {r['floor_wall_s']:.2f} s wall, ratio {r['floor_ratio']:.3f} "
            "(cybercars moved along their paths, nothing onboard)"]
           if r.get("floor_wall_s") is not None else []),

@@ -10,7 +10,7 @@ departure to the end):
   cybercars.
 
 For each point: the wall-time ratio, the extra wall time per SUMO step, the cost of one
-cybercar-second, the road users within 30 m of a cybercar on average (what it has to
+cybercar-second, the road users read around a cybercar on average (what it has to
 sense) and the persons in the whole network. Linear fits of the extra cost against the
 number of cybercars, and of the per-cybercar cost against the road users near it, say
 whether the cost is linear in cybercars and follows what is near them rather than the
@@ -95,7 +95,7 @@ def plot(rows: dict[str, list[dict[str, Any]]], out: Path) -> None:
                                               r["wall_ms_per_cybercar_second"]),
                            fontsize=7, xytext=(6, 0), textcoords="offset points",
                            va="center")
-    right.set_xlabel("road users within 30 m of a cybercar (mean)")
+    right.set_xlabel("road users read around a cybercar (mean)")
     right.set_ylabel("wall ms per simulated cybercar-second")
     right.set_title("per-cybercar cost against what is near it")
     right.legend()

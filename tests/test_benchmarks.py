@@ -96,6 +96,9 @@ def test_kernels_benchmark_smoke(tmp_path: Path) -> None:
                 "pole_matching_s", "target_planning_s", "sumo_sync_s", "sumo_step_s"):
         assert 0.0 < figures[key] < 1.0, key
     assert figures["ladar_beams"] == 721 and figures["scene_objects"] == 30
+    # the dense crowd: 10 poles, 55 persons and 20 cars
+    assert figures["dense_objects"] == 85
+    assert 0.0 < figures["ring_cast_dense_s"] < figures["ray_cast_dense_s"] < 1.0
     assert "a SUMO step costs" in done.stdout
 
 

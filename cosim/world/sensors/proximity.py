@@ -91,6 +91,12 @@ class ProximityRing:
         self._reach_m = params.max_range_m + max(
             (math.hypot(t.x_m, t.y_m) for t in layout), default=0.0)
 
+    def ray_geometry(self) -> tuple[float, FloatArray, FloatArray, FloatArray]:
+        """The rays it casts, in the vehicle frame: how far from M anything can echo [m],
+        then each ray's origin x, y [m] and direction [rad] (the arguments of
+        `cast_near_at` after the pose)."""
+        return self._reach_m, self._ray_x, self._ray_y, self._ray_angle
+
     def read(self, t_s: float, x_m: float, y_m: float, heading_rad: float,
              scene: ScanScene) -> ProximityReading:
         """One reading of every transducer for a body at pose (x, y, heading) of M."""
