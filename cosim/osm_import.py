@@ -394,10 +394,11 @@ cybercars:
 
 
 def add_parser(sub: Any) -> None:
-    """Register `cosim network import-osm`."""
-    from cosim import argtypes
+    """Register `cosim network import-osm` and `cosim network info`."""
+    from cosim import argtypes, network_info
 
-    network = sub.add_parser("network", help="road networks: import one from OpenStreetMap")
+    network = sub.add_parser("network", help="road networks: import one from OpenStreetMap, "
+                                             "see what one holds")
     commands = network.add_subparsers(dest="network_command", required=True,
                                       parser_class=type(network))
     osm = commands.add_parser(
@@ -410,6 +411,7 @@ def add_parser(sub: Any) -> None:
     osm.add_argument("--seed", type=argtypes.seed, default=1,
                      help="seed of the starter scenario (default 1)")
     osm.set_defaults(handler=_cmd_import_osm)
+    network_info.add_parser(commands)
 
 
 def _cmd_import_osm(args: argparse.Namespace, console: Console) -> int:
