@@ -8,7 +8,8 @@ import numpy as np
 import pytest
 
 from cosim import cli
-from cosim.results.replay import ReplayOptions, Scene, read_run, replay
+from cosim.results.network_map import network_polygons
+from cosim.results.replay import ReplayOptions, Scene, read_run, recorded_network, replay
 from cosim.scenario import load_scenario
 from cosim.simulation import run_scenario
 from tests.conftest import CROSSING, LOOP, write_tiny_scenario
@@ -44,7 +45,7 @@ def test_a_gif_has_a_frame_per_step_of_the_window(run_dir: Path) -> None:
     assert not list(run_dir.glob("*.tmp.*"))
     with Image.open(out) as gif:
         assert gif.n_frames == 21  # 10 s at 5 simulated seconds per second, 10 fps
-        assert gif.size == (720, 720)
+        assert gif.size == (860, 720)
         frames = []
         for k in (0, 20):
             gif.seek(k)
@@ -99,3 +100,35 @@ def test_bad_requests_are_refused_in_one_line(
         err = capsys.readouterr().err.strip().splitlines()
         assert len(err) == 1 and expected in err[0], err
     assert not list(tmp_path.glob("*.gif"))
+
+
+def test_the_whole_map_frames_the_whole_network_with_its_streets(run_dir: Path,
+                                                                 tmp_path: Path) -> None:
+    network = recorded_network(run_dir)
+    assert network is not None and network.path.name == "tiny.net.xml"
+    summary, cars, neighbours, paths, poles = read_run(run_dir)
+    scene = Scene(summary, cars, cars[0], neighbours, paths, poles, ReplayOptions(view_m=0.0),
+                  network)
+    scene.draw(10.0)
+    xmin, ymin, xmax, ymax = network_polygons(network).bounds
+    (x0, x1), (y0, y1) = scene.ax.get_xlim(), scene.ax.get_ylim()
+    # every lane, sidewalk included, is in view, and no more than 10 m of margin round it
+    assert x0 <= xmin and x1 >= xmax and y0 <= ymin and y1 >= ymax
+    assert xmin - x0 <= 10.0 + 1e-9 and y1 - ymax <= 10.0 + 1e-9
+    # the tracks alone cover far less than the network: the loop and one crossing
+    tracks_x = np.concatenate([c.x for c in cars])
+    assert tracks_x.max() - tracks_x.min() < 0.8 * (xmax - xmin)
+    legend = [t.get_text() for t in scene.ax.get_legend().get_texts()]
+    assert {"cc0", "cc1", "pedestrians", "vehicles"} <= set(legend)
+    # a run directory whose network is gone is still animated, without streets
+    moved = tmp_path / "moved"
+    moved.mkdir()
+    for f in run_dir.iterdir():
+        if f.is_file():
+            (moved / f.name).write_bytes(f.read_bytes())
+    text = (moved / "scenario.json").read_text()
+    (moved / "scenario.json").write_text(text.replace(str(network.path),
+                                                      str(tmp_path / "gone.net.xml")))
+    assert recorded_network(moved) is None
+    out = replay(moved, moved / "a.gif", ReplayOptions(start_s=10.0, end_s=11.0, view_m=0.0))
+    assert out.is_file()

@@ -28,13 +28,16 @@ from matplotlib import animation
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.collections import LineCollection, PatchCollection, PolyCollection
 from matplotlib.figure import Figure
-from matplotlib.patches import Circle, Polygon, Wedge
+from matplotlib.lines import Line2D
+from matplotlib.patches import Circle, Patch, Polygon, Wedge
 
 from cosim.compile import ladar_params, vehicle_params
 from cosim.errors import InputError
 from cosim.geometry import rectangle_corners
+from cosim.results.network_map import draw_network
 from cosim.results.writer import damaged_records, private_tmp, read_json_object, read_table
 from cosim.scenario import CybercarSpec
+from cosim.world.network import RoadNetwork, load_network
 from cosim.world.road_users import RoadUsers
 from cosim.world.sensors.ladar import Ladar, TruePoles, build_scene
 
@@ -43,6 +46,10 @@ MAX_FRAMES = 100_000
 """Most frames a film may have (about 3 hours at 10 frames/s)."""
 TRAIL_S = 20.0
 """Seconds of track drawn behind each cybercar."""
+PERSON_COLOUR, PERSON_EDGE = "#9e4fa5", "#5e2a63"
+"""Pedestrians: purple circles (the cybercars take matplotlib's cycle, C0 blue first)."""
+VEHICLE_COLOUR = "#6f6f6f"
+"""SUMO's vehicles: dark grey boxes."""
 
 
 @dataclass(frozen=True)
@@ -96,6 +103,20 @@ def read_run(run_dir: Path) -> tuple[dict[str, Any], list[RecordedCar], Any, Any
             raise InputError(f"not a run directory: it has no {name}", source=run_dir)
     with damaged_records(run_dir):
         return _read_run(run_dir)
+
+
+def recorded_network(run_dir: Path) -> RoadNetwork | None:
+    """The network a run drove on (its scenario.json names it), None when that file is not
+    there or not readable any more (a run directory copied to another machine): an
+    animation is then drawn without its streets."""
+    scenario_file = run_dir / "scenario.json"
+    if not scenario_file.is_file():
+        return None
+    try:
+        network = read_json_object(scenario_file).get("network")
+        return load_network(Path(network)) if isinstance(network, str) else None
+    except (InputError, OSError):
+        return None
 
 
 def _read_run(run_dir: Path) -> tuple[dict[str, Any], list[RecordedCar], Any, Any, Any]:
@@ -187,7 +208,8 @@ def replay(run_dir: Path, out: Path, options: ReplayOptions = ReplayOptions(),
     if not len(times) or end <= start:
         raise InputError(f"nothing to animate between {start:g} s and {end:g} s",
                          field="--start/--end")
-    scene = Scene(summary, cars, followed, neighbours, paths, poles, options)
+    scene = Scene(summary, cars, followed, neighbours, paths, poles, options,
+                  recorded_network(run_dir))
     writer: animation.AbstractMovieWriter
     if out.suffix.lower() == ".gif":
         writer = animation.PillowWriter(fps=options.fps)
@@ -219,21 +241,25 @@ class Scene:
 
     def __init__(self, summary: dict[str, Any], cars: list[RecordedCar],
                  followed: RecordedCar, neighbours: Any, paths: Any, poles: Any,
-                 options: ReplayOptions) -> None:
+                 options: ReplayOptions, network: RoadNetwork | None = None) -> None:
         self.cars, self.followed, self.neighbours = cars, followed, neighbours
         self.options = options
         self.title = f"{summary.get('scenario')} seed {summary.get('seed')}"
-        self.figure = Figure(figsize=(7.2, 7.2))
+        self.figure = Figure(figsize=(8.6, 7.2))
         FigureCanvasAgg(self.figure)
         ax = self.ax = self.figure.add_subplot()
+        self.figure.subplots_adjust(left=0.08, right=0.77, bottom=0.08, top=0.93)
+        self.streets = draw_network(ax, network, legend=False) if network is not None \
+            else None
+        """The network's areas drawn under the animation (None: no network at hand)."""
         ax.set_aspect("equal")
         ax.set_xlabel("x (m)")
         ax.set_ylabel("y (m)")
         if paths is not None:
             for car in cars:
                 rows = paths.filter(pc.equal(paths["cybercar"], car.id))
-                ax.plot(rows["x"].to_numpy(), rows["y"].to_numpy(), color="#dddddd", lw=5,
-                        zorder=0)
+                ax.plot(rows["x"].to_numpy(), rows["y"].to_numpy(), color="#8c8c8c", lw=1.0,
+                        ls=":", zorder=0.5)
         world = TruePoles(np.zeros(0), np.zeros(0), np.zeros(0))
         if poles is not None and poles.num_rows:
             source = np.asarray(poles["source"].to_pylist())
@@ -252,8 +278,8 @@ class Scene:
         self.hits = ax.scatter([], [], s=6, c="#d6604d", zorder=6)
         self.returns = ax.scatter([], [], s=18, c="red", marker="*", zorder=7,
                                   label="reflective returns")
-        self.vehicles = PolyCollection([], facecolors="#888888", edgecolors="black",
-                                       zorder=3)
+        self.vehicles = PolyCollection([], facecolors=VEHICLE_COLOUR, edgecolors="black",
+                                       linewidths=0.5, zorder=3)
         ax.add_collection(self.vehicles)
         self.people: PatchCollection | None = None
         self.bodies: dict[str, Polygon] = {}
@@ -268,13 +294,23 @@ class Scene:
                                            edgecolor=color, ls="--", lw=1.2, zorder=6)
             ax.add_patch(self.bodies[car.id])
             ax.add_patch(self.beliefs[car.id])
-        ax.legend(loc="upper right", fontsize="small")
-        if options.view_m <= 0.0:
-            xs = np.concatenate([c.x for c in cars])
-            ys = np.concatenate([c.y for c in cars])
-            pad = 20.0
-            ax.set_xlim(xs.min() - pad, xs.max() + pad)
-            ax.set_ylim(ys.min() - pad, ys.max() + pad)
+        handles, _ = ax.get_legend_handles_labels()
+        handles += [Line2D([], [], ls="", marker="o", markersize=5, markerfacecolor=PERSON_COLOUR,
+                           markeredgecolor=PERSON_EDGE, label="pedestrians"),
+                    Patch(facecolor=VEHICLE_COLOUR, edgecolor="black", label="vehicles"),
+                    Patch(fill=False, edgecolor="black", ls="--", label="belief (dashed)")]
+        ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.01, 1.0),
+                  fontsize="small", frameon=False)
+        if options.view_m <= 0.0:  # the whole map: the network's, or all the tracks'
+            if self.streets is not None:
+                xmin, ymin, xmax, ymax = self.streets.bounds
+            else:
+                xs = np.concatenate([c.x for c in cars])
+                ys = np.concatenate([c.y for c in cars])
+                xmin, ymin, xmax, ymax = xs.min(), ys.min(), xs.max(), ys.max()
+            pad = 10.0
+            ax.set_xlim(xmin - pad, xmax + pad)
+            ax.set_ylim(ymin - pad, ymax + pad)
         ladar = dataclasses.replace(ladar_params(followed.spec), range_noise_m=0.0)
         self.ladar = Ladar(ladar, np.random.default_rng(0))
 
@@ -299,8 +335,8 @@ class Scene:
             self.people.remove()
         circles = [Circle((x, y), r) for u in users for x, y, r in
                    zip(u.person_x_m, u.person_y_m, u.person_radius_m, strict=True)]
-        self.people = PatchCollection(circles, facecolors="#4393c3", edgecolors="#2166ac",
-                                      zorder=3)
+        self.people = PatchCollection(circles, facecolors=PERSON_COLOUR,
+                                      edgecolors=PERSON_EDGE, zorder=3)
         ax.add_collection(self.people)
         self._rays(t_s, users[self.cars.index(self.followed)])
         car = self.followed
