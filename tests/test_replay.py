@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 
 from cosim import cli
-from cosim.results.network_map import network_polygons
-from cosim.results.replay import ReplayOptions, Scene, read_run, recorded_network, replay
+from cosim.results.network_map import network_polygons, recorded_network
+from cosim.results.replay import ReplayOptions, Scene, read_run, replay
 from cosim.scenario import load_scenario
 from cosim.simulation import run_scenario
 from tests.conftest import CROSSING, LOOP, write_tiny_scenario
@@ -132,3 +132,22 @@ def test_the_whole_map_frames_the_whole_network_with_its_streets(run_dir: Path,
     assert recorded_network(moved) is None
     out = replay(moved, moved / "a.gif", ReplayOptions(start_s=10.0, end_s=11.0, view_m=0.0))
     assert out.is_file()
+
+
+def test_the_run_map_shows_the_streets_and_each_cybercar_in_its_colour(run_dir: Path) -> None:
+    from PIL import Image
+
+    from cosim.results.network_map import BACKGROUND, LANE_COLOURS
+
+    with Image.open(run_dir / "map.png") as picture:
+        pixels = np.asarray(picture.convert("RGB")).reshape(-1, 3)
+    colours, counts = np.unique(pixels, axis=0, return_counts=True)
+    share = {"#" + "".join(f"{v:02x}" for v in c): n / len(pixels)
+             for c, n in zip(colours, counts, strict=True)}
+    # the town between the streets, the roads, the sidewalks and the pedestrian zone
+    assert share.get(BACKGROUND, 0.0) > 0.2
+    assert share.get(LANE_COLOURS["lane"], 0.0) > 0.01
+    assert share.get(LANE_COLOURS["sidewalk"], 0.0) > 0.01
+    assert share.get(LANE_COLOURS["shared_lane"], 0.0) > 0.001
+    # the two cybercars' tracks in matplotlib's first two colours
+    assert share.get("#1f77b4", 0.0) > 5e-5 and share.get("#ff7f0e", 0.0) > 5e-5

@@ -20,7 +20,9 @@ from matplotlib.axes import Axes
 from matplotlib.collections import PolyCollection
 from matplotlib.patches import Patch
 
+from cosim.errors import InputError
 from cosim.geometry import FloatArray
+from cosim.results.writer import read_json_object
 from cosim.world.network import LaneType, RoadNetwork, load_network
 
 LANE_COLOURS: Mapping[str, str] = {
@@ -106,6 +108,20 @@ def _lane_outline(shape: FloatArray, width_m: float, closed: bool) -> FloatArray
         return None
     largest = max(parts, key=lambda g: g.area)  # a lane that folds on itself: its largest part
     return np.asarray(largest.exterior.coords, dtype=float)
+
+
+def recorded_network(run_dir: Path) -> RoadNetwork | None:
+    """The network a run drove on (its scenario.json names it), None when that file is not
+    there or not readable any more (a run directory copied to another machine): an
+    animation is then drawn without its streets."""
+    scenario_file = run_dir / "scenario.json"
+    if not scenario_file.is_file():
+        return None
+    try:
+        network = read_json_object(scenario_file).get("network")
+        return load_network(Path(network)) if isinstance(network, str) else None
+    except (InputError, OSError):
+        return None
 
 
 def draw_network(ax: Axes, network: RoadNetwork, *, legend: bool = True) -> NetworkPolygons:

@@ -13,13 +13,20 @@ import pyarrow.compute as pc
 import pyarrow.parquet as pq
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
+from matplotlib.patches import Patch
 
 from cosim.compile import vehicle_params
 from cosim.footprints import Outline, footprint_gaps
 from cosim.metrics.localisation import pose_errors
 from cosim.metrics.tracking import cybercar_rows
 from cosim.metrics.truth import EgoTrack, as_neighbour_arrays
-from cosim.results.writer import damaged_records, read_json_object, write_bytes
+from cosim.results.network_map import (
+    LANE_COLOURS,
+    LANE_LABELS,
+    draw_network,
+    recorded_network,
+)
+from cosim.results.writer import damaged_records, read_json_object, read_jsonl, write_bytes
 from cosim.scenario import CybercarSpec
 
 
@@ -66,31 +73,114 @@ def body_outlines(run_dir: Path) -> dict[str, Outline]:
                 for c in scenario["cybercars"]}
 
 
+INCIDENT_MARKERS: Mapping[str, tuple[str, str, str]] = {
+    "collision": ("X", "#d7191c", "collision"),
+    "conflict": ("^", "#fdae61", "conflict (TTC < 1.5 s)"),
+    "degraded": ("D", "#2b2b2b", "degraded mode"),
+}
+"""How `map.png` marks each kind of incident: (marker, colour, legend)."""
+
+
+def plot_map(table: pa.Table, run_dir: Path,
+             paths: Mapping[str, tuple[np.ndarray, np.ndarray]], ids: Sequence[str],
+             poles_xy: np.ndarray) -> None:
+    """`map.png`: the network's streets (when its file is at hand), each cybercar's planned
+    path (wide and light), true track (solid) and estimated track (dashed) in its own
+    colour, its start and arrival, the poles, and the incidents where they happened
+    (collisions, conflicts, degraded mode)."""
+    from matplotlib.lines import Line2D
+
+    figure = Figure(figsize=(10.5, 8.5))
+    FigureCanvasAgg(figure)
+    ax = figure.add_subplot()
+    figure.subplots_adjust(left=0.07, right=0.74, bottom=0.07, top=0.94)
+    network = recorded_network(run_dir)
+    streets = draw_network(ax, network, legend=False) if network is not None else None
+    handles: list[Any] = []
+    if len(poles_xy):
+        ax.scatter(poles_xy[:, 0], poles_xy[:, 1], s=4, c="black", zorder=2)
+        handles.append(Line2D([], [], ls="", marker="o", markersize=3, color="black",
+                              label="poles"))
+    tracks = {}
+    for k, car in enumerate(ids):
+        colour = f"C{k}"
+        px, py = paths[car]
+        ax.plot(px, py, color=colour, lw=5, alpha=0.25, solid_capstyle="round", zorder=1)
+        rows = cybercar_rows(table, car)
+        handles.append(Line2D([], [], color=colour, lw=1.4, label=car))
+        if not rows.num_rows:
+            continue
+        t, x, y = (rows[c].to_numpy() for c in ("t", "x", "y"))
+        tracks[car] = (t, x, y)
+        ax.plot(x, y, color=colour, lw=1.1, zorder=3)
+        ax.plot(rows["est_x"].to_numpy(), rows["est_y"].to_numpy(), color=colour, lw=0.9,
+                ls=(0, (3, 2)), zorder=4)
+        ax.plot(x[0], y[0], marker="o", ms=7, mfc="white", mec=colour, mew=2, zorder=6)
+        ax.annotate(car, (x[0], y[0]), xytext=(5, 5), textcoords="offset points",
+                    fontsize=8, color=colour, zorder=7)
+    arrivals = []
+    events = _events(run_dir)
+    for event in events:
+        if event.get("type") == "arrival" and event.get("cybercar") in tracks:
+            _, x, y = tracks[event["cybercar"]]
+            arrivals.append(event["cybercar"])
+            colour = f"C{list(ids).index(event['cybercar'])}"
+            ax.plot(x[-1], y[-1], marker="s", ms=7, mfc=colour, mec="black", zorder=6)
+    seen: set[str] = set()
+    for event in events:
+        kind, car = str(event.get("type")), str(event.get("cybercar"))
+        if kind not in INCIDENT_MARKERS or car not in tracks:
+            continue
+        t, x, y = tracks[car]
+        at = float(event["t"])
+        marker, colour, _ = INCIDENT_MARKERS[kind]
+        ax.plot(np.interp(at, t, x), np.interp(at, t, y), marker=marker, ms=8, mfc=colour,
+                mec="black", mew=0.6, ls="", zorder=8)
+        seen.add(kind)
+    handles += [Line2D([], [], color="#555555", lw=5, alpha=0.3, label="planned path"),
+                Line2D([], [], color="#555555", lw=1.1, label="true track"),
+                Line2D([], [], color="#555555", lw=0.9, ls=(0, (3, 2)),
+                       label="estimated track"),
+                Line2D([], [], ls="", marker="o", ms=7, mfc="white", mec="#555555", mew=2,
+                       label="start")]
+    if arrivals:
+        handles.append(Line2D([], [], ls="", marker="s", ms=7, mfc="#999999", mec="black",
+                              label="arrival"))
+    for kind in INCIDENT_MARKERS:
+        if kind in seen:
+            marker, colour, label = INCIDENT_MARKERS[kind]
+            handles.append(Line2D([], [], ls="", marker=marker, ms=8, mfc=colour,
+                                  mec="black", mew=0.6, label=label))
+    if streets is not None:
+        handles += [Patch(facecolor=LANE_COLOURS[kind], edgecolor="#9a9a9a", linewidth=0.5,
+                          label=LANE_LABELS[kind])
+                    for kind in ("lane", "shared_lane", "sidewalk", "crossing")]
+    else:
+        ax.set_aspect("equal")
+        ax.autoscale()
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    ax.set_title("paths, true and estimated tracks, incidents")
+    ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.01, 1.0),
+              fontsize="small", frameon=False)
+    save_png(figure, run_dir / "map.png")
+
+
+def _events(run_dir: Path) -> list[dict[str, Any]]:
+    """The run's events and derived conflicts, in time order (none if not recorded)."""
+    out: list[dict[str, Any]] = []
+    for name in ("events.jsonl", "conflicts.jsonl"):
+        if (run_dir / name).is_file():
+            out += read_jsonl(run_dir / name)
+    return sorted(out, key=lambda e: float(e.get("t", 0.0)))
+
+
 def plot_localisation(table: pa.Table, run_dir: Path,
                       paths: Mapping[str, tuple[np.ndarray, np.ndarray]],
                       ids: Sequence[str], poles_xy: np.ndarray) -> None:
-    """`map.png` (true and estimated paths, planned paths (x, y per cybercar), poles) and
-    `localisation.png` (position and heading errors over time with their 3-sigma bounds),
-    per cybercar."""
-    figure = Figure(figsize=(9, 9))
-    FigureCanvasAgg(figure)
-    ax = figure.add_subplot()
-    if len(poles_xy):
-        ax.scatter(poles_xy[:, 0], poles_xy[:, 1], s=5, c="black", label="poles", zorder=1)
-    for car in ids:
-        rows = cybercar_rows(table, car)
-        px, py = paths[car]
-        ax.plot(px, py, color="#cccccc", lw=3, zorder=0)
-        if rows.num_rows:
-            ax.plot(rows["x"].to_numpy(), rows["y"].to_numpy(), lw=1.2, label=f"{car} true")
-            ax.plot(rows["est_x"].to_numpy(), rows["est_y"].to_numpy(), lw=0.8, ls="--",
-                    label=f"{car} estimated")
-    ax.set_aspect("equal")
-    ax.set_xlabel("x (m)")
-    ax.set_ylabel("y (m)")
-    ax.set_title("paths (grey: planned), true and estimated trajectories, poles")
-    ax.legend(loc="best", fontsize="small")
-    save_png(figure, run_dir / "map.png")
+    """`map.png` (`plot_map`) and `localisation.png` (position and heading errors over time
+    with their 3-sigma bounds), per cybercar."""
+    plot_map(table, run_dir, paths, ids, poles_xy)
 
     figure = Figure(figsize=(10, 3.2 * max(len(ids), 1)))
     FigureCanvasAgg(figure)

@@ -34,10 +34,10 @@ from matplotlib.patches import Circle, Patch, Polygon, Wedge
 from cosim.compile import ladar_params, vehicle_params
 from cosim.errors import InputError
 from cosim.geometry import rectangle_corners
-from cosim.results.network_map import draw_network
+from cosim.results.network_map import draw_network, recorded_network
 from cosim.results.writer import damaged_records, private_tmp, read_json_object, read_table
 from cosim.scenario import CybercarSpec
-from cosim.world.network import RoadNetwork, load_network
+from cosim.world.network import RoadNetwork
 from cosim.world.road_users import RoadUsers
 from cosim.world.sensors.ladar import Ladar, TruePoles, build_scene
 
@@ -103,20 +103,6 @@ def read_run(run_dir: Path) -> tuple[dict[str, Any], list[RecordedCar], Any, Any
             raise InputError(f"not a run directory: it has no {name}", source=run_dir)
     with damaged_records(run_dir):
         return _read_run(run_dir)
-
-
-def recorded_network(run_dir: Path) -> RoadNetwork | None:
-    """The network a run drove on (its scenario.json names it), None when that file is not
-    there or not readable any more (a run directory copied to another machine): an
-    animation is then drawn without its streets."""
-    scenario_file = run_dir / "scenario.json"
-    if not scenario_file.is_file():
-        return None
-    try:
-        network = read_json_object(scenario_file).get("network")
-        return load_network(Path(network)) if isinstance(network, str) else None
-    except (InputError, OSError):
-        return None
 
 
 def _read_run(run_dir: Path) -> tuple[dict[str, Any], list[RecordedCar], Any, Any, Any]:
