@@ -26,7 +26,8 @@ from cosim.results.network_map import (
     draw_network,
     recorded_network,
 )
-from cosim.results.writer import damaged_records, read_json_object, read_jsonl, write_bytes
+from cosim.results.records import read_events
+from cosim.results.writer import damaged_records, read_json_object, write_bytes
 from cosim.scenario import CybercarSpec
 
 
@@ -52,12 +53,10 @@ def plot_run(run_dir: Path) -> None:
     poles = pq.read_table(run_dir / "poles.parquet", columns=["source", "x", "y"])
     bodies = body_outlines(run_dir)
     ids = list(bodies)
-    planned = {car: (cybercar_rows(paths, car)["x"].to_numpy(),
-                     cybercar_rows(paths, car)["y"].to_numpy()) for car in ids}
-    world = poles.filter(pc.equal(pc.cast(poles["source"], pa.string()), "world"))
     if ids:
-        plot_localisation(table, run_dir, planned, ids,
-                          np.column_stack([world["x"].to_numpy(), world["y"].to_numpy()]))
+        events = read_events(run_dir) if (run_dir / "events.jsonl").is_file() else []
+        save_png(map_figure(run_dir, table, paths, poles, events, ids), run_dir / "map.png")
+        plot_localisation(table, run_dir, ids)
     plot_safety(table, around, run_dir, bodies)
 
 
@@ -77,17 +76,19 @@ INCIDENT_MARKERS: Mapping[str, tuple[str, str, str]] = {
     "collision": ("X", "#d7191c", "collision"),
     "conflict": ("^", "#fdae61", "conflict (TTC < 1.5 s)"),
     "degraded": ("D", "#2b2b2b", "degraded mode"),
+    "recovered": ("D", "#1a9641", "degraded mode ends"),
+    "actor_start": ("*", "#008080", "scripted actor starts"),
 }
-"""How `map.png` marks each kind of incident: (marker, colour, legend)."""
+"""How the map marks each kind of incident: (marker, colour, legend)."""
 
 
-def plot_map(table: pa.Table, run_dir: Path,
-             paths: Mapping[str, tuple[np.ndarray, np.ndarray]], ids: Sequence[str],
-             poles_xy: np.ndarray) -> None:
-    """`map.png`: the network's streets (when its file is at hand), each cybercar's planned
-    path (wide and light), true track (solid) and estimated track (dashed) in its own
-    colour, its start and arrival, the poles, and the incidents where they happened
-    (collisions, conflicts, degraded mode)."""
+def map_figure(run_dir: Path, table: pa.Table, paths: pa.Table | None,
+               poles: pa.Table | None, events: Sequence[Mapping[str, Any]],
+               ids: Sequence[str]) -> Figure:
+    """The map of a run (`map.png`, and the report's): the network's streets (when its file
+    is at hand), each cybercar's planned path (wide and light), true track (solid) and
+    estimated track (dashed) in its own colour, its start and arrival, the database's
+    poles and the reflectors that are not in it, and the incidents where they happened."""
     from matplotlib.lines import Line2D
 
     figure = Figure(figsize=(10.5, 8.5))
@@ -97,60 +98,71 @@ def plot_map(table: pa.Table, run_dir: Path,
     network = recorded_network(run_dir)
     streets = draw_network(ax, network, legend=False) if network is not None else None
     handles: list[Any] = []
-    if len(poles_xy):
-        ax.scatter(poles_xy[:, 0], poles_xy[:, 1], s=4, c="black", zorder=2)
+    if poles is not None and poles.num_rows:
+        source = np.asarray(pc.cast(poles["source"], pa.string()).to_pylist())
+        x, y = poles["x"].to_numpy(), poles["y"].to_numpy()
+        db, world = source == "database", source == "world"
+        ax.scatter(x[db], y[db], s=4, c="black", zorder=2)
         handles.append(Line2D([], [], ls="", marker="o", markersize=3, color="black",
                               label="poles"))
+        known = {(round(a, 3), round(b, 3)) for a, b in zip(x[db], y[db], strict=True)}
+        odd = np.array([(round(a, 3), round(b, 3)) not in known
+                        for a, b in zip(x[world], y[world], strict=True)], dtype=bool)
+        if odd.any():
+            ax.scatter(x[world][odd], y[world][odd], s=18, facecolors="none",
+                       edgecolors="red", zorder=2)
+            handles.append(Line2D([], [], ls="", marker="o", markersize=5, mfc="none",
+                                  mec="red", label="reflectors not in the database"))
     tracks = {}
     for k, car in enumerate(ids):
         colour = f"C{k}"
-        px, py = paths[car]
-        ax.plot(px, py, color=colour, lw=5, alpha=0.25, solid_capstyle="round", zorder=1)
+        if paths is not None:
+            planned = cybercar_rows(paths, car)
+            ax.plot(planned["x"].to_numpy(), planned["y"].to_numpy(), color=colour, lw=5,
+                    alpha=0.25, solid_capstyle="round", zorder=1)
         rows = cybercar_rows(table, car)
         handles.append(Line2D([], [], color=colour, lw=1.4, label=car))
         if not rows.num_rows:
             continue
         t, x, y = (rows[c].to_numpy() for c in ("t", "x", "y"))
-        tracks[car] = (t, x, y)
+        tracks[car] = (t, x, y, colour)
         ax.plot(x, y, color=colour, lw=1.1, zorder=3)
         ax.plot(rows["est_x"].to_numpy(), rows["est_y"].to_numpy(), color=colour, lw=0.9,
                 ls=(0, (3, 2)), zorder=4)
         ax.plot(x[0], y[0], marker="o", ms=7, mfc="white", mec=colour, mew=2, zorder=6)
         ax.annotate(car, (x[0], y[0]), xytext=(5, 5), textcoords="offset points",
                     fontsize=8, color=colour, zorder=7)
-    arrivals = []
-    events = _events(run_dir)
-    for event in events:
-        if event.get("type") == "arrival" and event.get("cybercar") in tracks:
-            _, x, y = tracks[event["cybercar"]]
-            arrivals.append(event["cybercar"])
-            colour = f"C{list(ids).index(event['cybercar'])}"
-            ax.plot(x[-1], y[-1], marker="s", ms=7, mfc=colour, mec="black", zorder=6)
+    arrived = False
     seen: set[str] = set()
     for event in events:
         kind, car = str(event.get("type")), str(event.get("cybercar"))
-        if kind not in INCIDENT_MARKERS or car not in tracks:
+        if car not in tracks:
             continue
-        t, x, y = tracks[car]
-        at = float(event["t"])
-        marker, colour, _ = INCIDENT_MARKERS[kind]
-        ax.plot(np.interp(at, t, x), np.interp(at, t, y), marker=marker, ms=8, mfc=colour,
-                mec="black", mew=0.6, ls="", zorder=8)
-        seen.add(kind)
+        t, x, y, colour = tracks[car]
+        if kind == "arrival":
+            ax.plot(x[-1], y[-1], marker="s", ms=7, mfc=colour, mec="black", zorder=6)
+            arrived = True
+        elif kind in INCIDENT_MARKERS:
+            at = float(event["t"])
+            where = ((float(event["x"]), float(event["y"])) if "x" in event and "y" in event
+                     else (float(np.interp(at, t, x)), float(np.interp(at, t, y))))
+            marker, fill, _ = INCIDENT_MARKERS[kind]
+            ax.plot(*where, marker=marker, ms=8, mfc=fill, mec="black", mew=0.6, ls="",
+                    zorder=8)
+            seen.add(kind)
     handles += [Line2D([], [], color="#555555", lw=5, alpha=0.3, label="planned path"),
                 Line2D([], [], color="#555555", lw=1.1, label="true track"),
                 Line2D([], [], color="#555555", lw=0.9, ls=(0, (3, 2)),
                        label="estimated track"),
                 Line2D([], [], ls="", marker="o", ms=7, mfc="white", mec="#555555", mew=2,
                        label="start")]
-    if arrivals:
+    if arrived:
         handles.append(Line2D([], [], ls="", marker="s", ms=7, mfc="#999999", mec="black",
                               label="arrival"))
-    for kind in INCIDENT_MARKERS:
+    for kind, (marker, fill, label) in INCIDENT_MARKERS.items():
         if kind in seen:
-            marker, colour, label = INCIDENT_MARKERS[kind]
-            handles.append(Line2D([], [], ls="", marker=marker, ms=8, mfc=colour,
-                                  mec="black", mew=0.6, label=label))
+            handles.append(Line2D([], [], ls="", marker=marker, ms=8, mfc=fill, mec="black",
+                                  mew=0.6, label=label))
     if streets is not None:
         handles += [Patch(facecolor=LANE_COLOURS[kind], edgecolor="#9a9a9a", linewidth=0.5,
                           label=LANE_LABELS[kind])
@@ -163,25 +175,12 @@ def plot_map(table: pa.Table, run_dir: Path,
     ax.set_title("paths, true and estimated tracks, incidents")
     ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.01, 1.0),
               fontsize="small", frameon=False)
-    save_png(figure, run_dir / "map.png")
+    return figure
 
 
-def _events(run_dir: Path) -> list[dict[str, Any]]:
-    """The run's events and derived conflicts, in time order (none if not recorded)."""
-    out: list[dict[str, Any]] = []
-    for name in ("events.jsonl", "conflicts.jsonl"):
-        if (run_dir / name).is_file():
-            out += read_jsonl(run_dir / name)
-    return sorted(out, key=lambda e: float(e.get("t", 0.0)))
-
-
-def plot_localisation(table: pa.Table, run_dir: Path,
-                      paths: Mapping[str, tuple[np.ndarray, np.ndarray]],
-                      ids: Sequence[str], poles_xy: np.ndarray) -> None:
-    """`map.png` (`plot_map`) and `localisation.png` (position and heading errors over time
-    with their 3-sigma bounds), per cybercar."""
-    plot_map(table, run_dir, paths, ids, poles_xy)
-
+def plot_localisation(table: pa.Table, run_dir: Path, ids: Sequence[str]) -> None:
+    """`localisation.png`: position and heading errors over time with their 3-sigma
+    bounds, per cybercar."""
     figure = Figure(figsize=(10, 3.2 * max(len(ids), 1)))
     FigureCanvasAgg(figure)
     for k, car in enumerate(ids):

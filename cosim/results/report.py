@@ -35,7 +35,7 @@ from cosim.metrics.tracking import cybercar_rows
 from cosim.metrics.truth import EgoTrack
 from cosim.metrics.ttc import ttc_samples
 from cosim.results.formatting import format_value
-from cosim.results.plots import body_outlines, nearest_gaps
+from cosim.results.plots import body_outlines, map_figure, nearest_gaps
 from cosim.results.records import read_events
 from cosim.results.writer import damaged_records, read_json_object, read_table, write_text
 
@@ -43,10 +43,6 @@ EVENT_ROWS_MAX = 300
 """Events listed in a run's table (pole detections are never listed: they are thousands)."""
 TTC_SHOWN_S = 10.0
 """Times to collision above this are not plotted."""
-_MARKERS = {"collision": ("X", "red"), "conflict": ("o", "purple"),
-            "degraded": ("v", "darkorange"), "recovered": ("^", "green"),
-            "arrival": ("s", "black"), "actor_start": ("*", "teal")}
-
 _STYLE = """
 body { font-family: system-ui, sans-serif; margin: 2em auto; max-width: 75em;
        color: #222; line-height: 1.4; }
@@ -162,7 +158,8 @@ def _run_page(run_dir: Path) -> str:
     cars = list(summary.get("cybercars", {}))
     bodies = body_outlines(run_dir)
     parts = [_run_table(summary), "<h2>Cybercars</h2>", _cybercar_table(summary)]
-    parts += ["<h2>Map</h2>", _image(_map_figure(table, paths, poles, events, cars), "map")]
+    parts += ["<h2>Map</h2>", _image(map_figure(run_dir, table, paths, poles, events, cars),
+                                     "map")]
     for car in cars:
         rows = cybercar_rows(table, car)
         if not rows.num_rows:
@@ -245,62 +242,6 @@ def _cybercar_table(summary: dict[str, Any]) -> str:
                 row.append(_fmt(_dig(block, keys), digits))
         rows.append(row)
     return _table(["cybercar", *(c[0] for c in _CAR_COLUMNS)], rows)
-
-
-def _position_at(rows: pa.Table, t: float) -> tuple[float, float] | None:
-    times = rows["t"].to_numpy()
-    if not len(times):
-        return None
-    k = int(np.clip(np.searchsorted(times, t), 0, len(times) - 1))
-    return float(rows["x"][k].as_py()), float(rows["y"][k].as_py())
-
-
-def _map_figure(table: pa.Table, paths: pa.Table | None, poles: pa.Table | None,
-                events: list[dict[str, Any]], cars: Sequence[str]) -> Figure:
-    figure = _figure(10, 10)
-    ax = figure.add_subplot()
-    if poles is not None and poles.num_rows:
-        source = np.asarray(poles["source"].to_pylist())
-        x, y = poles["x"].to_numpy(), poles["y"].to_numpy()
-        db, world = source == "database", source == "world"
-        ax.scatter(x[db], y[db], s=6, c="black", label="poles (database)", zorder=2)
-        known = {(round(a, 3), round(b, 3)) for a, b in zip(x[db], y[db], strict=True)}
-        odd = np.array([(round(a, 3), round(b, 3)) not in known
-                        for a, b in zip(x[world], y[world], strict=True)], dtype=bool)
-        if odd.any():
-            ax.scatter(x[world][odd], y[world][odd], s=18, facecolors="none",
-                       edgecolors="red", label="reflectors not in the database", zorder=2)
-    if paths is not None:
-        for car in cars:
-            planned = cybercar_rows(paths, car)
-            ax.plot(planned["x"].to_numpy(), planned["y"].to_numpy(), color="#cccccc", lw=4,
-                    zorder=0)
-    by_car = {car: cybercar_rows(table, car) for car in cars}
-    for car, rows in by_car.items():
-        if rows.num_rows:
-            ax.plot(rows["x"].to_numpy(), rows["y"].to_numpy(), lw=1.2, label=f"{car} true")
-            ax.plot(rows["est_x"].to_numpy(), rows["est_y"].to_numpy(), lw=0.8, ls="--",
-                    label=f"{car} estimated")
-    shown: set[str] = set()
-    for event in events:
-        kind = event.get("type", "")
-        if kind not in _MARKERS:
-            continue
-        where = ((event["x"], event["y"]) if "x" in event and "y" in event else
-                 _position_at(by_car[event["cybercar"]], event["t"])
-                 if event.get("cybercar") in by_car else None)
-        if where is None:
-            continue
-        marker, color = _MARKERS[kind]
-        ax.scatter([where[0]], [where[1]], marker=marker, s=70, c=color, zorder=3,
-                   label=kind if kind not in shown else None)
-        shown.add(kind)
-    ax.set_aspect("equal")
-    ax.set_xlabel("x (m)")
-    ax.set_ylabel("y (m)")
-    ax.set_title("planned paths (grey), true and estimated trajectories, poles, events")
-    ax.legend(loc="best", fontsize="small")
-    return figure
 
 
 def _error_figure(rows: pa.Table, car: str) -> Figure:
