@@ -156,6 +156,8 @@ class SumoBridge:
         self.sumo_collisions = 0
         """Collisions among SUMO's own road users so far (see `step`)."""
         self._reach_of_type: dict[str, float] = {}
+        self._subscribed: set[str] = set()
+        """Cybercars whose surroundings are subscribed to."""
         self._types_seen: set[str] = set()
         self.largest_vehicle_m = 0.0
         """The farthest a vehicle's body reaches from its SUMO position (the front bumper's
@@ -354,8 +356,10 @@ class SumoBridge:
         (`neighbours`); replaces the radii of an earlier call (SUMO would keep a
         subscription of another radius beside the new one)."""
         vehicle = self.api.vehicle
-        for domain in (tc.CMD_GET_PERSON_VARIABLE, tc.CMD_GET_VEHICLE_VARIABLE):
-            vehicle.unsubscribeContext(car_id, domain, 0.0)
+        if car_id in self._subscribed:  # (traci refuses to remove what is not there)
+            for domain in (tc.CMD_GET_PERSON_VARIABLE, tc.CMD_GET_VEHICLE_VARIABLE):
+                vehicle.unsubscribeContext(car_id, domain, 0.0)
+        self._subscribed.add(car_id)
         self.api.vehicle.subscribeContext(car_id, tc.CMD_GET_PERSON_VARIABLE, person_radius_m,
                                          list(_PERSON_VARS))
         self.api.vehicle.subscribeContext(car_id, tc.CMD_GET_VEHICLE_VARIABLE,
@@ -414,6 +418,7 @@ class SumoBridge:
         if self._routes.pop(car_id, None) is None:
             return
         self._params.pop(car_id, None)
+        self._subscribed.discard(car_id)
         with contextlib.suppress(self.api.TraCIException):
             self.api.vehicle.unsubscribeContext(car_id, tc.CMD_GET_PERSON_VARIABLE, 0.0)
             self.api.vehicle.unsubscribeContext(car_id, tc.CMD_GET_VEHICLE_VARIABLE, 0.0)
