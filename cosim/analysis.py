@@ -19,7 +19,7 @@ from typing import Any
 
 import pyarrow.parquet as pq
 
-from cosim.compile import vehicle_params
+from cosim.compile import calibration_time_s, vehicle_params
 from cosim.errors import InputError
 from cosim.metrics.localisation import localisation_metrics
 from cosim.metrics.safety import SAFETY_KEYS
@@ -162,7 +162,8 @@ def _safety(spec: CybercarSpec, rows: Any, around: Any, contacts: list[dict[str,
     episodes = [Conflict(c.start_s, spec.id, c.other, c.kind, c.end_s, c.min_ttc_s,
                          c.t_min_ttc_s, c.cybercar_speed_mps, c.other_speed_mps)
                 for c in conflicts(ego, users)]
-    return safety_block(ego, users, contacts, depart_s, arrival_s), episodes
+    return safety_block(ego, users, contacts, depart_s, arrival_s,
+                        calibration_s=calibration_time_s(spec)), episodes
 
 
 def _safety_summary(safety: dict[str, Any]) -> SafetySummary:

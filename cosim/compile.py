@@ -64,6 +64,13 @@ def vehicle_params(spec: VehicleSpec) -> VehicleParams:
     )
 
 
+def calibration_time_s(spec: CybercarSpec) -> float:
+    """How long the cybercar stands at its departure while its filter learns the gyro bias
+    [s]: none for a mode that reads a perfect pose sensor."""
+    loc = spec.localisation
+    return 0.0 if localisation_mode(loc.mode).pose_sensor else loc.calibration_s
+
+
 def onboard_config(spec: CybercarSpec, clock: Clock, pole_diameter_m: float = 0.05
                    ) -> OnboardConfig:
     """What the onboard software of a cybercar is configured with (nominal values only).
@@ -102,7 +109,7 @@ def onboard_config(spec: CybercarSpec, clock: Clock, pole_diameter_m: float = 0.
             initial_position_std_m=loc.initial_position_std_m,
             initial_heading_std_rad=math.radians(loc.initial_heading_std_deg),
             integrity=integrity_config(loc)),
-        calibration_s=0.0 if localisation_mode(loc.mode).pose_sensor else loc.calibration_s,
+        calibration_s=calibration_time_s(spec),
         odometry=OdometryCalibration(vehicle.wheelbase_m, spec.sensors.encoder.wheel_radius_m,
                                      spec.sensors.encoder.counts_per_rev),
         planner=PlannerConfig(g.lookahead_min_m, g.lookahead_time_s,

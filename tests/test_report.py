@@ -135,3 +135,44 @@ def test_degraded_stretches_are_read_from_the_events() -> None:
                                            (30.0, float("inf"), 0.0)]
     assert degraded_spans(events, "b") == [(12.5, float("inf"), 0.0)]
     assert degraded_spans(events, "c") == []
+
+
+def test_the_page_opens_with_the_safety_headline_of_each_cybercar(run_dir: Path,
+                                                                  page: str) -> None:
+    summary = json.loads((run_dir / "summary.json").read_text())
+    headline = page[page.index("<h2>Safety</h2>"):page.index("<h2>Cybercars</h2>")]
+    rows = re.findall(r"<tr>(.*?)</tr>", headline)
+    header = re.findall(r"<th[^>]*>(.*?)</th>", rows[0])
+    assert header[:3] == ["cybercar", "closest pedestrian m", "closest vehicle m"]
+    for row, (car, block) in zip(rows[1:], summary["cybercars"].items(), strict=True):
+        cells = [re.sub(r"<[^>]+>", "", c) for c in re.findall(r"<td[^>]*>(.*?)</td>", row)]
+        safety = block["safety"]
+        assert cells[0] == car
+        for k, key in enumerate(("min_distance_pedestrian_m", "min_distance_vehicle_m",
+                                 "min_ttc_pedestrian_s", "min_ttc_vehicle_s"), start=1):
+            value = safety[key]
+            assert cells[k] == (f"{value:.2f}" if value is not None else "none"), key
+        moving = safety["conflicts_ttc_below_1_5s"] - safety["conflicts_standing"]
+        assert cells[7] == f"{moving} / {safety['conflicts_standing']}"
+        assert cells[10] == f"{safety['time_stopped_after_calibration_s']:.1f}"
+        assert cells[11] == ("arrived" if block["completed"] else block["stop_reason"])
+
+
+@pytest.mark.skipif(CHROMIUM is None, reason="needs Debian's chromium (apt install chromium)")
+def test_the_headline_a_browser_shows_is_the_summary(run_dir: Path, page: str,
+                                                      tmp_path: Path) -> None:
+    assert CHROMIUM is not None
+    dom = subprocess.run(
+        [CHROMIUM, "--headless", "--no-sandbox", "--disable-gpu", "--no-first-run",
+         "--disable-background-networking", "--disable-component-update", "--disable-sync",
+         f"--user-data-dir={tmp_path / 'profile'}", "--dump-dom",
+         (run_dir / "report.html").as_uri()],
+        check=True, capture_output=True, text=True, timeout=120).stdout
+    summary = json.loads((run_dir / "summary.json").read_text())
+    headline = dom[dom.index("<h2>Safety</h2>"):dom.index("<h2>Cybercars</h2>")]
+    rows = re.findall(r"<tr>(.*?)</tr>", headline, flags=re.S)[1:]
+    assert len(rows) == len(summary["cybercars"])
+    for row, block in zip(rows, summary["cybercars"].values(), strict=True):
+        cells = [re.sub(r"<[^>]+>", "", c) for c in re.findall(r"<td[^>]*>(.*?)</td>", row)]
+        closest = block["safety"]["min_distance_pedestrian_m"]
+        assert cells[1] == (f"{closest:.2f}" if closest is not None else "none")

@@ -101,7 +101,11 @@ def emergency_stops(t: ArrayLike, speed: ArrayLike, decel_threshold_mps2: float 
     return len(np.unique(run[hard & braking]))
 
 
-def time_stopped_s(t: ArrayLike, speed: ArrayLike, below_mps: float = 0.1) -> float:
+STANDING_MPS = 0.1
+"""A cybercar slower than this stands [m/s] (time stopped, conflicts met standing)."""
+
+
+def time_stopped_s(t: ArrayLike, speed: ArrayLike, below_mps: float = STANDING_MPS) -> float:
     """Time spent with the speed below `below_mps` [s].
 
     Each sampling interval counts in full when the speed is below at both its ends, half when
@@ -116,8 +120,11 @@ def time_stopped_s(t: ArrayLike, speed: ArrayLike, below_mps: float = 0.1) -> fl
 
 SAFETY_KEYS = ("collisions", "collisions_at_fault", "collisions_by_class",
                "min_distance_pedestrian_m", "min_distance_vehicle_m", "min_ttc_s",
-               "conflicts_ttc_below_1_5s", "post_encroachment_time_min_s", "emergency_stops",
-               "time_stopped_s", "mean_speed_mps", "travel_time_s")
+               "min_ttc_pedestrian_s", "min_ttc_vehicle_s", "conflicts_ttc_below_1_5s",
+               "conflicts_standing", "post_encroachment_time_min_s",
+               "post_encroachment_time_pedestrian_min_s",
+               "post_encroachment_time_vehicle_min_s", "emergency_stops", "time_stopped_s",
+               "time_stopped_after_calibration_s", "mean_speed_mps", "travel_time_s")
 """Keys of the dict returned by `safety_metrics`, in order."""
 SafetyValue = float | int | dict[str, int] | None
 """A value of the dict returned by `safety_metrics` (the counts by class are a dict)."""
@@ -131,8 +138,8 @@ def _json_float(value: float | None) -> float | None:
 
 def safety_metrics(ego: EgoTrack, neighbours: object, contacts: Iterable[Mapping[str, Any]],
                    depart_s: float | None, arrival_s: float | None, *,
-                   ttc_threshold_s: float = 1.5, horizon_s: float = 10.0
-                   ) -> dict[str, SafetyValue]:
+                   ttc_threshold_s: float = 1.5, horizon_s: float = 10.0,
+                   calibration_s: float = 0.0) -> dict[str, SafetyValue]:
     """The ``safety`` block of a cybercar in summary.json.
 
     Measured over the trip, from departure to arrival (or to the last sample if the cybercar
@@ -145,6 +152,8 @@ def safety_metrics(ego: EgoTrack, neighbours: object, contacts: Iterable[Mapping
             "cybercar_speed_mps", "other_speed_mps", "cybercar_closing_mps", "lane_type",
             "jammed"}`` (the last two may be missing), one per contact onset.
         depart_s, arrival_s: departure and arrival times [s].
+        calibration_s: how long the cybercar stands at its departure to calibrate its gyro
+            [s], left out of ``time_stopped_after_calibration_s``.
 
     Returns:
         A dict with exactly the keys `SAFETY_KEYS`: plain int, float or None (no numpy
@@ -163,26 +172,41 @@ def safety_metrics(ego: EgoTrack, neighbours: object, contacts: Iterable[Mapping
     out["collisions_at_fault"] = int(faults)
     out["collisions_by_class"] = class_counts(events)
     out["travel_time_s"] = _json_float(travel) if travel >= 0 else None
-    out["conflicts_ttc_below_1_5s"] = 0
+    out["conflicts_ttc_below_1_5s"] = out["conflicts_standing"] = 0
     out["emergency_stops"] = 0
-    out["time_stopped_s"] = 0.0
+    out["time_stopped_s"] = out["time_stopped_after_calibration_s"] = 0.0
     if trip is None:
         return out
     users = as_neighbour_arrays(neighbours)
     ped, veh = minimum_distances(trip, users)
     samples = ttc_samples(trip, users, horizon_s)
     pets = post_encroachment_times(trip, users)
+    episodes = conflicts(trip, users, ttc_threshold_s, samples=samples)
     distance = float(np.sum(np.diff(trip.t) * 0.5 * (trip.speed[:-1] + trip.speed[1:])))
+    walking = samples.users.kind == PEDESTRIAN
+    finite = np.isfinite(samples.ttc)
+    en_route = ego.between(start + calibration_s, end) if calibration_s > 0.0 else trip
+
+    def least(values: Iterable[float]) -> float | None:
+        return _json_float(min(values, default=math.inf))
+
     out.update({
         "min_distance_pedestrian_m": _json_float(ped),
         "min_distance_vehicle_m": _json_float(veh),
         "min_ttc_s": _json_float(min_ttc_s(trip, users, horizon_s, samples)),
-        "conflicts_ttc_below_1_5s": len(conflicts(trip, users, ttc_threshold_s,
-                                                  samples=samples)),
-        "post_encroachment_time_min_s": _json_float(min(e.pet_s for e in pets)) if pets
-        else None,
+        "min_ttc_pedestrian_s": least(samples.ttc[finite & walking].tolist()),
+        "min_ttc_vehicle_s": least(samples.ttc[finite & ~walking].tolist()),
+        "conflicts_ttc_below_1_5s": len(episodes),
+        "conflicts_standing": sum(c.cybercar_speed_mps < STANDING_MPS for c in episodes),
+        "post_encroachment_time_min_s": least(e.pet_s for e in pets),
+        "post_encroachment_time_pedestrian_min_s": least(
+            e.pet_s for e in pets if e.kind == PEDESTRIAN),
+        "post_encroachment_time_vehicle_min_s": least(
+            e.pet_s for e in pets if e.kind != PEDESTRIAN),
         "emergency_stops": emergency_stops(trip.t, trip.speed),
         "time_stopped_s": time_stopped_s(trip.t, trip.speed),
+        "time_stopped_after_calibration_s": time_stopped_s(en_route.t, en_route.speed)
+        if en_route is not None else 0.0,
         "mean_speed_mps": _json_float(distance / travel) if travel > 0 else None,
     })
     return out

@@ -157,7 +157,8 @@ def _run_page(run_dir: Path) -> str:
     events = _read_events(run_dir)
     cars = list(summary.get("cybercars", {}))
     bodies = body_outlines(run_dir)
-    parts = [_run_table(summary), "<h2>Cybercars</h2>", _cybercar_table(summary)]
+    parts = [_run_table(summary), "<h2>Safety</h2>", safety_table(summary),
+             "<h2>Cybercars</h2>", _cybercar_table(summary)]
     parts += ["<h2>Map</h2>", _image(map_figure(run_dir, table, paths, poles, events, cars),
                                      "map")]
     for car in cars:
@@ -209,11 +210,61 @@ _CAR_COLUMNS = (
     ("pose max m", ("localisation", "position_max_m"), 3),
     ("heading RMSE deg", ("localisation", "heading_rmse_deg"), 3),
     ("poles matched / refused", None, 0),
-    ("collisions / at fault", None, 0),
-    ("min TTC s", ("safety", "min_ttc_s"), 2),
-    ("emergency stops", ("safety", "emergency_stops"), 0),
-    ("time stopped s", ("safety", "time_stopped_s"), 1),
 )
+"""How each cybercar drove and localised itself (its safety is in `safety_table`)."""
+
+
+_SAFETY_COLUMNS = (
+    ("closest pedestrian m", "min_distance_pedestrian_m", 2),
+    ("closest vehicle m", "min_distance_vehicle_m", 2),
+    ("least TTC pedestrians s", "min_ttc_pedestrian_s", 2),
+    ("least TTC vehicles s", "min_ttc_vehicle_s", 2),
+    ("least PET pedestrians s", "post_encroachment_time_pedestrian_min_s", 2),
+    ("least PET vehicles s", "post_encroachment_time_vehicle_min_s", 2),
+)
+
+
+def safety_table(summary: dict[str, Any]) -> str:
+    """The page's headline: per cybercar, what a safety review reads first (from
+    summary.json): how close it came to pedestrians and to vehicles, the least TTC and PET
+    with each, the conflicts it met moving and standing, its collisions by class, its
+    emergency stops, its time stopped after the calibration standstill, and whether it
+    arrived (or why not)."""
+    header = ["cybercar", *(c[0] for c in _SAFETY_COLUMNS), "conflicts moving / standing",
+              "collisions (at fault)", "emergency stops", "time stopped s", "outcome"]
+    rows = []
+    for car, block in summary.get("cybercars", {}).items():
+        safety = block.get("safety", {})
+        row = [_esc(car)]
+        for _, key, digits in _SAFETY_COLUMNS:
+            value = safety.get(key)
+            cell = _fmt(value, digits) if value is not None else "none"
+            close = key.startswith("min_distance") and isinstance(value, int | float) and (
+                value < 0.5)
+            row.append(f'<span class="bad">{cell}</span>' if close else cell)
+        conflicts, standing = safety.get("conflicts_ttc_below_1_5s"), safety.get(
+            "conflicts_standing")
+        row.append(f"{_fmt(_minus(conflicts, standing))} / {_fmt(standing)}")
+        collisions, at_fault = safety.get("collisions"), safety.get("collisions_at_fault")
+        classes = safety.get("collisions_by_class") or {}
+        named = ", ".join(f"{n} {k.replace('_', ' ')}" for k, n in classes.items() if n)
+        cell = f"{_fmt(collisions)} ({_fmt(at_fault)})" + (f": {_esc(named)}" if named else "")
+        row.append(f'<span class="bad">{cell}</span>' if collisions else cell)
+        row.append(_fmt(safety.get("emergency_stops")))
+        row.append(_fmt(safety.get("time_stopped_after_calibration_s"), 1))
+        reason = block.get("stop_reason")
+        row.append("arrived" if block.get("completed") else
+                   f'<span class="bad">{_esc(reason or "did not arrive")}</span>')
+        rows.append(row)
+    note = ("<p>Closest: footprint to footprint. TTC: both keeping their velocity; PET: at "
+            "the crossings of the two paths; a conflict is a stretch of TTC below 1.5 s, "
+            "standing when the cybercar stood (below 0.1 m/s). Time stopped leaves out the "
+            "calibration standstill at the departure. Under 0.5 m in red.</p>")
+    return _table(header, rows) + note
+
+
+def _minus(total: Any, part: Any) -> Any:
+    return total - part if isinstance(total, int) and isinstance(part, int) else None
 
 
 def _dig(block: dict[str, Any], keys: Sequence[str]) -> Any:
@@ -232,11 +283,6 @@ def _cybercar_table(summary: dict[str, Any]) -> str:
                 loc = block.get("localisation", {})
                 row.append(f"{_fmt(loc.get('poles_matched'))} / "
                            f"{_fmt(loc.get('poles_rejected'))}")
-            elif title.startswith("collisions"):
-                safety = block.get("safety", {})
-                at_fault = safety.get("collisions_at_fault")
-                cell = f"{_fmt(safety.get('collisions'))} / {_fmt(at_fault)}"
-                row.append(f'<span class="bad">{cell}</span>' if at_fault else cell)
             else:
                 assert keys is not None
                 row.append(_fmt(_dig(block, keys), digits))

@@ -74,10 +74,20 @@ class SafetySummary:
     min_distance_pedestrian_m: float | None = field(metadata=metric("m", "min"))
     min_distance_vehicle_m: float | None = field(metadata=metric("m", "min"))
     min_ttc_s: float | None = field(metadata=metric("s", "min"))
+    """With any road user: the least of the next two."""
+    min_ttc_pedestrian_s: float | None = field(metadata=metric("s", "min"))
+    min_ttc_vehicle_s: float | None = field(metadata=metric("s", "min"))
     conflicts_ttc_below_1_5s: int = field(metadata=metric("count", "sum"))
+    conflicts_standing: int = field(metadata=metric("count", "sum"))
+    """Of those conflicts, the ones the cybercar met standing (a road user coming at it)."""
     post_encroachment_time_min_s: float | None = field(metadata=metric("s", "min"))
+    """With any road user: the least of the next two."""
+    post_encroachment_time_pedestrian_min_s: float | None = field(metadata=metric("s", "min"))
+    post_encroachment_time_vehicle_min_s: float | None = field(metadata=metric("s", "min"))
     emergency_stops: int = field(metadata=metric("count", "sum"))
     time_stopped_s: float = field(metadata=metric("s", "mean"))
+    time_stopped_after_calibration_s: float = field(metadata=metric("s", "mean"))
+    """The time stopped, the calibration standstill at the departure left out."""
     mean_speed_mps: float | None = field(metadata=metric("m/s", "mean"))
     travel_time_s: float | None = field(metadata=metric("s", "mean"))
 

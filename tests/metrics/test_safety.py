@@ -496,6 +496,40 @@ def test_safety_metrics_small_run() -> None:
     assert out["min_distance_vehicle_m"] == pytest.approx(11.55)
     assert out["min_ttc_s"] == pytest.approx(1.25, abs=1e-6)
     assert out["conflicts_ttc_below_1_5s"] == 1
+    # by class: the pedestrians make the least TTC and PET; the car that follows at the
+    # ego's speed never closes in and crosses no path
+    assert out["min_ttc_pedestrian_s"] == out["min_ttc_s"]
+    assert out["min_ttc_vehicle_s"] is None
+    assert out["post_encroachment_time_pedestrian_min_s"] == out["post_encroachment_time_min_s"]
+    assert out["post_encroachment_time_vehicle_min_s"] is None
+    assert out["conflicts_standing"] == 0  # met at 2 m/s
+    assert out["time_stopped_after_calibration_s"] == 0.0
+
+
+def test_a_conflict_met_standing_and_the_time_stopped_after_the_calibration() -> None:
+    # the ego stands 5 s to calibrate, then 15 s more. The pedestrian of
+    # test_conflict_pedestrian_on_collision_course walks at it at 1 m/s and stops 0.35 m
+    # from its side: TTC 0.35 s at its last step. A car passes head-on in the next lane
+    # (TTC inf); another comes head-on in the ego's lane at 3 m/s and stops 2 m short (its
+    # last sample moving, 2.15 m short). Both conflicts are met standing.
+    t30 = np.arange(20 * 30 + 1) / 30.0
+    ego = EgoTrack(t30, np.full_like(t30, -REAR_TO_CENTRE), np.zeros_like(t30),
+                   np.zeros_like(t30), np.zeros_like(t30), EGO)
+    t = times_10hz(20)
+    passing = user_rows("c", "passenger", t, 30.0 - 3.0 * t, np.full_like(t, 3.5), math.pi,
+                        3.0, CAR_L, CAR_W)
+    gap_x = np.maximum(20.0 - 3.0 * t, 0.5 * EGO_L + 0.5 * CAR_L + 2.0)
+    oncoming = user_rows("d", "passenger", t, gap_x, np.zeros_like(t), math.pi,
+                         np.where(gap_x > gap_x.min(), 3.0, 0.0), CAR_L, CAR_W)
+    users = pd.concat([stopping_pedestrian(), passing, oncoming], ignore_index=True)
+    out = safety_metrics(ego, pa.Table.from_pandas(users), [], 0.0, None, calibration_s=5.0)
+    assert out["time_stopped_s"] == pytest.approx(20.0)
+    assert out["time_stopped_after_calibration_s"] == pytest.approx(15.0)
+    assert out["min_ttc_pedestrian_s"] == pytest.approx(0.35, abs=1e-6)
+    assert out["min_ttc_vehicle_s"] == pytest.approx(2.15 / 3.0, abs=1e-6)  # 2.15 m at 3 m/s
+    assert out["min_ttc_s"] == out["min_ttc_pedestrian_s"]
+    assert out["conflicts_ttc_below_1_5s"] == 2
+    assert out["conflicts_standing"] == 2
 
 
 def test_neighbours_of_one_cybercar_from_parquet_schema() -> None:
