@@ -22,7 +22,7 @@ import pyarrow.parquet as pq
 from cosim.compile import calibration_time_s, vehicle_params
 from cosim.errors import InputError
 from cosim.metrics.localisation import localisation_metrics
-from cosim.metrics.safety import SAFETY_KEYS
+from cosim.metrics.safety import SAFETY_KEYS, speed_limits_along
 from cosim.metrics.safety import safety_metrics as safety_block
 from cosim.metrics.tracking import cybercar_metrics, cybercar_rows
 from cosim.metrics.truth import EgoTrack, as_neighbour_arrays
@@ -97,7 +97,7 @@ def analyse(run_dir: Path, facts: RunFacts | None = None) -> Analysis:
             (run_dir / "scenario.json").read_text(encoding="utf-8"))["cybercars"]]
         table = pq.read_table(run_dir / "trajectories.parquet")
         around = pq.read_table(run_dir / "neighbours.parquet")
-        paths = pq.read_table(run_dir / "paths.parquet", columns=["cybercar", "s"])
+        paths = pq.read_table(run_dir / "paths.parquet")
     except (OSError, ValueError, KeyError) as exc:
         raise InputError(f"not a run directory: {exc}", source=run_dir) from None
     events = [e for e in read_events(run_dir) if e["type"] != "conflict"]
@@ -105,7 +105,8 @@ def analyse(run_dir: Path, facts: RunFacts | None = None) -> Analysis:
     cars: dict[str, CybercarSummary] = {}
     found: list[Conflict] = []
     for spec in specs:
-        block, episodes = _cybercar(spec, table, around, events, lengths.get(spec.id, 0.0))
+        block, episodes = _cybercar(spec, table, around, events, lengths.get(spec.id, 0.0),
+                                    paths)
         cars[spec.id] = block
         found += episodes
     summary = Summary(facts.complete, facts.reason, facts.phase, facts.scenario, facts.seed,
@@ -125,7 +126,7 @@ def _path_lengths(paths: Any) -> dict[str, float]:
 
 
 def _cybercar(spec: CybercarSpec, table: Any, around: Any, events: list[dict[str, Any]],
-              path_length_m: float) -> tuple[CybercarSummary, list[Conflict]]:
+              path_length_m: float, paths: Any) -> tuple[CybercarSummary, list[Conflict]]:
     mine = [e for e in events if e.get("cybercar") == spec.id]
     departure = next((e for e in mine if e["type"] == "departure"), None)
     arrival = next((e for e in mine if e["type"] == "arrival"), None)
@@ -134,7 +135,7 @@ def _cybercar(spec: CybercarSpec, table: Any, around: Any, events: list[dict[str
     arrival_s = arrival["t"] if arrival else None
     metrics = cybercar_metrics(table, spec.id)
     rows = cybercar_rows(table, spec.id)
-    safety, episodes = _safety(spec, rows, around, contacts, depart_s, arrival_s)
+    safety, episodes = _safety(spec, rows, around, contacts, depart_s, arrival_s, paths)
     return CybercarSummary(
         distance_m=metrics["distance_m"], driving_time_s=metrics["driving_time_s"],
         mean_speed_mps=metrics["mean_speed_mps"],
@@ -151,10 +152,18 @@ def _cybercar(spec: CybercarSpec, table: Any, around: Any, events: list[dict[str
 
 
 def _safety(spec: CybercarSpec, rows: Any, around: Any, contacts: list[dict[str, Any]],
-            depart_s: float | None, arrival_s: float | None
+            depart_s: float | None, arrival_s: float | None, paths: Any
             ) -> tuple[dict[str, Any], list[Conflict]]:
     if rows.num_rows < 2:  # never drove
         return dict.fromkeys(SAFETY_KEYS), []
+    limits = None
+    if "speed_limit" in paths.column_names:  # (a run of an older version has none)
+        path = cybercar_rows(paths, spec.id)
+        if path.num_rows >= 2:
+            limits = speed_limits_along(rows["x"].to_numpy(), rows["y"].to_numpy(),
+                                        path["x"].to_numpy(), path["y"].to_numpy(),
+                                        path["s"].to_numpy(), path["speed_limit"].to_numpy(),
+                                        spec.route.loop)
     ego = EgoTrack(rows["t"].to_numpy(), rows["x"].to_numpy(), rows["y"].to_numpy(),
                    rows["heading"].to_numpy(), rows["speed"].to_numpy(),
                    vehicle_params(spec.vehicle).outline)
@@ -163,7 +172,8 @@ def _safety(spec: CybercarSpec, rows: Any, around: Any, contacts: list[dict[str,
                          c.t_min_ttc_s, c.cybercar_speed_mps, c.other_speed_mps)
                 for c in conflicts(ego, users)]
     return safety_block(ego, users, contacts, depart_s, arrival_s,
-                        calibration_s=calibration_time_s(spec)), episodes
+                        calibration_s=calibration_time_s(spec),
+                        speed_limit_mps=limits), episodes
 
 
 def _safety_summary(safety: dict[str, Any]) -> SafetySummary:

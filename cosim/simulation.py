@@ -550,13 +550,18 @@ class Simulation:
         writer = ColumnWriter(self.run_dir / "paths.parquet", pa.schema([
             ("cybercar", pa.dictionary(pa.int32(), pa.string())), ("s", pa.float64()),
             ("x", pa.float64()), ("y", pa.float64()), ("heading", pa.float64()),
-            ("curvature", pa.float64()), ("speed", pa.float64())]))
+            ("curvature", pa.float64()), ("speed", pa.float64()),
+            ("speed_limit", pa.float64())]))
+        net = self.prepared.network.net
         try:
             for car in self.cars:
-                m = car.planned.message
-                for row in zip(m.s_m, m.x_m, m.y_m, m.heading_rad, m.curvature_1pm,
-                               m.speed_mps, strict=True):
-                    writer.append((car.id, *map(float, row)))
+                planned = car.planned
+                m = planned.message
+                limits = [float(net.getLane(lane).getSpeed()) for lane in planned.lane_ids]
+                for row, lane in zip(zip(m.s_m, m.x_m, m.y_m, m.heading_rad, m.curvature_1pm,
+                                         m.speed_mps, strict=True),
+                                     planned.lane_index.tolist(), strict=True):
+                    writer.append((car.id, *map(float, row), limits[lane]))
         finally:
             writer.close()
 

@@ -89,3 +89,11 @@ def test_the_readme_shows_what_the_demo_prints(demo_run: Path) -> None:
             loc["mode"], f"{loc['position_rmse_m']:.3f} / {loc['position_max_m']:.3f}",
             f"{safety['collisions']} / {safety['collisions_at_fault']}",
             f"{safety['min_ttc_s']:.2f}"]
+
+
+def test_the_demo_never_drives_above_a_lanes_speed_limit(demo_run: Path) -> None:
+    # the pedestrian zone is limited to 15 km/h (4.17 m/s), the cybercars cruise at 4 m/s:
+    # the speed loop's overshoot (about 4 %) must stay under the limit
+    for car, m in summary_of(demo_run)["cybercars"].items():
+        assert m["safety"]["time_above_speed_limit_s"] == 0.0, car
+        assert m["safety"]["speed_limit_excess_max_mps"] == 0.0, car

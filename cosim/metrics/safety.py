@@ -29,7 +29,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from cosim.footprints import PEDESTRIAN, footprint_gaps
-from cosim.geometry import FloatArray
+from cosim.geometry import FloatArray, PolylineCursor
 from cosim.metrics.collisions import at_fault, class_counts
 from cosim.metrics.encroachment import post_encroachment_times
 from cosim.metrics.truth import EgoTrack, as_neighbour_arrays, within_track
@@ -101,6 +101,41 @@ def emergency_stops(t: ArrayLike, speed: ArrayLike, decel_threshold_mps2: float 
     return len(np.unique(run[hard & braking]))
 
 
+def _above_limit(ego: EgoTrack, limit: ArrayLike | None, start_s: float, end_s: float
+                 ) -> dict[str, float | None]:
+    """Time above the speed limit [s] (each sample counting for the interval to the next)
+    and the largest excess [m/s] (0 if never above) over [start, end]; None without
+    limits."""
+    if limit is None:
+        return {"time_above_speed_limit_s": None, "speed_limit_excess_max_mps": None}
+    lim = np.asarray(limit, dtype=np.float64)
+    if lim.shape != ego.t.shape:
+        raise ValueError("one speed limit per sample of the ego's track")
+    keep = (ego.t >= start_s) & (ego.t <= end_s)
+    t, excess = ego.t[keep], (ego.speed - lim)[keep]
+    if len(t) < 2:
+        return {"time_above_speed_limit_s": 0.0, "speed_limit_excess_max_mps": 0.0}
+    above = excess[:-1] > 0.0
+    return {"time_above_speed_limit_s": float(np.sum(np.diff(t)[above])),
+            "speed_limit_excess_max_mps": float(max(excess.max(), 0.0))}
+
+
+def speed_limits_along(ego_x: ArrayLike, ego_y: ArrayLike, path_x: ArrayLike,
+                       path_y: ArrayLike, path_s: ArrayLike, path_limit: ArrayLike,
+                       loop: bool) -> FloatArray:
+    """The legal speed limit at each point of a track [m/s]: that of the lane of the path
+    pose the point's foot point on the path falls after (the path followed point by point,
+    as the cybercar drove it)."""
+    px, py = np.asarray(path_x, dtype=np.float64), np.asarray(path_y, dtype=np.float64)
+    ps, pl = np.asarray(path_s, dtype=np.float64), np.asarray(path_limit, dtype=np.float64)
+    cursor = PolylineCursor(px, py, ps, loop)
+    foot = np.array([cursor.locate(x, y)[0] for x, y in zip(np.asarray(ego_x).tolist(),
+                                                             np.asarray(ego_y).tolist(),
+                                                             strict=True)])
+    index = np.clip(np.searchsorted(ps, foot, side="right") - 1, 0, len(ps) - 1)
+    return pl[index]
+
+
 STANDING_MPS = 0.1
 """A cybercar slower than this stands [m/s] (time stopped, conflicts met standing)."""
 
@@ -124,7 +159,8 @@ SAFETY_KEYS = ("collisions", "collisions_at_fault", "collisions_by_class",
                "conflicts_standing", "post_encroachment_time_min_s",
                "post_encroachment_time_pedestrian_min_s",
                "post_encroachment_time_vehicle_min_s", "emergency_stops", "time_stopped_s",
-               "time_stopped_after_calibration_s", "mean_speed_mps", "travel_time_s")
+               "time_stopped_after_calibration_s", "time_above_speed_limit_s",
+               "speed_limit_excess_max_mps", "mean_speed_mps", "travel_time_s")
 """Keys of the dict returned by `safety_metrics`, in order."""
 SafetyValue = float | int | dict[str, int] | None
 """A value of the dict returned by `safety_metrics` (the counts by class are a dict)."""
@@ -139,7 +175,8 @@ def _json_float(value: float | None) -> float | None:
 def safety_metrics(ego: EgoTrack, neighbours: object, contacts: Iterable[Mapping[str, Any]],
                    depart_s: float | None, arrival_s: float | None, *,
                    ttc_threshold_s: float = 1.5, horizon_s: float = 10.0,
-                   calibration_s: float = 0.0) -> dict[str, SafetyValue]:
+                   calibration_s: float = 0.0, speed_limit_mps: ArrayLike | None = None
+                   ) -> dict[str, SafetyValue]:
     """The ``safety`` block of a cybercar in summary.json.
 
     Measured over the trip, from departure to arrival (or to the last sample if the cybercar
@@ -154,6 +191,9 @@ def safety_metrics(ego: EgoTrack, neighbours: object, contacts: Iterable[Mapping
         depart_s, arrival_s: departure and arrival times [s].
         calibration_s: how long the cybercar stands at its departure to calibrate its gyro
             [s], left out of ``time_stopped_after_calibration_s``.
+        speed_limit_mps: the legal speed limit where the cybercar was, at each sample of
+            `ego` [m/s] (`speed_limits_along`); None: not known (the two speed-limit
+            metrics are None).
 
     Returns:
         A dict with exactly the keys `SAFETY_KEYS`: plain int, float or None (no numpy
@@ -207,6 +247,7 @@ def safety_metrics(ego: EgoTrack, neighbours: object, contacts: Iterable[Mapping
         "time_stopped_s": time_stopped_s(trip.t, trip.speed),
         "time_stopped_after_calibration_s": time_stopped_s(en_route.t, en_route.speed)
         if en_route is not None else 0.0,
+        **_above_limit(ego, speed_limit_mps, start, end),
         "mean_speed_mps": _json_float(distance / travel) if travel > 0 else None,
     })
     return out

@@ -212,33 +212,55 @@ def plot_localisation(table: pa.Table, run_dir: Path, ids: Sequence[str]) -> Non
 def plot_safety(table: pa.Table, neighbours: pa.Table, run_dir: Path,
                 bodies: Mapping[str, Outline]) -> None:
     """`safety.png`: speed and the distance to the nearest road user over time, per
-    cybercar (true footprint gap, and the gap the onboard anticollision saw ahead)."""
+    cybercar (true footprint gap, and the gap the onboard anticollision saw ahead); a line
+    breaks where nobody was near (no neighbour sample) or nothing was seen ahead."""
     ids = list(bodies)
-    figure = Figure(figsize=(10, 3.0 * max(len(ids), 1)))
+    figure = Figure(figsize=(12, 3.0 * max(len(ids), 1)))
     FigureCanvasAgg(figure)
     for k, car in enumerate(ids):
         rows = cybercar_rows(table, car)
         ax = figure.add_subplot(len(ids), 1, k + 1)
         twin = ax.twinx()
+        far = 25.0
         if rows.num_rows:
             t = rows["t"].to_numpy()
             ax.plot(t, rows["speed"].to_numpy(), lw=1.0, color="tab:blue", label="speed")
             ax.plot(t, rows["speed_cmd"].to_numpy(), lw=0.6, color="tab:cyan",
-                    label="speed command")
+                    label="speed the tracking law asks for\n(braking for an obstacle or the "
+                          "end\nof the path may hold the speed below)")
             gap_t, gap = nearest_gaps(rows, neighbours, car, bodies[car])
-            twin.plot(gap_t, gap, lw=0.8, color="tab:red", label="nearest road user (true)")
-            twin.plot(t, rows["obstacle_gap"].to_numpy(), lw=0.8, color="tab:orange",
-                      ls="--", label="obstacle on the path (onboard)")
+            twin.plot(*with_breaks(gap_t, gap, NEIGHBOUR_GAP_S), lw=0.8, color="tab:red",
+                      label="nearest road user (true)")
+            seen = rows["obstacle_gap"].to_numpy()
+            twin.plot(t, seen, lw=0.8, color="tab:orange", ls="--",
+                      label="obstacle on the path (onboard)")
+            finite = np.concatenate([gap[np.isfinite(gap)], seen[np.isfinite(seen)]])
+            if len(finite):
+                far = max(5.0, 1.05 * float(finite.max()))
         ax.set_ylabel(f"{car}: speed (m/s)")
         twin.set_ylabel("distance (m)")
-        twin.set_ylim(0.0, 25.0)
+        twin.set_ylim(0.0, far)
         ax.set_xlabel("t (s)")
         lines = ax.get_legend_handles_labels()
         others = twin.get_legend_handles_labels()
-        ax.legend(lines[0] + others[0], lines[1] + others[1], loc="upper right",
-                  fontsize="small")
+        ax.legend(lines[0] + others[0], lines[1] + others[1], loc="upper left",
+                  bbox_to_anchor=(1.07, 1.0), fontsize="small", frameon=False)
     figure.tight_layout()
     save_png(figure, run_dir / "safety.png")
+
+
+NEIGHBOUR_GAP_S = 0.15
+"""Neighbour samples further apart than this [s] (10 Hz) had nobody near in between."""
+
+
+def with_breaks(t: np.ndarray, y: np.ndarray, max_gap_s: float
+                ) -> tuple[np.ndarray, np.ndarray]:
+    """(t, y) with a NaN between two samples more than `max_gap_s` apart, so that a line
+    plot breaks there instead of joining them straight across."""
+    if len(t) < 2:
+        return t, y
+    cut = np.flatnonzero(np.diff(t) > max_gap_s) + 1
+    return (np.insert(t.astype(float), cut, np.nan), np.insert(y.astype(float), cut, np.nan))
 
 
 def nearest_gaps(rows: pa.Table, neighbours: pa.Table, car: str, body: Outline

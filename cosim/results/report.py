@@ -35,7 +35,13 @@ from cosim.metrics.tracking import cybercar_rows
 from cosim.metrics.truth import EgoTrack
 from cosim.metrics.ttc import ttc_samples
 from cosim.results.formatting import format_value
-from cosim.results.plots import body_outlines, map_figure, nearest_gaps
+from cosim.results.plots import (
+    NEIGHBOUR_GAP_S,
+    body_outlines,
+    map_figure,
+    nearest_gaps,
+    with_breaks,
+)
 from cosim.results.records import read_events
 from cosim.results.writer import damaged_records, read_json_object, read_table, write_text
 
@@ -333,7 +339,7 @@ def degraded_spans(events: list[dict[str, Any]], car: str
 
 def _safety_figure(rows: pa.Table, neighbours: pa.Table | None, car: str, body: Outline,
                    degraded: Sequence[tuple[float, float, float]] = ()) -> Figure:
-    figure = _figure(11, 6.5)
+    figure = _figure(13, 6.5)
     ax_speed = figure.add_subplot(3, 1, 1)
     ax_gap = figure.add_subplot(3, 1, 2, sharex=ax_speed)
     ax_ttc = figure.add_subplot(3, 1, 3, sharex=ax_speed)
@@ -345,26 +351,34 @@ def _safety_figure(rows: pa.Table, neighbours: pa.Table | None, car: str, body: 
                          else "red", alpha=0.15, lw=0, label=None if label in shown else label)
         shown.add(label)
     ax_speed.plot(t, rows["speed"].to_numpy(), lw=1.0, label="speed")
-    ax_speed.plot(t, rows["speed_cmd"].to_numpy(), lw=0.6, label="speed command")
+    ax_speed.plot(t, rows["speed_cmd"].to_numpy(), lw=0.6,
+                  label="speed the tracking law asks for\n(braking for an obstacle or the "
+                        "end\nof the path may hold the speed below)")
     ax_speed.set_ylabel("m/s")
     ax_speed.set_title(f"{car}: speed, nearest road user, time to collision")
-    ax_gap.plot(t, rows["obstacle_gap"].to_numpy(), lw=0.8, ls="--", color="tab:orange",
+    seen = rows["obstacle_gap"].to_numpy()
+    ax_gap.plot(t, seen, lw=0.8, ls="--", color="tab:orange",
                 label="obstacle on the path (onboard)")
+    far = [seen[np.isfinite(seen)]]
     if neighbours is not None and neighbours.num_rows:
         gap_t, gap = nearest_gaps(rows, neighbours, car, body)
-        ax_gap.plot(gap_t, gap, lw=0.8, color="tab:red", label="nearest road user (true)")
+        ax_gap.plot(*with_breaks(gap_t, gap, NEIGHBOUR_GAP_S), lw=0.8, color="tab:red",
+                    label="nearest road user (true)")
+        far.append(gap[np.isfinite(gap)])
         ttc_t, ttc = _ttc_series(rows, neighbours, car, body)
         near = ttc <= TTC_SHOWN_S
         ax_ttc.scatter(ttc_t[near], ttc[near], s=4, color="tab:purple",
                        label="smallest TTC (true)")
     ax_ttc.axhline(1.5, color="grey", lw=0.6, ls=":", label="conflict threshold 1.5 s")
-    ax_gap.set_ylim(0.0, 25.0)
+    largest = np.concatenate(far)
+    ax_gap.set_ylim(0.0, max(5.0, 1.05 * float(largest.max())) if len(largest) else 25.0)
     ax_gap.set_ylabel("m")
     ax_ttc.set_ylim(0.0, TTC_SHOWN_S)
     ax_ttc.set_ylabel("s")
     ax_ttc.set_xlabel("t (s)")
     for ax in (ax_speed, ax_gap, ax_ttc):
-        ax.legend(loc="upper right", fontsize="small")
+        ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize="small",
+                  frameon=False)
     figure.tight_layout()
     return figure
 

@@ -88,6 +88,11 @@ class SafetySummary:
     time_stopped_s: float = field(metadata=metric("s", "mean"))
     time_stopped_after_calibration_s: float = field(metadata=metric("s", "mean"))
     """The time stopped, the calibration standstill at the departure left out."""
+    time_above_speed_limit_s: float | None = field(metadata=metric("s", "mean"))
+    """Time above the legal limit of the lane it drove on (None: a run without the limits
+    in paths.parquet)."""
+    speed_limit_excess_max_mps: float | None = field(metadata=metric("m/s", "max"))
+    """The largest excess over the lane's limit (0 when never above)."""
     mean_speed_mps: float | None = field(metadata=metric("m/s", "mean"))
     travel_time_s: float | None = field(metadata=metric("s", "mean"))
 

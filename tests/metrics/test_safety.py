@@ -28,6 +28,7 @@ from cosim.metrics.safety import (
     emergency_stops,
     minimum_distances,
     safety_metrics,
+    speed_limits_along,
     time_stopped_s,
 )
 from cosim.metrics.truth import EgoTrack, as_neighbour_arrays
@@ -574,3 +575,24 @@ def test_at_fault_is_driving_into_the_other_not_being_walked_into() -> None:
     old_event = {"cybercar_speed_mps": 1.2}  # recorded before closing speeds were
     assert [at_fault(e) for e in (walked_into, drove_into, old_event)] == [False, True, True]
     assert not at_fault({"cybercar_speed_mps": 0.05, "cybercar_closing_mps": 0.05})
+
+
+def test_time_and_excess_above_the_speed_limit_of_the_lanes() -> None:
+    # a straight 40 m path limited to 4 m/s for its first 20 m, 3 m/s after; the ego drives
+    # it at 3.5 m/s: above the limit once its M passes x = 20 m, at 20 / 3.5 = 5.7 s
+    ego = straight_ego(10, REAR_TO_CENTRE, 3.5)  # M from 0 to 35 m
+    s = np.linspace(0.0, 40.0, 401)
+    limit = np.where(s < 20.0, 4.0, 3.0)
+    along = speed_limits_along(ego.x, ego.y, s, np.zeros_like(s), s, limit, loop=False)
+    assert along[ego.x < 19.9].tolist() == [4.0] * int((ego.x < 19.9).sum())
+    assert set(along[ego.x > 20.1].tolist()) == {3.0}
+    out = safety_metrics(ego, None, [], 0.0, 10.0, speed_limit_mps=along)
+    assert out["speed_limit_excess_max_mps"] == pytest.approx(0.5)
+    assert out["time_above_speed_limit_s"] == pytest.approx(10.0 - 20.0 / 3.5, abs=1 / 30)
+    # without the limits (a run of an older version), no verdict
+    unknown = safety_metrics(ego, None, [], 0.0, 10.0)
+    assert unknown["time_above_speed_limit_s"] is None
+    assert unknown["speed_limit_excess_max_mps"] is None
+    # never above: no time, no excess
+    slow = safety_metrics(ego, None, [], 0.0, 10.0, speed_limit_mps=np.full_like(ego.t, 5.0))
+    assert (slow["time_above_speed_limit_s"], slow["speed_limit_excess_max_mps"]) == (0.0, 0.0)
