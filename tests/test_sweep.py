@@ -642,3 +642,41 @@ def _inputs_of(spec: sweep.RunSpec) -> dict[str, Any]:
     from cosim.scenario import load_scenario
 
     return input_fingerprint(load_scenario(spec.scenario, spec.overrides))
+
+
+def test_an_interval_is_cut_to_what_its_metric_can_be() -> None:
+    from cosim.sweep.outputs import interval
+
+    # an error of 5 cm +- 15 cm cannot go below 0; a fraction of 0.9 +- 0.3 not above 1
+    assert interval("localisation.position_rmse_m", 0.05, 0.15) == pytest.approx(
+        (0.0, 0.2, True))
+    assert interval("completed", 0.9, 0.3) == pytest.approx((0.6, 1.0, True))
+    assert interval("safety.min_ttc_s", 2.0, 0.5) == pytest.approx((1.5, 2.5, False))
+
+
+def test_the_summary_lists_the_outcomes_first_and_not_the_inputs() -> None:
+    from cosim.sweep.outputs import summarised
+
+    metrics = sorted(["distance_m", "depart_time_s", "safety.min_distance_pedestrian_m",
+                      "completed", "sumo.max_persons", "path_length_m", "collisions",
+                      "safety.collisions"])
+    assert summarised(metrics) == ["completed", "safety.collisions",
+                                   "safety.min_distance_pedestrian_m", "distance_m"]
+
+
+def test_a_cybercar_still_driving_at_the_end_is_told_apart_from_a_failure(
+        pool_sweep: Swept) -> None:
+    text = pool_sweep.summary_md
+    unfinished = [line for line in text.splitlines() if "did not arrive" in line
+                  or "still driving" in line]
+    summaries = [json.loads(p.read_text())
+                 for p in sorted(pool_sweep.out.glob("runs/*/seed-*/summary.json"))]
+    expected = sum(not c["completed"] for s in summaries for c in s["cybercars"].values())
+    assert len(unfinished) == expected
+    for line in unfinished:
+        if "still driving" in line:
+            assert "not a failure" in line
+    rows = [line.split("|")[1].strip() for line in text.splitlines()
+            if line.startswith("| ") and not line.startswith("| metric")]
+    assert rows[0] == "completed"
+    assert "depart_time_s" not in rows and "sumo.max_persons" not in rows

@@ -12,8 +12,11 @@ Outputs in ``OUT``, each written atomically (a private temporary file renamed ov
   ``skipped-done`` on later ones) depends only on the runs' summary.json files, whatever
   the executor and the number of workers.
 - ``summary.md``: a header (scenario, seeds, variants, the aggregation rule), then per
-  variant a table ``metric | n | mean | 95 % CI | min | max`` over its seeds; the confidence
-  interval is Student's t on the per-run values (n >= 2).
+  variant the runs that failed and the cybercars that did not arrive (told apart: one still
+  driving when the run ended had too short a duration), and a table ``metric | n | mean |
+  95 % CI | min | max`` over its seeds, the outcomes first (`summarised`); the confidence
+  interval is Student's t on the per-run values (n >= 2), cut to the metric's range and
+  marked where it would leave it (`interval`).
 - ``plots/<metric>.png``: the mean and its 95 % CI per variant, for the headline metrics
   present (`HEADLINE_METRICS`).
 - ``runs/<directory>/variant.json``: the variant's readable name and values.
@@ -30,6 +33,7 @@ from pathlib import Path
 from typing import Any
 
 from cosim.results.plots import save_figure
+from cosim.results.summary import metric_info
 from cosim.results.writer import write_json, write_text
 from cosim.sweep.aggregate import Aggregate, Variant, aggregate
 from cosim.sweep.plan import RunSpec
@@ -47,6 +51,32 @@ HEADLINE_METRICS = (
     "path_lateral_error_rms_m",
 )
 """Metrics plotted in plots/, when the runs have them."""
+
+SUMMARY_FIRST = (
+    "completed",
+    "safety.collisions",
+    "safety.collisions_at_fault",
+    "safety.min_distance_pedestrian_m",
+    "safety.min_distance_vehicle_m",
+    "safety.min_ttc_pedestrian_s",
+    "safety.min_ttc_vehicle_s",
+    "safety.conflicts_ttc_below_1_5s",
+    "safety.conflicts_standing",
+    "safety.emergency_stops",
+    "safety.time_above_speed_limit_s",
+    "mean_speed_mps",
+    "safety.travel_time_s",
+    "localisation.position_rmse_m",
+    "path_lateral_error_rms_m",
+)
+"""The metrics summary.md lists first, in this order (the rest follow alphabetically):
+how the cybercars fared, closest approaches first."""
+NOT_SUMMARISED = ("collisions", "depart_time_s", "path_length_m", "sumo.max_persons",
+                  "sumo.max_vehicles")
+"""Metrics results.csv keeps but summary.md leaves out: the scenario's inputs (when the
+cybercar departs, how long its path is), the size of SUMO's crowd, not outcomes, and
+``collisions``, the same count as ``safety.collisions``."""
+_NON_NEGATIVE_UNITS = ("count", "m", "s", "m/s", "deg", "fraction")
 
 FIXED_COLUMNS = ("seed", "status", "error", "run_dir", "wall_time_s")
 """results.csv columns between the variant parameters and the metrics."""
@@ -148,11 +178,36 @@ def summary_md(scenario: Path, seeds: Sequence[int], sets: Sequence[tuple[str, S
         "conflicts, emergency stops, poles), the minimum of minima, the maximum of maxima, "
         "the mean of the rest (`completed`: the fraction of cybercars that completed)",
         "- statistics over the runs of a variant that have the metric (n): mean, 95 % "
-        "confidence interval of the mean (Student t), min, max",
+        "confidence interval of the mean (Student t), min, max; an interval that would "
+        "reach beyond what the metric can be (below 0, a fraction above 1), as Student's "
+        "does with few runs, is cut there and marked *",
     ]
+    metrics = summarised(numbers.metrics)
     for variant in numbers.variants:
-        lines += _variant_section(variant, numbers.metrics)
+        lines += _variant_section(variant, metrics)
     return "\n".join(lines) + "\n"
+
+
+def summarised(metrics: Sequence[str]) -> list[str]:
+    """The metrics of summary.md, in its order (`SUMMARY_FIRST`, then alphabetical),
+    without those it leaves out (`NOT_SUMMARISED`)."""
+    first = [m for m in SUMMARY_FIRST if m in metrics]
+    return first + [m for m in metrics if m not in first and m not in NOT_SUMMARISED]
+
+
+def interval(metric: str, mean: float, half_width: float) -> tuple[float, float, bool]:
+    """The 95 % interval of a metric's mean, cut to the values the metric can take (not
+    below 0 for counts, lengths, times, speeds and angles' errors; not above 1 for a
+    fraction): (low, high, whether it was cut)."""
+    low, high = mean - half_width, mean + half_width
+    info = metric_info(metric)
+    unit = info.unit if info is not None else ""
+    cut = False
+    if unit in _NON_NEGATIVE_UNITS and low < 0.0:
+        low, cut = 0.0, True
+    if unit == "fraction" and high > 1.0:
+        high, cut = 1.0, True
+    return low, high, cut
 
 
 def _counts(outcomes: Sequence[RunOutcome]) -> str:
@@ -175,14 +230,25 @@ def _variant_section(variant: Variant, metrics: Sequence[str]) -> list[str]:
              f"Runs in `runs/{spec.variant}/`: {_counts(variant.runs)}.", ""]
     for outcome in failed:
         lines.append(f"- {outcome.status}: seed {outcome.spec.seed}: {outcome.error}")
-    if failed:
+    unfinished = [(o.spec.seed, car, block.get("stop_reason"))
+                  for o in variant.runs if o.summary is not None
+                  for car, block in o.summary.get("cybercars", {}).items()
+                  if not block.get("completed")]
+    for seed, car, reason in unfinished:
+        what = ("still driving when the run ended (it ended before the cybercar could "
+                "arrive: not a failure)" if reason == "driving" else
+                f"did not arrive: {reason}")
+        lines.append(f"- seed {seed}: {car} {what}")
+    if failed or unfinished:
         lines.append("")
     lines += ["| metric | n | mean | 95 % CI | min | max |",
               "|---|--:|--:|--:|--:|--:|"]
     for metric in metrics:
         s = variant.stats[metric]
-        ci = ("-" if s.mean is None or s.half_width is None else
-              f"[{_num(s.mean - s.half_width)}, {_num(s.mean + s.half_width)}]")
+        ci = "-"
+        if s.mean is not None and s.half_width is not None:
+            low, high, cut = interval(metric, s.mean, s.half_width)
+            ci = f"[{_num(low)}, {_num(high)}]" + (" *" if cut else "")
         lines.append(f"| {metric} | {s.n} | {_num(s.mean)} | {ci} | {_num(s.min)} | "
                      f"{_num(s.max)} |")
     return lines
