@@ -70,6 +70,20 @@ def int_between(low: int, high: int) -> Callable[[str], int]:
     return _ranged(_integer, "an integer", f"{low} to {high}", low, high)
 
 
+def window_size(text: str) -> tuple[int, int]:
+    """``WIDTHxHEIGHT`` in pixels, each from 200 to 8000 (``1280x900``)."""
+    parts = text.lower().split("x")
+    try:
+        width, height = (int(p) for p in parts)
+    except ValueError:
+        raise argparse.ArgumentTypeError(
+            f"expected WIDTHxHEIGHT in pixels (1280x900), got {text!r}") from None
+    if not (200 <= width <= 8000 and 200 <= height <= 8000):
+        raise argparse.ArgumentTypeError(
+            f"expected a width and a height from 200 to 8000 pixels, got {text!r}")
+    return width, height
+
+
 def _integer(text: str) -> int:
     try:
         return int(text)

@@ -76,7 +76,11 @@ def build_parser() -> argparse.ArgumentParser:
                      metavar="MS",
                      help="with --gui: sumo-gui's delay between steps [ms] (default 0)")
     run.add_argument("--screenshot", type=Path, metavar="FILE.png",
-                     help="with --gui: a picture of the view at the last step")
+                     help="with --gui: a picture of the view at the last step, of the "
+                          "window's size")
+    run.add_argument("--window", type=argtypes.window_size, metavar="WxH",
+                     help="with --gui: sumo-gui's window (and the screenshot's) size in "
+                          "pixels (default 1280x900)")
     run.set_defaults(handler=_cmd_run)
 
     validate = sub.add_parser("validate", help="check a scenario file against its network")
@@ -184,7 +188,7 @@ def _gui_options(args: argparse.Namespace, scenario: Scenario) -> GuiOptions | N
     from cosim.world.live_view import GuiOptions
 
     if not args.gui:
-        for option in ("follow", "screenshot"):
+        for option in ("follow", "screenshot", "window"):
             if getattr(args, option) is not None:
                 raise InputError(f"--{option} needs --gui", field=f"--{option}")
         return None
@@ -198,7 +202,8 @@ def _gui_options(args: argparse.Namespace, scenario: Scenario) -> GuiOptions | N
                          f"{', '.join(ids)})", field="--follow")
     if args.screenshot is not None:
         check_output_file(args.screenshot, "--screenshot")
-    return GuiOptions(follow=args.follow, delay_ms=args.delay, screenshot=args.screenshot)
+    return GuiOptions(follow=args.follow, delay_ms=args.delay, screenshot=args.screenshot,
+                      window=args.window or GuiOptions.window)
 
 
 def _progress_to(bar: Progress, task: Any) -> Callable[[float, float], None]:

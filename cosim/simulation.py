@@ -209,7 +209,7 @@ class LiveViewWatch:
                 self._known.add(car.id)
                 self.view.departed(car.id)
         if self.gui.screenshot is not None and abs(t_s - self.last_step_s) < 1e-9:
-            self.view.screenshot(self.gui.screenshot)
+            self.view.screenshot(self.gui.screenshot, self.gui.window)
 
 
 class ProgressWatch:
@@ -251,7 +251,8 @@ class Simulation:
                      for spec, car in zip(scenario.cybercars, run.cybercars, strict=True)]
         self.actors = ScriptedActors(run.actors)
         self.gui = gui
-        self.bridge = SumoBridge(GuiLaunch(gui.delay_ms) if gui is not None else None)
+        self.bridge = SumoBridge(GuiLaunch(gui.delay_ms, gui.window) if gui is not None
+                                 else None)
         self.sites = SumoSites(self.bridge, run.network)
         self.observers: list[StepObserver] = []
         self.max_persons = 0

@@ -43,18 +43,21 @@ def display() -> Iterator[str]:
 
 
 def test_the_live_view_draws_the_beliefs_and_follows_the_cybercar(
-        display: str, tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+        display: str, tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
+        capfd: pytest.CaptureFixture[str]) -> None:
     monkeypatch.setenv("DISPLAY", display)
     shot = tmp_path / "view.png"
     path = scenario(tmp_path)
     assert cli.main(["run", str(path), "--out", str(tmp_path / "run"), "--quiet", "--gui",
-                     "--follow", "cc1", "--screenshot", str(shot)]) == 0
+                     "--follow", "cc1", "--screenshot", str(shot), "--window", "1000x700"]) == 0
+    out, err = capfd.readouterr()
+    assert "Retrying" not in out + err and "Could not connect" not in out + err
     summary = (tmp_path / "run" / "summary.json").read_text()
     assert '"complete": true' in summary
     from matplotlib.image import imread
 
     pixels = (imread(shot)[..., :3] * 255).round().astype(int)
-    assert pixels.shape[0] > 400 and pixels.shape[1] > 600
+    assert pixels.shape[:2] == (700, 1000)  # the window's size, as asked
     # the estimated footprint (cyan) is drawn at the middle of the view: the view follows
     cyan = np.all(np.abs(pixels - np.array(BELIEF_COLOUR[:3])) < 30, axis=2)
     rows, cols = np.nonzero(cyan)
@@ -83,6 +86,10 @@ def test_without_a_display_it_says_so_in_one_line(
     assert not (tmp_path / "run").exists()
     assert cli.main(["run", str(path), "--screenshot", str(tmp_path / "x.png")]) == 2
     assert "--screenshot needs --gui" in capsys.readouterr().err
+    assert cli.main(["run", str(path), "--window", "800x600"]) == 2
+    assert "--window needs --gui" in capsys.readouterr().err
+    assert cli.main(["run", str(path), "--gui", "--window", "800 by 600"]) == 2
+    assert "expected WIDTHxHEIGHT in pixels" in capsys.readouterr().err
 
 
 def test_the_covariance_ellipse_has_the_3_sigma_axes() -> None:

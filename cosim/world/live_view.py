@@ -71,6 +71,8 @@ class GuiOptions:
     """sumo-gui's delay between steps [ms]."""
     screenshot: Path | None = None
     """A picture of the view at the last step, if given."""
+    window: tuple[int, int] = (1280, 900)
+    """sumo-gui's window size [px]; the screenshot has that size too."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -158,6 +160,7 @@ class LiveView:
                                  lineWidth=0.15)
             self._drawn.add(name)
 
-    def screenshot(self, path: Path) -> None:
-        """Ask sumo-gui for a picture of the view (taken when it next draws)."""
-        self.api.gui.screenshot(VIEW, str(path))
+    def screenshot(self, path: Path, size: tuple[int, int]) -> None:
+        """Ask sumo-gui for a picture of the view of `size` pixels (taken when it next
+        draws)."""
+        self.api.gui.screenshot(VIEW, str(path), *size)

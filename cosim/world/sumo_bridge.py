@@ -22,6 +22,7 @@ One step of the co-simulation, as the simulation loop drives the bridge:
 from __future__ import annotations
 
 import contextlib
+import io
 import itertools
 import math
 import os
@@ -221,7 +222,9 @@ class SumoBridge:
             args += ["--start", "true", "--quit-on-end", "true", "--delay",
                      repr(self.gui.delay_ms), "--window-size", f"{width},{height}"]
         try:
-            self.api.start(args)
+            # traci prints "Could not connect ... Retrying" while sumo-gui opens its port
+            with contextlib.redirect_stdout(io.StringIO()):
+                self.api.start(args)
         except (self.api.TraCIException, getattr(self.api, "FatalTraCIError", OSError),
                 OSError) as exc:
             raise SumoError(_one_line(exc)) from None
