@@ -109,8 +109,13 @@ def build_parser() -> argparse.ArgumentParser:
                         help="from this time [s] (default: its departure)")
     replay.add_argument("--end", type=argtypes.positive, metavar="S",
                         help="to this time [s] (default: the end of the records)")
-    replay.add_argument("--speed", type=argtypes.between(0.01, 10_000.0), default=10.0,
-                        help="simulated seconds per second of video (default 10)")
+    replay.add_argument("--at", type=argtypes.non_negative, metavar="T",
+                        help="a clip of the 10 s around T [s] (an incident of the report), "
+                             "in real time unless --speed says otherwise; instead of "
+                             "--start and --end")
+    replay.add_argument("--speed", type=argtypes.between(0.01, 10_000.0), default=None,
+                        help="simulated seconds per second of video (default 10; 1 with "
+                             "--at)")
     replay.add_argument("--fps", type=argtypes.int_between(1, 120), default=10,
                         help="frames per second (default 10)")
     replay.add_argument("--view", type=argtypes.between(0.0, 100_000.0, "m"),
@@ -318,11 +323,19 @@ def _cmd_report(args: argparse.Namespace, console: Console) -> int:
 
 
 def _cmd_replay(args: argparse.Namespace, console: Console) -> int:
-    from cosim.results.replay import ReplayOptions, replay
+    from cosim.results.replay import CLIP_S, ReplayOptions, replay
 
     check_output_file(args.out, "--out")
-    options = ReplayOptions(cybercar=args.cybercar, start_s=args.start, end_s=args.end,
-                            speed=args.speed, fps=int(args.fps), view_m=args.view)
+    start, end, speed = args.start, args.end, args.speed
+    if args.at is not None:
+        if start is not None or end is not None:
+            raise InputError("--at gives the clip's window: leave out --start and --end",
+                             field="--at")
+        start, end = max(args.at - CLIP_S / 2, 0.0), args.at + CLIP_S / 2
+        speed = 1.0 if speed is None else speed
+    options = ReplayOptions(cybercar=args.cybercar, start_s=start, end_s=end,
+                            speed=10.0 if speed is None else speed, fps=int(args.fps),
+                            view_m=args.view)
     if console.is_terminal:
         with Progress(TextColumn("[bold]replay"), BarColumn(), MofNCompleteColumn(),
                       TimeRemainingColumn(), console=console, transient=True) as bar:

@@ -151,3 +151,23 @@ def test_the_run_map_shows_the_streets_and_each_cybercar_in_its_colour(run_dir: 
     assert share.get(LANE_COLOURS["shared_lane"], 0.0) > 0.001
     # the two cybercars' tracks in matplotlib's first two colours
     assert share.get("#1f77b4", 0.0) > 5e-5 and share.get("#ff7f0e", 0.0) > 5e-5
+
+
+def test_a_clip_of_ten_seconds_round_an_incident(run_dir: Path, tmp_path: Path,
+                                                 capsys: pytest.CaptureFixture[str]) -> None:
+    from PIL import Image
+
+    out = tmp_path / "incident.gif"
+    assert cli.main(["replay", str(run_dir), "--at", "12", "--fps", "2", "--out",
+                     str(out)]) == 0
+    with Image.open(out) as gif:
+        assert gif.n_frames == 21  # 7 s to 17 s in real time, 2 frames a second
+    # near the start, the clip begins at 0
+    assert cli.main(["replay", str(run_dir), "--at", "2", "--fps", "1", "--speed", "2",
+                     "--out", str(out)]) == 0
+    with Image.open(out) as gif:
+        assert gif.n_frames == 4  # 0 s to 7 s at 2 simulated seconds a second: 0, 2, 4, 6
+    capsys.readouterr()
+    assert cli.main(["replay", str(run_dir), "--at", "12", "--start", "5", "--out",
+                     str(out)]) == 2
+    assert "--at gives the clip's window" in capsys.readouterr().err

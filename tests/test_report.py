@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import html
 import json
 import re
 import shutil
@@ -47,8 +48,12 @@ def test_the_run_page_is_one_self_contained_file(run_dir: Path, page: str) -> No
     # nothing fetched from elsewhere: every image is embedded
     assert not re.search(r'(src|href)="(?!data:)', page)
     images = re.findall(r'<img alt="([^"]+)" src="data:image/png;base64,', page)
-    assert images == ["map", "cc0 localisation errors", "cc0 safety",
-                      "cc1 localisation errors", "cc1 safety"]
+    incidents = [a for a in images if a.startswith("incident ")]
+    assert [a for a in images if a not in incidents] == [
+        "map", "cc0 localisation errors", "cc0 safety", "cc1 localisation errors",
+        "cc1 safety"]
+    assert incidents == [f"incident {k}" for k in range(1, len(incidents) + 1)]
+    assert len(incidents) >= 1  # the scanner dropout of cc1, with its map
 
 
 def test_the_run_page_tells_the_summary(run_dir: Path, page: str) -> None:
@@ -176,3 +181,30 @@ def test_the_headline_a_browser_shows_is_the_summary(run_dir: Path, page: str,
         cells = [re.sub(r"<[^>]+>", "", c) for c in re.findall(r"<td[^>]*>(.*?)</td>", row)]
         closest = block["safety"]["min_distance_pedestrian_m"]
         assert cells[1] == (f"{closest:.2f}" if closest is not None else "none")
+
+
+def test_every_incident_is_listed_where_and_when_it_happened(run_dir: Path,
+                                                             page: str) -> None:
+    from cosim.results.incidents import run_incidents
+    from cosim.results.records import read_events
+    from cosim.results.writer import read_table
+
+    summary = json.loads((run_dir / "summary.json").read_text())
+    cars = list(summary["cybercars"])
+    found = run_incidents(read_table(run_dir / "trajectories.parquet"), read_events(run_dir),
+                          cars)
+    section = page[page.index("<h2>Incidents</h2>"):page.index("<h2>Collisions</h2>")]
+    rows = re.findall(r'<tr id="incident-(\d+)">(.*?)</tr>', section)
+    assert [int(k) for k, _ in rows] == list(range(1, len(found) + 1))
+    # the scanner of cc1 goes dark from 12 s to 16 s: it stops, and says why
+    degraded = [i for i in found if i.kind == "degraded"]
+    assert degraded and degraded[0].cybercar == "cc1" and 12.0 <= degraded[0].t_s <= 13.0
+    assert "no laser scan" in degraded[0].description
+    for (_, row), incident in zip(rows, found, strict=True):
+        cells = [re.sub(r"<[^>]+>", "", c) for c in re.findall(r"<td[^>]*>(.*?)</td>", row)]
+        assert cells[1] == f"{incident.t_s:.1f}" and cells[2] == incident.cybercar
+        assert html.unescape(cells[5]) == incident.description
+        assert f"--at {incident.t_s:.1f} --cybercar {incident.cybercar}" in cells[7]
+    # the emergency stops counted in the summary are the ones listed
+    stops = sum(c["safety"]["emergency_stops"] for c in summary["cybercars"].values())
+    assert sum(i.kind == "emergency stop" for i in found) == stops

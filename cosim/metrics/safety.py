@@ -83,22 +83,38 @@ def deceleration(t: ArrayLike, speed: ArrayLike, window_s: float = 0.2) -> Float
 
 def emergency_stops(t: ArrayLike, speed: ArrayLike, decel_threshold_mps2: float = 3.0, *,
                     window_s: float = 0.2, release_fraction: float = 0.8) -> int:
-    """Number of braking episodes harder than `decel_threshold_mps2` [m/s^2].
+    """Number of braking episodes harder than `decel_threshold_mps2` [m/s^2]
+    (`emergency_stop_episodes`)."""
+    return len(emergency_stop_episodes(t, speed, decel_threshold_mps2, window_s=window_s,
+                                       release_fraction=release_fraction))
+
+
+def emergency_stop_episodes(t: ArrayLike, speed: ArrayLike, decel_threshold_mps2: float = 3.0,
+                            *, window_s: float = 0.2, release_fraction: float = 0.8
+                            ) -> list[tuple[float, float, float, float]]:
+    """The braking episodes harder than `decel_threshold_mps2` [m/s^2]: (start, end [s],
+    speed at the start [m/s], peak deceleration [m/s^2]) each.
 
     The deceleration is that of `deceleration` (smoothed over `window_s` [s]). An episode
-    begins when it exceeds the threshold and ends when it falls below
-    ``release_fraction * threshold`` (hysteresis, so one brake is counted once).
+    begins when it exceeds ``release_fraction * threshold`` and ends when it falls below
+    (hysteresis, so one brake is counted once); it counts if it exceeds the threshold.
 
     Args:
         t: sample times, strictly increasing [s]; speed: speed at those times [m/s].
     """
-    decel = deceleration(t, speed, window_s)
+    tt, vv = _speed_profile(t, speed)
+    decel = deceleration(tt, vv, window_s)
     if len(decel) == 0:
-        return 0
+        return []
     braking = decel >= release_fraction * decel_threshold_mps2
-    hard = decel > decel_threshold_mps2
-    run = np.cumsum(braking & ~np.concatenate([[False], braking[:-1]]))
-    return len(np.unique(run[hard & braking]))
+    starts = np.flatnonzero(braking & ~np.concatenate([[False], braking[:-1]]))
+    ends = np.flatnonzero(braking & ~np.concatenate([braking[1:], [False]]))
+    out = []
+    for a, b in zip(starts.tolist(), ends.tolist(), strict=True):
+        peak = float(decel[a:b + 1].max())
+        if peak > decel_threshold_mps2:
+            out.append((float(tt[a]), float(tt[b]), float(vv[a]), peak))
+    return out
 
 
 def _above_limit(ego: EgoTrack, limit: ArrayLike | None, start_s: float, end_s: float

@@ -44,6 +44,8 @@ from cosim.world.sensors.ladar import Ladar, TruePoles, build_scene
 FORMATS = (".gif", ".mp4")
 MAX_FRAMES = 100_000
 """Most frames a film may have (about 3 hours at 10 frames/s)."""
+CLIP_S = 10.0
+"""Length of the clip `cosim replay --at T` makes around T [s]."""
 TRAIL_S = 20.0
 """Seconds of track drawn behind each cybercar."""
 PERSON_COLOUR, PERSON_EDGE = "#9e4fa5", "#5e2a63"

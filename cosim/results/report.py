@@ -35,6 +35,8 @@ from cosim.metrics.tracking import cybercar_rows
 from cosim.metrics.truth import EgoTrack
 from cosim.metrics.ttc import ttc_samples
 from cosim.results.formatting import format_value
+from cosim.results.incidents import Incident, run_incidents
+from cosim.results.network_map import draw_network, recorded_network
 from cosim.results.plots import (
     NEIGHBOUR_GAP_S,
     body_outlines,
@@ -44,6 +46,7 @@ from cosim.results.plots import (
 )
 from cosim.results.records import read_events
 from cosim.results.writer import damaged_records, read_json_object, read_table, write_text
+from cosim.world.network import RoadNetwork
 
 EVENT_ROWS_MAX = 300
 """Events listed in a run's table (pole detections are never listed: they are thousands)."""
@@ -175,6 +178,7 @@ def _run_page(run_dir: Path) -> str:
                   _image(_error_figure(rows, car), f"{car} localisation errors"),
                   _image(_safety_figure(rows, neighbours, car, bodies[car],
                                         degraded_spans(events, car)), f"{car} safety")]
+    parts += ["<h2>Incidents</h2>", incidents_section(run_dir, table, events, cars)]
     parts += ["<h2>Collisions</h2>", collisions_table(events, cars)]
     parts += ["<h2>Events</h2>", _events_table(events)]
     return _page(f"cosim run: {summary.get('scenario')} seed {summary.get('seed')}",
@@ -396,6 +400,79 @@ def _ttc_series(rows: pa.Table, neighbours: pa.Table, car: str, body: Outline
     smallest = np.full(len(times), np.inf)
     np.minimum.at(smallest, np.searchsorted(times, samples.users.t), samples.ttc)
     return times, smallest
+
+
+INCIDENT_CROPS_MAX = 24
+"""Incidents shown with a map of where they happened (the first ones; the rest listed)."""
+CROP_M = 50.0
+"""Width of an incident's map [m]."""
+
+
+def incidents_section(run_dir: Path, table: pa.Table, events: Sequence[dict[str, Any]],
+                      cars: Sequence[str]) -> str:
+    """The run's incidents (`cosim.results.incidents`), one row each (up to
+    `EVENT_ROWS_MAX`): when, which cybercar, what, where, a map of the place for the first
+    `INCIDENT_CROPS_MAX`, and the command that makes a 10 s clip around it; each row has an
+    anchor (``#incident-N``)."""
+    found = run_incidents(table, events, cars)
+    if not found:
+        return "<p>No incidents: no collision, conflict, emergency stop or degraded mode.</p>"
+    network = recorded_network(run_dir)
+    tracks = {car: cybercar_rows(table, car) for car in cars}
+    head = ["#", "t (s)", "cybercar", "incident", "x, y (m)", "what happened", "where",
+            "clip"]
+    cells = "".join(f'<th class="text">{_esc(h)}</th>' for h in head)
+    rows = []
+    for k, incident in enumerate(found[:EVENT_ROWS_MAX], start=1):
+        where = ("&ndash;" if incident.x_m is None or incident.y_m is None
+                 else f"{incident.x_m:.1f}, {incident.y_m:.1f}")
+        crop = ""
+        if k <= INCIDENT_CROPS_MAX and incident.x_m is not None:
+            crop = _inline_png(_crop_figure(network, tracks[incident.cybercar], incident),
+                               f"incident {k}")
+        clip = (f"<code>cosim replay {_esc(run_dir)} --at {incident.t_s:.1f} --cybercar "
+                f"{_esc(incident.cybercar)} --out incident-{k}.gif</code>")
+        row = [str(k), f"{incident.t_s:.1f}", _esc(incident.cybercar), _esc(incident.kind),
+               where, _esc(incident.description), crop, clip]
+        rows.append(f'<tr id="incident-{k}">' + "".join(
+            f'<td class="text">{c}</td>' for c in row) + "</tr>")
+    more = len(found) - EVENT_ROWS_MAX
+    note = (f'<p class="note">{more} more incidents not listed.</p>' if more > 0 else "")
+    counts = ", ".join(f"{n} {kind}" for kind, n in sorted(
+        {i.kind: sum(j.kind == i.kind for j in found) for i in found}.items()))
+    return (f"<p>{len(found)} incidents: {_esc(counts)}.</p><table><tr>{cells}</tr>"
+            + "".join(rows) + "</table>" + note)
+
+
+def _crop_figure(network: RoadNetwork | None, rows: pa.Table, incident: Incident) -> Figure:
+    """A small map of the place of an incident: the streets, the cybercar's track 15 s
+    either side, and where it was."""
+    figure = _figure(2.4, 2.4)
+    ax = figure.add_axes((0.0, 0.0, 1.0, 1.0))
+    if network is not None:
+        draw_network(ax, network, legend=False)
+    t = rows["t"].to_numpy()
+    near = (t >= incident.t_s - 15.0) & (t <= incident.t_s + 15.0)
+    ax.plot(rows["x"].to_numpy()[near], rows["y"].to_numpy()[near], color="#1f77b4", lw=1.2)
+    marker = {"collision": "X", "conflict": "^", "emergency stop": "v"}.get(incident.kind,
+                                                                            "D")
+    assert incident.x_m is not None and incident.y_m is not None
+    x, y = incident.x_m, incident.y_m
+    ax.plot(x, y, marker=marker, ms=9, mfc="#d7191c", mec="black", ls="")
+    half = 0.5 * CROP_M
+    ax.set_xlim(x - half, x + half)
+    ax.set_ylim(y - half, y + half)
+    ax.set_aspect("equal")
+    ax.set_xticks([])
+    ax.set_yticks([])
+    return figure
+
+
+def _inline_png(figure: Figure, alt: str) -> str:
+    buffer = io.BytesIO()
+    figure.savefig(buffer, format="png", dpi=90)
+    data = base64.b64encode(buffer.getvalue()).decode("ascii")
+    return f'<img alt="{_esc(alt)}" src="data:image/png;base64,{data}">'
 
 
 def collisions_table(events: Sequence[dict[str, Any]], cars: Sequence[str]) -> str:
