@@ -12,7 +12,7 @@ from cosim.prepare import prepare
 from cosim.scenario import load_scenario
 from cosim.simulation import TTC_RADIUS_M, run_scenario, sensing_radii
 from cosim.world.vehicle import sensor_reach_m
-from tests.conftest import SCENARIOS, TINY_NET
+from tests.conftest import SCENARIOS, write_tiny_scenario
 
 CPLA = SCENARIOS / "anticollision" / "cpla.yaml"
 
@@ -72,18 +72,9 @@ def test_a_bus_longer_than_any_before_widens_the_vehicles_radius(tmp_path: Path)
     # a 15 m bus comes up behind a standing cybercar: it is read from 20.6 m + its 15.2 m
     # (its rear can be in the scanner's view then), not from 30 m
     (tmp_path / "bus.rou.xml").write_text(BUS_ROUTES)
-    scenario_file = tmp_path / "bus.yaml"
-    scenario_file.write_text(f"""\
-name: bus
-network: {TINY_NET}
-poles: {TINY_NET.parent / "poles.geojson"}
-duration_s: 20
-demand: {{route_files: [bus.rou.xml]}}
-cybercars:
-  - id: cc0
-    route: {{edges: [c2e, e2x]}}
-    depart_s: 2
-""")
+    scenario_file = write_tiny_scenario(tmp_path, duration_s=20,
+                                        demand="route_files: [bus.rou.xml]",
+                                        cybercars=(("cc0", "{edges: [c2e, e2x]}", 2),))
     scenario = load_scenario(scenario_file)
     run_scenario(scenario, tmp_path / "run")
     body = prepare(scenario).cybercars[0].body
