@@ -15,7 +15,7 @@ from cosim import cli, sweep
 from cosim.results.report import write_report
 from cosim.scenario import load_scenario
 from cosim.simulation import run_scenario
-from tests.conftest import write_tiny_scenario
+from tests.conftest import SCENARIOS, write_tiny_scenario
 
 CHROMIUM = shutil.which("chromium")
 
@@ -208,3 +208,32 @@ def test_every_incident_is_listed_where_and_when_it_happened(run_dir: Path,
     # the emergency stops counted in the summary are the ones listed
     stops = sum(c["safety"]["emergency_stops"] for c in summary["cybercars"].values())
     assert sum(i.kind == "emergency stop" for i in found) == stops
+
+
+def test_a_scripted_actor_says_how_close_the_cybercar_came_and_whether_it_stopped(
+        tmp_path: Path) -> None:
+    from cosim.results.incidents import run_incidents
+    from cosim.results.plots import body_outlines
+    from cosim.results.records import read_events
+    from cosim.results.writer import read_table
+
+    # cpla: an adult walks ahead along the lane; the only pedestrian of the run
+    scenario = load_scenario(SCENARIOS / "anticollision" / "cpla.yaml", {"duration_s": 40.0})
+    run = tmp_path / "cpla"
+    run_scenario(scenario, run)
+    summary = json.loads((run / "summary.json").read_text())
+    found = run_incidents(read_table(run / "trajectories.parquet"), read_events(run),
+                          ["cc0"], read_table(run / "neighbours.parquet"),
+                          body_outlines(run))
+    actor = [i for i in found if i.kind == "scripted actor"]
+    assert len(actor) == 1
+    closest = summary["cybercars"]["cc0"]["safety"]["min_distance_pedestrian_m"]
+    match = re.search(r"closest approach (\d+\.\d+) m at (\d+\.\d+) s; cc0 (.*)$",
+                      actor[0].description)
+    assert match is not None, actor[0].description
+    assert float(match.group(1)) == pytest.approx(closest, abs=0.005)
+    # it follows the walker at walking pace: once moving off, it never stands again
+    rows = read_table(run / "trajectories.parquet").to_pandas()
+    moving = rows[rows.t > rows.t[rows.speed > 0.5].min()]
+    assert moving.speed.min() > 0.1
+    assert match.group(3) == "did not stop for it"

@@ -12,9 +12,11 @@ from typing import Any
 import numpy as np
 import pyarrow as pa
 
+from cosim.footprints import Outline, footprint_gaps
 from cosim.metrics.collisions import classify
 from cosim.metrics.safety import STANDING_MPS, emergency_stop_episodes
 from cosim.metrics.tracking import cybercar_rows
+from cosim.metrics.truth import EgoTrack, as_neighbour_arrays
 
 
 @dataclass(frozen=True)
@@ -39,9 +41,12 @@ class Incident:
 
 
 def run_incidents(table: pa.Table, events: Sequence[Mapping[str, Any]],
-                  cars: Sequence[str]) -> list[Incident]:
+                  cars: Sequence[str], neighbours: pa.Table | None = None,
+                  bodies: Mapping[str, Outline] | None = None) -> list[Incident]:
     """The incidents of a run in time order (then by cybercar), from its trajectories and
-    its events (conflicts included)."""
+    its events (conflicts included); with the road users around the cybercars and their
+    bodies, a scripted actor's incident says how close the cybercar came to it and whether
+    it stopped for it (`actor_outcome`)."""
     tracks = {}
     for car in cars:
         rows = cybercar_rows(table, car)
@@ -72,8 +77,12 @@ def run_incidents(table: pa.Table, events: Sequence[Mapping[str, Any]],
             add(float(event["t"]), car, "stall" if stall else "degraded",
                 _degraded_text(car, reason, event.get("speed_limit_mps")))
         elif kind == "actor_start":
-            add(float(event["t"]), car, "scripted actor",
-                f"scripted actor {event.get('actor')} starts (its trigger on {car} fired)")
+            actor, start = str(event.get("actor")), float(event["t"])
+            text = f"scripted actor {actor} starts (its trigger on {car} fired)"
+            if neighbours is not None and bodies is not None and car in bodies:
+                text += actor_outcome(cybercar_rows(table, car), neighbours, car, actor,
+                                      bodies[car], start)
+            add(start, car, "scripted actor", text)
     for car, (t, _, _, speed) in tracks.items():
         for start, _, v0, peak in emergency_stop_episodes(t, speed):
             add(start, car, "emergency stop",
@@ -111,3 +120,31 @@ def _degraded_text(car: str, reason: str, limit: Any) -> str:
     keeps = ("and stops" if not isinstance(limit, int | float) or limit <= 0.0
              else f"and slows to {float(limit):.1f} m/s")
     return f"{car} enters degraded mode ({reason}) {keeps}"
+
+
+STOPPED_FOR_M = 10.0
+"""A cybercar that comes to a stop with the actor this near has stopped for it [m]."""
+
+
+def actor_outcome(rows: pa.Table, neighbours: pa.Table, car: str, actor: str, body: Outline,
+                  start_s: float) -> str:
+    """What came of a scripted actor from `start_s` on: the cybercar's closest approach to
+    it (footprint to footprint) and when, and whether it stopped for it (came to a stand
+    with the actor within `STOPPED_FOR_M`) and how far short; as the end of a sentence."""
+    users = as_neighbour_arrays(neighbours, car)
+    keep = np.flatnonzero((users.other == actor) & (users.t >= start_s - 1e-9))
+    if not len(keep) or rows.num_rows < 2:
+        return "; the cybercar never had it in its surroundings"
+    theirs = users.take(keep)
+    t = theirs.t
+    track = EgoTrack(rows["t"].to_numpy(), rows["x"].to_numpy(), rows["y"].to_numpy(),
+                     rows["heading"].to_numpy(), rows["speed"].to_numpy(), body)
+    at = track.sample(t)
+    gaps = footprint_gaps(at.footprints(), theirs.footprints)
+    k = int(np.argmin(gaps))
+    text = f"; closest approach {gaps[k]:.2f} m at {t[k]:.1f} s"
+    stood = np.flatnonzero((at.speed < STANDING_MPS) & (gaps <= STOPPED_FOR_M))
+    if len(stood):
+        j = int(stood[0])
+        return text + f"; {car} stopped {gaps[j]:.2f} m short of it at {t[j]:.1f} s"
+    return text + f"; {car} did not stop for it"

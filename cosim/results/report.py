@@ -178,7 +178,8 @@ def _run_page(run_dir: Path) -> str:
                   _image(_error_figure(rows, car), f"{car} localisation errors"),
                   _image(_safety_figure(rows, neighbours, car, bodies[car],
                                         degraded_spans(events, car)), f"{car} safety")]
-    parts += ["<h2>Incidents</h2>", incidents_section(run_dir, table, events, cars)]
+    parts += ["<h2>Incidents</h2>", incidents_section(run_dir, table, events, cars,
+                                                     neighbours, bodies)]
     parts += ["<h2>Collisions</h2>", collisions_table(events, cars)]
     parts += ["<h2>Events</h2>", _events_table(events)]
     return _page(f"cosim run: {summary.get('scenario')} seed {summary.get('seed')}",
@@ -402,6 +403,7 @@ def _ttc_series(rows: pa.Table, neighbours: pa.Table, car: str, body: Outline
     return times, smallest
 
 
+_NOUNS = {"degraded": "degraded-mode episode"}
 INCIDENT_CROPS_MAX = 24
 """Incidents shown with a map of where they happened (the first ones; the rest listed)."""
 CROP_M = 50.0
@@ -409,12 +411,13 @@ CROP_M = 50.0
 
 
 def incidents_section(run_dir: Path, table: pa.Table, events: Sequence[dict[str, Any]],
-                      cars: Sequence[str]) -> str:
+                      cars: Sequence[str], neighbours: pa.Table | None = None,
+                      bodies: dict[str, Outline] | None = None) -> str:
     """The run's incidents (`cosim.results.incidents`), one row each (up to
     `EVENT_ROWS_MAX`): when, which cybercar, what, where, a map of the place for the first
     `INCIDENT_CROPS_MAX`, and the command that makes a 10 s clip around it; each row has an
     anchor (``#incident-N``)."""
-    found = run_incidents(table, events, cars)
+    found = run_incidents(table, events, cars, neighbours, bodies)
     if not found:
         return "<p>No incidents: no collision, conflict, emergency stop or degraded mode.</p>"
     network = recorded_network(run_dir)
@@ -438,9 +441,11 @@ def incidents_section(run_dir: Path, table: pa.Table, events: Sequence[dict[str,
             f'<td class="text">{c}</td>' for c in row) + "</tr>")
     more = len(found) - EVENT_ROWS_MAX
     note = (f'<p class="note">{more} more incidents not listed.</p>' if more > 0 else "")
-    counts = ", ".join(f"{n} {kind}" for kind, n in sorted(
-        {i.kind: sum(j.kind == i.kind for j in found) for i in found}.items()))
-    return (f"<p>{len(found)} incidents: {_esc(counts)}.</p><table><tr>{cells}</tr>"
+    tally = {i.kind: sum(j.kind == i.kind for j in found) for i in found}
+    counts = ", ".join(f"{n} {_NOUNS.get(kind, kind)}{'s' if n > 1 else ''}"
+                       for kind, n in sorted(tally.items()))
+    return (f"<p>{len(found)} incident{'s' if len(found) > 1 else ''}: {_esc(counts)}.</p>"
+            f"<table><tr>{cells}</tr>"
             + "".join(rows) + "</table>" + note)
 
 
