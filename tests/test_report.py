@@ -237,3 +237,27 @@ def test_a_scripted_actor_says_how_close_the_cybercar_came_and_whether_it_stoppe
     moving = rows[rows.t > rows.t[rows.speed > 0.5].min()]
     assert moving.speed.min() > 0.1
     assert match.group(3) == "did not stop for it"
+
+
+def test_sumos_own_collisions_are_read_from_its_log_once_each() -> None:
+    from cosim.results.report import sumo_collisions
+
+    log = "\n".join([
+        "Warning: Vehicle 'car46' collision with person 'ped260', lane=':Grenets_3_0', "
+        "time=704.30, stage=events.",
+        "Warning: Vehicle 'car373'; junction collision with vehicle 'car299', "
+        "lane=':Tannerie_0_0', gap=-1.00, time=394.70, stage=move.",
+        "Warning: Vehicle 'car373'; junction collision with vehicle 'car299', "
+        "lane=':Tannerie_0_0', gap=-1.00, time=395.20, stage=move.",
+        "Warning: Collision of person 'ped364' and person 'ped849', "
+        "lane='rue_des_Lisses_1_0', time=440.50.",
+        "Warning: Vehicle 'cc0' collision with person 'ped1', lane='a_0', time=10.00, "
+        "stage=events.",
+        "Warning: Vehicle 'car373'; junction collision with vehicle 'car299', "
+        "lane=':Tannerie_0_0', gap=-1.00, time=420.00, stage=move.",
+        "Warning: Teleporting vehicle 'car9'; waited too long (jam), lane='b_0', time=3.0."])
+    assert sumo_collisions(log, ours={"cc0"}) == [
+        (394.7, "car373", "vehicle", "car299", ":Tannerie_0_0"),  # 395.2: the same one
+        (420.0, "car373", "vehicle", "car299", ":Tannerie_0_0"),  # later: another
+        (440.5, "ped364", "person", "ped849", "rue_des_Lisses_1_0"),
+        (704.3, "car46", "person", "ped260", ":Grenets_3_0")]

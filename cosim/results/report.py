@@ -18,6 +18,7 @@ import base64
 import csv
 import html
 import io
+import re
 from collections.abc import Iterable, Sequence
 from pathlib import Path
 from typing import Any
@@ -181,6 +182,9 @@ def _run_page(run_dir: Path) -> str:
     parts += ["<h2>Incidents</h2>", incidents_section(run_dir, table, events, cars,
                                                      neighbours, bodies)]
     parts += ["<h2>Collisions</h2>", collisions_table(events, cars)]
+    actors = {str(e.get("actor")) for e in events if e.get("type") == "actor_start"}
+    parts += ["<h2>SUMO's own collisions</h2>", sumo_collisions_table(run_dir,
+                                                                      {*cars, *actors})]
     parts += ["<h2>Events</h2>", _events_table(events)]
     return _page(f"cosim run: {summary.get('scenario')} seed {summary.get('seed')}",
                  "".join(parts))
@@ -478,6 +482,58 @@ def _inline_png(figure: Figure, alt: str) -> str:
     figure.savefig(buffer, format="png", dpi=90)
     data = base64.b64encode(buffer.getvalue()).decode("ascii")
     return f'<img alt="{_esc(alt)}" src="data:image/png;base64,{data}">'
+
+
+_SUMO_COLLISION = re.compile(
+    r"Warning: (?:(?:Vehicle|Person) '(?P<who>[^']+)';? (?:junction )?collision with "
+    r"(?P<kind>vehicle|person) '(?P<other>[^']+)'|Collision of (?:vehicle|person) "
+    r"'(?P<who2>[^']+)' and (?P<kind2>vehicle|person) '(?P<other2>[^']+)')"
+    r"[^\n]*?lane='(?P<lane>[^']*)'[^\n]*?time=(?P<t>[0-9]+(?:\.[0-9]+)?)")
+"""SUMO's warnings of a collision (``--collision.action warn``), in the forms SUMO 1.28
+writes: a vehicle's (on a lane or in a junction) and two persons'."""
+_STRETCH_S = 1.0
+"""Warnings of one pair less than this apart [s] are one collision going on."""
+
+
+def sumo_collisions(log: str, ours: Iterable[str] = ()) -> list[tuple[float, str, str, str,
+                                                                        str]]:
+    """The collisions SUMO warned of in its log among its own road users (`ours`, the
+    cybercars and scripted actors, left out): (time, one, the other's kind, the other,
+    lane), the first warning of each, in time order."""
+    skip = set(ours)
+    last: dict[frozenset[str], float] = {}
+    out = []
+    for m in _SUMO_COLLISION.finditer(log):
+        who, kind, other = ((m["who"], m["kind"], m["other"]) if m["who"] else
+                            (m["who2"], m["kind2"], m["other2"]))
+        if who in skip or other in skip:
+            continue
+        t, pair = float(m["t"]), frozenset((who, other))
+        before = last.get(pair)
+        last[pair] = t
+        if before is not None and t - before < _STRETCH_S:
+            continue
+        out.append((t, who, kind, other, m["lane"]))
+    return sorted(out)
+
+
+def sumo_collisions_table(run_dir: Path, ours: Iterable[str] = ()) -> str:
+    """SUMO's own collisions (`sumo_collisions` of sumo.log), so that a reader need not
+    find them in the log: between its road users, never a cybercar or a scripted actor
+    (`ours`: their contacts cosim measures on the true footprints, above)."""
+    log = run_dir / "sumo.log"
+    found = sumo_collisions(log.read_text(encoding="utf-8", errors="replace"), ours) \
+        if log.is_file() else []
+    if not found:
+        return "<p>None in sumo.log.</p>"
+    rows = [[_fmt(t, 1), _esc(who), _esc(kind), _esc(other), _esc(lane)]
+            for t, who, kind, other, lane in found[:EVENT_ROWS_MAX]]
+    return (f"<p>SUMO warned in sumo.log of {len(found)} overlaps among its own road users "
+            "(the first warning of each pair, warnings less than 1 s apart being one); the "
+            "cybercars' contacts are measured on their true footprints, above. A collision "
+            "does not stop SUMO's run: the two road users go on. (The run's table counts "
+            "those SUMO reports to TraCI, a pair once per unbroken stretch of steps.)</p>"
+            + _table(["t (s)", "road user", "with a", "other", "lane"], rows, text_columns=5))
 
 
 def collisions_table(events: Sequence[dict[str, Any]], cars: Sequence[str]) -> str:
