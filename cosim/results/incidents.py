@@ -100,7 +100,7 @@ def _collision_text(event: Mapping[str, Any]) -> str:
     moving = (f"moving at {_speed_of(speed)}" if isinstance(speed, int | float)
               and speed >= STANDING_MPS else "standing")
     return (f"{car}, {moving}, touched {kind} {other} ({_speed_of(event.get('other_speed_mps'))})"
-            f": {classify(dict(event)).replace('_', ' ')}")
+            f": {classify(event).replace('_', ' ')}")
 
 
 def _conflict_text(event: Mapping[str, Any]) -> str:

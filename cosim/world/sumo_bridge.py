@@ -165,7 +165,8 @@ class SumoBridge:
         centre), among every vehicle SUMO has inserted so far: its length and half width
         combined [m] (see `step`)."""
         self.largest_person_m = 0.0
-        """The radius of the largest person SUMO has inserted so far [m] (see `step`)."""
+        """The largest radius of the pedestrian types SUMO has loaded so far [m] (see
+        `step`: SUMO does not list every person it inserts, its types it does)."""
 
     # ------------------------------------------------------------------ lifecycle
 
