@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import argparse
 import json
-from collections.abc import Iterator, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
@@ -29,6 +29,8 @@ from poles_gis.network import DEFAULT_VCLASS, Network, read_network
 from poles_gis.pole import Pole
 
 if TYPE_CHECKING:  # the command line imports this module: matplotlib only when it draws
+    from matplotlib.axes import Axes
+
     from poles_gis.coverage import CoverageReport
 
 _OPTIONS = {"vclass": "--vclass", "spacing_m": "--spacing", "offset_m": "--offset",
@@ -193,6 +195,15 @@ def _report_json(report: CoverageReport, routes: list[dict[str, Any]] | None
     }
 
 
+def _streets(net_file: Path) -> Callable[[Axes], object]:
+    """Draws the network's lanes as filled polygons (the maps' renderer)."""
+    from cosim.results.network_map import draw_network
+    from cosim.world.network import load_network
+
+    network = load_network(net_file)
+    return lambda axes: draw_network(axes, network, legend=False)
+
+
 def _coverage(args: argparse.Namespace, console: Console) -> int:
     from poles_gis.coverage import coverage, plot_coverage
 
@@ -206,7 +217,8 @@ def _coverage(args: argparse.Namespace, console: Console) -> int:
         route_rows = (_route_rows(routes, poles, args.range_m, args.fov)
                       if routes is not None else None)
         if args.plot is not None:
-            plot_coverage(net, poles, report, check_output_file(args.plot, "--plot"))
+            plot_coverage(net, poles, report, check_output_file(args.plot, "--plot"),
+                          streets=_streets(args.net))
     if args.json:
         console.print_json(json.dumps(_report_json(report, route_rows)))
         return 0

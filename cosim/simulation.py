@@ -232,8 +232,15 @@ class Simulation:
     def __init__(self, scenario: Scenario, run_dir: Path, *, source: Path | None = None,
                  progress: ProgressCallback | None = None,
                  phase: PhaseCallback | None = None, gui: GuiOptions | None = None,
-                 prepared: PreparedRun | None = None) -> None:
+                 prepared: PreparedRun | None = None, sumo_args: Sequence[str] = ()
+                 ) -> None:
         """Prepare the run (`cosim.prepare`, unless `prepared` is given for `scenario`).
+
+        `sumo_args` are more options for SUMO, for what observes the traffic without
+        changing it: an output device such as SUMO's surrogate safety measures
+        (``--device.ssm.probability 1 --device.ssm.file ssm.xml``,
+        `benchmarks/ssm_comparison.py`). An option that changes the traffic changes the
+        run without the summary saying so.
 
         Raises:
             InputError: what `prepare` finds wrong with the scenario.
@@ -251,6 +258,7 @@ class Simulation:
                      for spec, car in zip(scenario.cybercars, run.cybercars, strict=True)]
         self.actors = ScriptedActors(run.actors)
         self.gui = gui
+        self.sumo_args = tuple(sumo_args)
         self.bridge = SumoBridge(GuiLaunch(gui.delay_ms, gui.window) if gui is not None
                                  else None)
         self.sites = SumoSites(self.bridge, run.network)
@@ -383,7 +391,8 @@ class Simulation:
         self.bridge.start(scenario.network, routes, step_length_s=scenario.step_length_s,
                           seed=scenario.seed, log_file=sumo_log,
                           extra_args=("--pedestrian.striping.jamtime",
-                                      repr(scenario.demand.pedestrian_jam_time_s)))
+                                      repr(scenario.demand.pedestrian_jam_time_s),
+                                      *self.sumo_args))
         self.actors.insert(self.bridge, self.prepared.network)
         self.observers = [DegradedWatch(self.log)]
         if self.gui is not None:

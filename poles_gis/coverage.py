@@ -21,17 +21,20 @@ from __future__ import annotations
 
 import math
 import os
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 import shapely
 import shapely.ops
+from matplotlib.artist import Artist
+from matplotlib.axes import Axes
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.collections import LineCollection
 from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
+from matplotlib.patches import Patch
 from numpy.typing import NDArray
 
 from poles_gis.database import PoleDatabase
@@ -267,21 +270,35 @@ def plot_coverage(
     poles: PoleDatabase | Sequence[Pole],
     report: CoverageReport,
     path_png: Path | str,
+    streets: Callable[[Axes], object] | None = None,
 ) -> None:
-    """Draw `report` to a PNG: every lane in light grey, covered stretches green, uncovered
-    red, poles as dots; equal aspect, net coordinates in metres; title with the totals."""
+    """Draw `report` to a PNG: covered stretches green, uncovered red, poles as dots, over
+    the streets; equal aspect, net coordinates in metres; title with the totals.
+
+    Args:
+        streets: draws the streets underneath on the axes it is given (``cosim poles
+            coverage`` passes the lanes as filled polygons, `cosim.results.network_map`);
+            None: every lane's centre line in light grey.
+    """
     figure = Figure(figsize=_figure_size(net.bounds), dpi=150)
     FigureCanvasAgg(figure)
     axes = figure.add_subplot()
-    every_lane = [lane_shape(lane) for edge in net.sumo.getEdges() for lane in edge.getLanes()]
-    axes.add_collection(LineCollection(every_lane, colors="#d9d9d9", linewidths=0.6, zorder=1))
+    if streets is not None:
+        streets(axes)
+        lanes_handle: Artist = Patch(facecolor="#b3b3b3", label="streets")
+    else:
+        every_lane = [lane_shape(lane) for edge in net.sumo.getEdges()
+                      for lane in edge.getLanes()]
+        axes.add_collection(LineCollection(every_lane, colors="#d9d9d9", linewidths=0.6,
+                                           zorder=1))
+        lanes_handle = Line2D([], [], color="#d9d9d9", label="lanes")
     covered, uncovered = _stretch_lines(net, report)
     axes.add_collection(LineCollection(uncovered, colors="#d62728", linewidths=1.2, zorder=2))
     axes.add_collection(LineCollection(covered, colors="#2ca02c", linewidths=1.6, zorder=3))
     xy = _pole_xy(poles)
     axes.scatter(xy[:, 0], xy[:, 1], s=4, c="black", zorder=4)
     axes.legend(handles=[
-        Line2D([], [], color="#d9d9d9", label="lanes"),
+        lanes_handle,
         Line2D([], [], color="#2ca02c", label=f"covered ({report.covered_length_m:.0f} m)"),
         Line2D([], [], color="#d62728",
                label=f"uncovered ({report.total_length_m - report.covered_length_m:.0f} m)"),

@@ -242,3 +242,21 @@ def test_the_scaling_plot_is_drawn_again_from_its_results(tmp_path: Path) -> Non
     bad = _bench("scaling.py", "--replot", "--out", str(results))
     assert bad.returncode == 2
     assert bad.stderr.count("\n") == 1 and "scaling.json" in bad.stderr
+
+
+@pytest.mark.slow
+def test_the_ssm_comparison_agrees_with_sumo_where_one_follows_another(tmp_path: Path) -> None:
+    # a real city's centre (Kotka, OpenStreetMap) in heavy traffic, for four minutes
+    out = tmp_path / "ssm.json"
+    done = _bench("ssm_comparison.py", str(ROOT / "networks" / "kotka" / "kotka.yaml"),
+                  "--set", "demand.vehicles_per_hour=1500", "--set", "duration_s=240",
+                  "--out", str(out))
+    assert done.returncode == 0, done.stdout + done.stderr
+    result = json.loads(out.read_text())
+    totals = result["totals"]
+    assert totals["pairs_below_3s"]["sumo"] >= 1
+    # at the steps SUMO rates below 3 s, both of cosim's TTCs are within 0.05 s of it
+    assert totals["straight_steps_sumo_below_3s"] > totals["straight_steps_none"]
+    assert totals["straight_step_diff_median_s"] < 0.05
+    assert totals["curved_step_diff_median_s"] < 0.05
+    assert "pair" in done.stdout and "SUMO (SSM)" in done.stdout

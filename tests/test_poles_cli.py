@@ -104,6 +104,18 @@ def test_coverage_of_the_demo_routes_with_a_map(tmp_path: Path) -> None:
     assert "cc0" in done.stdout
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert not list(png.parent.glob("*.tmp"))
+    # drawn over the streets of the run maps: the town, its roads and sidewalks
+    from PIL import Image
+
+    from cosim.results.network_map import BACKGROUND, LANE_COLOURS
+
+    with Image.open(png) as picture:
+        pixels = np.asarray(picture.convert("RGB")).reshape(-1, 3)
+    colours, counts = np.unique(pixels, axis=0, return_counts=True)
+    share = {"#" + "".join(f"{v:02x}" for v in c): n / len(pixels)
+             for c, n in zip(colours, counts, strict=True)}
+    assert share.get(BACKGROUND, 0.0) > 0.2
+    assert share.get(LANE_COLOURS["sidewalk"], 0.0) > 0.005
 
 
 @pytest.mark.parametrize(("args", "expected"), [

@@ -154,13 +154,15 @@ def test_the_page_opens_with_the_safety_headline_of_each_cybercar(run_dir: Path,
         safety = block["safety"]
         assert cells[0] == car
         for k, key in enumerate(("min_distance_pedestrian_m", "min_distance_vehicle_m",
-                                 "min_ttc_pedestrian_s", "min_ttc_vehicle_s"), start=1):
+                                 "min_ttc_pedestrian_s", "min_ttc_vehicle_s",
+                                 "min_ttc_curved_pedestrian_s", "min_ttc_curved_vehicle_s"),
+                             start=1):
             value = safety[key]
             assert cells[k] == (f"{value:.2f}" if value is not None else "none"), key
         moving = safety["conflicts_ttc_below_1_5s"] - safety["conflicts_standing"]
-        assert cells[7] == f"{moving} / {safety['conflicts_standing']}"
-        assert cells[10] == f"{safety['time_stopped_after_calibration_s']:.1f}"
-        assert cells[11] == ("arrived" if block["completed"] else block["stop_reason"])
+        assert cells[9] == f"{moving} / {safety['conflicts_standing']}"
+        assert cells[12] == f"{safety['time_stopped_after_calibration_s']:.1f}"
+        assert cells[13] == ("arrived" if block["completed"] else block["stop_reason"])
 
 
 @pytest.mark.skipif(CHROMIUM is None, reason="needs Debian's chromium (apt install chromium)")

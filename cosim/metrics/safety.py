@@ -10,7 +10,8 @@ geometry of `cosim.footprints` that the distances here use too).
 Metrics:
 
 - footprint-to-footprint minimum distances (`minimum_distances`);
-- time to collision, its conflict episodes and the run's minimum (`cosim.metrics.ttc`);
+- time to collision, its conflict episodes and the run's minimum (`cosim.metrics.ttc`),
+  and the least along curved paths beside it (`cosim.metrics.ttc_curved`);
 - post-encroachment times where paths cross (`cosim.metrics.encroachment`);
 - what each collision was, counted by class (`cosim.metrics.collisions`);
 - emergency braking episodes (`emergency_stops`) and time at standstill (`time_stopped_s`);
@@ -34,6 +35,7 @@ from cosim.metrics.collisions import at_fault, class_counts
 from cosim.metrics.encroachment import post_encroachment_times
 from cosim.metrics.truth import EgoTrack, as_neighbour_arrays, within_track
 from cosim.metrics.ttc import conflicts, min_ttc_s, ttc_samples
+from cosim.metrics.ttc_curved import curved_ttc_samples
 
 
 def minimum_distances(ego: EgoTrack, neighbours: object) -> tuple[float | None, float | None]:
@@ -171,7 +173,8 @@ def time_stopped_s(t: ArrayLike, speed: ArrayLike, below_mps: float = STANDING_M
 
 SAFETY_KEYS = ("collisions", "collisions_at_fault", "collisions_by_class",
                "min_distance_pedestrian_m", "min_distance_vehicle_m", "min_ttc_s",
-               "min_ttc_pedestrian_s", "min_ttc_vehicle_s", "conflicts_ttc_below_1_5s",
+               "min_ttc_pedestrian_s", "min_ttc_vehicle_s", "min_ttc_curved_pedestrian_s",
+               "min_ttc_curved_vehicle_s", "conflicts_ttc_below_1_5s",
                "conflicts_standing", "post_encroachment_time_min_s",
                "post_encroachment_time_pedestrian_min_s",
                "post_encroachment_time_vehicle_min_s", "emergency_stops", "time_stopped_s",
@@ -236,6 +239,7 @@ def safety_metrics(ego: EgoTrack, neighbours: object, contacts: Iterable[Mapping
     users = as_neighbour_arrays(neighbours)
     ped, veh = minimum_distances(trip, users)
     samples = ttc_samples(trip, users, horizon_s)
+    curved = curved_ttc_samples(trip, users, horizon_s).ttc
     pets = post_encroachment_times(trip, users)
     episodes = conflicts(trip, users, ttc_threshold_s, samples=samples)
     distance = float(np.sum(np.diff(trip.t) * 0.5 * (trip.speed[:-1] + trip.speed[1:])))
@@ -252,6 +256,8 @@ def safety_metrics(ego: EgoTrack, neighbours: object, contacts: Iterable[Mapping
         "min_ttc_s": _json_float(min_ttc_s(trip, users, horizon_s, samples)),
         "min_ttc_pedestrian_s": least(samples.ttc[finite & walking].tolist()),
         "min_ttc_vehicle_s": least(samples.ttc[finite & ~walking].tolist()),
+        "min_ttc_curved_pedestrian_s": least(curved[np.isfinite(curved) & walking].tolist()),
+        "min_ttc_curved_vehicle_s": least(curved[np.isfinite(curved) & ~walking].tolist()),
         "conflicts_ttc_below_1_5s": len(episodes),
         "conflicts_standing": sum(c.cybercar_speed_mps < STANDING_MPS for c in episodes),
         "post_encroachment_time_min_s": least(e.pet_s for e in pets),

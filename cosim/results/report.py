@@ -234,6 +234,8 @@ _SAFETY_COLUMNS = (
     ("closest vehicle m", "min_distance_vehicle_m", 2),
     ("least TTC pedestrians s", "min_ttc_pedestrian_s", 2),
     ("least TTC vehicles s", "min_ttc_vehicle_s", 2),
+    ("least TTC pedestrians, curved s", "min_ttc_curved_pedestrian_s", 2),
+    ("least TTC vehicles, curved s", "min_ttc_curved_vehicle_s", 2),
     ("least PET pedestrians s", "post_encroachment_time_pedestrian_min_s", 2),
     ("least PET vehicles s", "post_encroachment_time_vehicle_min_s", 2),
 )
@@ -271,8 +273,10 @@ def safety_table(summary: dict[str, Any]) -> str:
         row.append("arrived" if block.get("completed") else
                    f'<span class="bad">{_esc(reason or "did not arrive")}</span>')
         rows.append(row)
-    note = ("<p>Closest: footprint to footprint. TTC: both keeping their velocity; PET: at "
-            "the crossings of the two paths; a conflict is a stretch of TTC below 1.5 s, "
+    note = ("<p>Closest: footprint to footprint. TTC: both keeping their velocity; curved: "
+            "the vehicles, the cybercar among them, keeping their yaw rates too (for a "
+            "quarter turn at most); PET: at the crossings of the two paths; a conflict is a "
+            "stretch of (straight-line) TTC below 1.5 s, "
             "standing when the cybercar stood (below 0.1 m/s). Time stopped leaves out the "
             "calibration standstill at the departure. Under 0.5 m in red.</p>")
     return _table(header, rows) + note

@@ -77,6 +77,11 @@ class SafetySummary:
     """With any road user: the least of the next two."""
     min_ttc_pedestrian_s: float | None = field(metadata=metric("s", "min"))
     min_ttc_vehicle_s: float | None = field(metadata=metric("s", "min"))
+    min_ttc_curved_pedestrian_s: float | None = field(metadata=metric("s", "min"))
+    """The TTC along curved paths (`cosim.metrics.ttc_curved`: the vehicles keep their yaw
+    rates), with pedestrians; None in a run of an older version."""
+    min_ttc_curved_vehicle_s: float | None = field(metadata=metric("s", "min"))
+    """The same with vehicles."""
     conflicts_ttc_below_1_5s: int = field(metadata=metric("count", "sum"))
     conflicts_standing: int = field(metadata=metric("count", "sum"))
     """Of those conflicts, the ones the cybercar met standing (a road user coming at it)."""

@@ -60,6 +60,7 @@ SUMMARY_FIRST = (
     "safety.min_distance_vehicle_m",
     "safety.min_ttc_pedestrian_s",
     "safety.min_ttc_vehicle_s",
+    "safety.min_ttc_curved_vehicle_s",
     "safety.conflicts_ttc_below_1_5s",
     "safety.conflicts_standing",
     "safety.emergency_stops",

@@ -4,7 +4,10 @@ The path is a list of poses (x, y, psi) every `spacing_m` along the lanes the cy
 drive, junction internal lanes included, with the speed allowed at each pose: the least of
 the cruise speed, the lane's speed limit and the curvature limit, made feasible with the
 planning acceleration and deceleration (so that the cybercar slows down *before* a bend and
-stops at the end of its path).
+stops at the end of its path). The legal limits are kept with headroom: the path's speed
+stays `SPEED_LIMIT_HEADROOM` under them, and a lower one ahead is met `SPEED_LIMIT_LEAD_S`
+before its lane, so that the speed loop's overshoot and lag never carry the cybercar above
+a limit.
 
 Only paths the vehicle can drive are sent. Where the lanes bend more sharply than the
 vehicle turns (junction internal lanes of real networks, turnarounds), the corner is
@@ -56,6 +59,13 @@ _LANE_CHANGE_LENGTH_M = 20.0
 """Length over which the path shifts to an adjacent lane when the route needs it [m]."""
 MAX_REROUTES = 20
 """Undrivable turns a route from one edge to another may be planned round [count]."""
+SPEED_LIMIT_HEADROOM = 0.04
+"""The path's speed stays this fraction under a lane's legal limit: the speed loop
+overshoots a step of its command by up to 3.9 % (from a standstill), and lags a falling
+one."""
+SPEED_LIMIT_LEAD_S = 1.0
+"""A lower legal limit ahead is met this long (at the cruise speed) before its lane
+begins, so that the speed loop, lagging the falling command, is down to it there [s]."""
 
 
 @dataclass(frozen=True)
@@ -229,6 +239,17 @@ def _gaussian_smooth(values: FloatArray, sigma_samples: float, closed: bool) -> 
     return np.convolve(padded, k, mode="valid")
 
 
+def _ahead_min(values: FloatArray, poses: int, loop: bool) -> FloatArray:
+    """At each pose, the least of `values` there and at the next `poses` poses (round the
+    loop on a closed path)."""
+    if poses <= 0 or len(values) < 2:
+        return values.copy()
+    padded = (np.concatenate([values, values[:poses]]) if loop
+              else np.concatenate([values, np.full(poses, values[-1])]))
+    windows = np.lib.stride_tricks.sliding_window_view(padded, poses + 1)
+    return np.asarray(windows.min(axis=1)[:len(values)], dtype=np.float64)
+
+
 def _speed_profile(limit: FloatArray, ds: float, decel: float, loop: bool) -> FloatArray:
     """Largest speeds under `limit` from which every later limit can be met with `decel`."""
     v = limit.copy()
@@ -373,7 +394,10 @@ def _plan_along(spec: CybercarSpec, network: RoadNetwork, edges: list[str], boun
         heading = headings_along(px, py, loop)
         curvature = curvature_of(heading, s_m, loop)
     spec_g = spec.guidance
-    limit = np.minimum(np.concatenate(speed_of_pt)[nearest], spec.cruise_speed_mps)
+    legal = _ahead_min(np.concatenate(speed_of_pt)[nearest] * (1.0 - SPEED_LIMIT_HEADROOM),
+                       math.ceil(SPEED_LIMIT_LEAD_S * spec.cruise_speed_mps / PATH_SPACING_M),
+                       loop)
+    limit = np.minimum(legal, spec.cruise_speed_mps)
     limit = np.minimum(limit, np.sqrt(spec_g.lateral_accel_max_mps2
                                       / np.maximum(np.abs(curvature), 1e-6)))
     if not loop:
