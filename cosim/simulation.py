@@ -62,12 +62,12 @@ from cosim.scenario import Scenario, input_fingerprint
 from cosim.world.actors import with_truth
 from cosim.world.contact_sites import SumoSites
 from cosim.world.demand import generate_demand
-from cosim.world.live_view import CarBelief, GuiOptions, LiveView
+from cosim.world.live_view import CarBelief, GuiOptions, LiveView, stamp_legend
 from cosim.world.pedestrian_reaction import PedestrianReaction
 from cosim.world.road_users import RoadUsers
 from cosim.world.scripted import ScriptedActors
 from cosim.world.sumo_bridge import GuiLaunch, SumoBridge, sumo_version
-from cosim.world.sumo_tools import SumoError
+from cosim.world.sumo_tools import CYBERCAR_TYPE, SumoError
 from cosim.world.vehicle import sensor_reach_m
 
 GENERATING_DEMAND, STARTING_SUMO, RUNNING = "generating demand", "starting SUMO", "running"
@@ -193,10 +193,13 @@ class LiveViewWatch:
     """The live view in sumo-gui: what each cybercar believes, drawn before SUMO steps; the
     view follows a cybercar once SUMO has it; a screenshot before the last step."""
 
-    def __init__(self, view: LiveView, gui: GuiOptions, last_step_s: float) -> None:
+    def __init__(self, view: LiveView, gui: GuiOptions, last_step_s: float,
+                 order: Sequence[str]) -> None:
         self.view = view
         self.gui = gui
         self.last_step_s = last_step_s
+        self.order = {car: k for k, car in enumerate(order)}
+        """Each cybercar's place in the scenario, which gives it its colour."""
         self._known: set[str] = set()
 
     def after_ticks(self, t_s: float, cars: Sequence[CybercarAgent]) -> None:
@@ -204,10 +207,12 @@ class LiveViewWatch:
                           for c in cars if c.status is Status.DRIVING and c.body is not None])
 
     def after_sumo_step(self, t_s: float, cars: Sequence[CybercarAgent]) -> None:
+        self.view.paint_road_users()
         for car in cars:
             if car.id not in self._known:
                 self._known.add(car.id)
-                self.view.departed(car.id)
+                path = car.planned.message
+                self.view.departed(car.id, self.order[car.id], (path.x_m, path.y_m))
         if self.gui.screenshot is not None and abs(t_s - self.last_step_s) < 1e-9:
             self.view.screenshot(self.gui.screenshot, self.gui.window)
 
@@ -347,6 +352,8 @@ class Simulation:
             pass  # recorded in stops: what was done is measured below
         finally:
             self.bridge.close()
+            if self.gui is not None and self.gui.screenshot is not None:
+                stamp_legend(self.gui.screenshot, [c.id for c in scenario.cybercars])
             if sumo_log.exists() and sumo_log.stat().st_size:
                 finish(sumo_log, self.run_dir / "sumo.log")
             else:
@@ -396,10 +403,11 @@ class Simulation:
         self.actors.insert(self.bridge, self.prepared.network)
         self.observers = [DegradedWatch(self.log)]
         if self.gui is not None:
-            view = LiveView(self.bridge.api, self.gui.follow)
+            view = LiveView(self.bridge.api, self.gui.follow, skip_type=CYBERCAR_TYPE)
             view.draw_poles(list(self.prepared.layout), self.prepared.world_poles)
             self.observers.append(LiveViewWatch(view, self.gui,
-                                                self.clock.step_time_s(steps - 1)))
+                                                self.clock.step_time_s(steps - 1),
+                                                [c.id for c in scenario.cybercars]))
         if self.progress is not None:
             self.observers.append(ProgressWatch(self.progress, scenario.end_s))
 

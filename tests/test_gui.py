@@ -13,7 +13,8 @@ import numpy as np
 import pytest
 
 from cosim import cli
-from cosim.world.live_view import BELIEF_COLOUR, covariance_ellipse
+from cosim.colours import cybercar_colour, rgba
+from cosim.world.live_view import BELIEF_COLOUR, covariance_ellipse, legend_entries
 from tests.conftest import CROSSING, LOOP, write_tiny_scenario
 from tests.stepping import start_run, wait_until_stepping
 
@@ -64,6 +65,16 @@ def test_the_live_view_draws_the_beliefs_and_follows_the_cybercar(
     assert len(rows) > 20
     h, w = cyan.shape
     assert abs(rows.mean() - h / 2) < 0.2 * h and abs(cols.mean() - w / 2) < 0.2 * w
+    # the legend in the top left corner, each entry's swatch in the colour it names
+    entries = legend_entries(["cc0", "cc1"])
+    for k, (_, colour) in enumerate(entries):
+        top = 4 + 6 + k * 16
+        swatch = pixels[top + 4:top + 11, 4 + 6 + 2:4 + 6 + 9]
+        assert np.all(np.abs(swatch - np.array(colour[:3])) <= 1), entries[k]
+    # cc1, followed at the middle of the view, in its colour on the maps (orange)
+    orange = np.all(np.abs(pixels - np.array(rgba(cybercar_colour(1))[:3])) < 40, axis=2)
+    orange[:4 + 12 + 16 * len(entries), :300] = False  # not the legend's swatch
+    assert orange.sum() > 20
     # and the same run without the view gives the same trajectories
     assert cli.main(["run", str(path), "--out", str(tmp_path / "plain"), "--quiet"]) == 0
     import pyarrow.parquet as pq

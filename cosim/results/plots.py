@@ -15,6 +15,7 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 from matplotlib.patches import Patch
 
+from cosim.colours import cybercar_colour
 from cosim.compile import vehicle_params
 from cosim.footprints import Outline, footprint_gaps
 from cosim.metrics.localisation import pose_errors
@@ -115,7 +116,7 @@ def map_figure(run_dir: Path, table: pa.Table, paths: pa.Table | None,
                                   mec="red", label="reflectors not in the database"))
     tracks = {}
     for k, car in enumerate(ids):
-        colour = f"C{k}"
+        colour = cybercar_colour(k)
         if paths is not None:
             planned = cybercar_rows(paths, car)
             ax.plot(planned["x"].to_numpy(), planned["y"].to_numpy(), color=colour, lw=5,

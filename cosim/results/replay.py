@@ -31,6 +31,7 @@ from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 from matplotlib.patches import Circle, Patch, Polygon, Wedge
 
+from cosim.colours import PERSON_COLOUR, PERSON_EDGE, VEHICLE_COLOUR, cybercar_colour
 from cosim.compile import ladar_params, vehicle_params
 from cosim.errors import InputError
 from cosim.geometry import rectangle_corners
@@ -48,10 +49,6 @@ CLIP_S = 10.0
 """Length of the clip `cosim replay --at T` makes around T [s]."""
 TRAIL_S = 20.0
 """Seconds of track drawn behind each cybercar."""
-PERSON_COLOUR, PERSON_EDGE = "#9e4fa5", "#5e2a63"
-"""Pedestrians: purple circles (the cybercars take matplotlib's cycle, C0 blue first)."""
-VEHICLE_COLOUR = "#6f6f6f"
-"""SUMO's vehicles: dark grey boxes."""
 
 
 @dataclass(frozen=True)
@@ -274,7 +271,7 @@ class Scene:
         self.beliefs: dict[str, Polygon] = {}
         self.trails: dict[str, Any] = {}
         for k, car in enumerate(cars):
-            color = f"C{k}"
+            color = cybercar_colour(k)
             self.trails[car.id], = ax.plot([], [], color=color, lw=1.0, zorder=4)
             self.bodies[car.id] = Polygon(np.zeros((4, 2)), closed=True, facecolor=color,
                                           edgecolor="black", zorder=5, label=f"{car.id}")

@@ -6,11 +6,14 @@ bridge (`SumoBridge.api`):
 
 - the database's poles, as POIs (yellow), and the reflectors of the world that are not in
   the database (moved poles, spurious reflectors: red);
-- for each cybercar (SUMO draws its true position: the vehicle itself), where its onboard
-  software believes it is: the estimated footprint (cyan outline) and the 3-sigma ellipse of
-  its position covariance (magenta), and the obstacles it tracks (orange discs, hollow
-  while they coast unseen);
-- the view follows one cybercar (the first by default).
+- each cybercar (SUMO draws its true position: the vehicle itself) in the colour the run's
+  maps and replay give it (`cosim.colours`), with its planned path in that colour, and
+  where its onboard software believes it is: the estimated footprint (cyan outline) and
+  the 3-sigma ellipse of its position covariance (magenta), and the obstacles it tracks
+  (orange discs, hollow while they coast unseen);
+- SUMO's pedestrians in purple and its vehicles in grey, as in the replay;
+- the view follows one cybercar (the first by default);
+- the screenshot, when one is asked for, with a legend of all this (`stamp_legend`).
 
 What it draws of a cybercar comes from the cybercar's telemetry (`CarBelief`), never from the
 cybercar itself. Display only: nothing drawn here feeds back into the simulation.
@@ -25,7 +28,9 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+from numpy.typing import ArrayLike
 
+from cosim.colours import PERSON_COLOUR, VEHICLE_COLOUR, cybercar_colour, rgba
 from cosim.onboard.cybercar import Telemetry
 from cosim.onboard.localisation import PoseEstimate
 from cosim.onboard.obstacles import Obstacle
@@ -43,6 +48,12 @@ VIEW_WIDTH_M = 50.0
 """About how much of the street the view following a cybercar shows [m]."""
 LAYER = 20
 """Above the roads and the vehicles."""
+PATH_LAYER = LAYER - 1
+"""The planned paths: above the roads, under the other drawings."""
+PATH_ALPHA = 110
+"""A planned path is drawn light, as on the maps."""
+PATH_STEP_M = 2.0
+"""A planned path is drawn through a pose every this far [m]."""
 
 
 def _circle(x: float, y: float, r: float, n: int = 12) -> list[tuple[float, float]]:
@@ -97,11 +108,14 @@ class CarBelief:
 class LiveView:
     """Drawings on sumo-gui, kept up to date step by step."""
 
-    def __init__(self, api: Any, follow: str | None) -> None:
+    def __init__(self, api: Any, follow: str | None, skip_type: str | None = None) -> None:
+        """`skip_type`: the cybercars' vehicle type, left out of `paint_road_users`."""
         self.api = api
         self.follow = follow
+        self.skip_type = skip_type
         self._obstacles: dict[str, int] = {}
         self._drawn: set[str] = set()
+        self._types = 0
 
     def draw_poles(self, layout: Sequence[Pole], world: TruePoles) -> None:
         """POIs for the poles of the database, and for the stray reflectors of the world."""
@@ -115,8 +129,35 @@ class LiveView:
             self.api.poi.add(f"reflector {k}", x, y, STRAY_COLOUR, poiType="reflector",
                              layer=LAYER, width=0.8, height=0.8)
 
-    def departed(self, car_id: str) -> None:
-        """Follow the cybercar once SUMO has it (the first one when none was chosen)."""
+    def paint_road_users(self) -> None:
+        """Pedestrians purple and vehicles grey, by their types (once more whenever SUMO has
+        loaded a new type)."""
+        types = self.api.vehicletype.getIDList()
+        if len(types) == self._types:
+            return
+        self._types = len(types)
+        for type_id in types:
+            if type_id == self.skip_type:
+                continue
+            pedestrian = self.api.vehicletype.getVehicleClass(type_id) == "pedestrian"
+            self.api.vehicletype.setColor(
+                type_id, rgba(PERSON_COLOUR if pedestrian else VEHICLE_COLOUR))
+
+    def departed(self, car_id: str, index: int = 0,
+                 path: tuple[ArrayLike, ArrayLike] | None = None) -> None:
+        """Colour the `index`-th cybercar of the scenario as the maps do, draw its planned
+        `path` (x, y) [m], and follow it once SUMO has it (the first one when none was
+        chosen)."""
+        colour = cybercar_colour(index)
+        self.api.vehicle.setColor(car_id, rgba(colour))
+        x, y = (np.asarray(path[0], dtype=float), np.asarray(path[1], dtype=float)) \
+            if path is not None else (np.zeros(0), np.zeros(0))
+        if len(x) >= 2:
+            along = np.concatenate([[0.0], np.cumsum(np.hypot(np.diff(x), np.diff(y)))])
+            keep = np.flatnonzero(np.diff(np.floor(along / PATH_STEP_M), prepend=-1.0) > 0)
+            shape = [(float(x[k]), float(y[k])) for k in [*keep[keep < len(x) - 1], len(x) - 1]]
+            self.api.polygon.add(f"{car_id} path", shape, rgba(colour, PATH_ALPHA),
+                                 fill=False, layer=PATH_LAYER, lineWidth=0.5)
         if self.follow is None:
             self.follow = car_id
         if car_id == self.follow:
@@ -164,3 +205,39 @@ class LiveView:
         """Ask sumo-gui for a picture of the view of `size` pixels (taken when it next
         draws)."""
         self.api.gui.screenshot(VIEW, str(path), *size)
+
+
+def legend_entries(cars: Sequence[str]) -> list[tuple[str, tuple[int, int, int, int]]]:
+    """What the live view draws, in its colours: each cybercar first (by scenario order)."""
+    return [*((f"{car} (its planned path light)", rgba(cybercar_colour(k)))
+              for k, car in enumerate(cars)),
+            ("believed footprint", BELIEF_COLOUR), ("3-sigma ellipse", ELLIPSE_COLOUR),
+            ("tracked obstacle (hollow: unseen)", OBSTACLE_COLOUR),
+            ("pole in the database", POLE_COLOUR), ("reflector not in it", STRAY_COLOUR),
+            ("pedestrians", rgba(PERSON_COLOUR)), ("vehicles", rgba(VEHICLE_COLOUR))]
+
+
+def stamp_legend(picture: Path, cars: Sequence[str]) -> bool:
+    """Draw the legend (`legend_entries`) in the top left corner of sumo-gui's screenshot,
+    in place (through a temporary file); False if the picture is not there."""
+    from PIL import Image, ImageDraw
+
+    if not picture.is_file():
+        return False
+    entries = legend_entries(cars)
+    with Image.open(picture) as opened:
+        image = opened.convert("RGB")
+    draw = ImageDraw.Draw(image)
+    line, swatch, pad = 16, 11, 6
+    width = pad * 3 + swatch + max(int(draw.textlength(text)) for text, _ in entries)
+    height = pad * 2 + line * len(entries)
+    draw.rectangle((4, 4, 4 + width, 4 + height), fill=(255, 255, 255), outline=(90, 90, 90))
+    for k, (text, colour) in enumerate(entries):
+        top = 4 + pad + k * line
+        draw.rectangle((4 + pad, top + 2, 4 + pad + swatch, top + 2 + swatch),
+                       fill=colour[:3], outline=(60, 60, 60))
+        draw.text((4 + 2 * pad + swatch, top), text, fill=(20, 20, 20))
+    tmp = picture.with_name(f".{picture.name}.legend.tmp")
+    image.save(tmp, format="PNG")
+    tmp.replace(picture)
+    return True
