@@ -153,16 +153,17 @@ def test_the_page_opens_with_the_safety_headline_of_each_cybercar(run_dir: Path,
         cells = [re.sub(r"<[^>]+>", "", c) for c in re.findall(r"<td[^>]*>(.*?)</td>", row)]
         safety = block["safety"]
         assert cells[0] == car
-        for k, key in enumerate(("min_distance_pedestrian_m", "min_distance_vehicle_m",
-                                 "min_ttc_pedestrian_s", "min_ttc_vehicle_s",
-                                 "min_ttc_curved_pedestrian_s", "min_ttc_curved_vehicle_s"),
-                             start=1):
-            value = safety[key]
-            assert cells[k] == (f"{value:.2f}" if value is not None else "none"), key
+        shown = {key: f"{value:.2f}" if value is not None else "none"
+                 for key, value in safety.items() if not isinstance(value, dict)}
+        assert cells[1] == shown["min_distance_pedestrian_m"]
+        assert cells[2] == shown["min_distance_vehicle_m"]
+        assert cells[3] == (f"{shown['min_ttc_pedestrian_s']} / "
+                            f"{shown['min_ttc_curved_pedestrian_s']}")
+        assert cells[4] == f"{shown['min_ttc_vehicle_s']} / {shown['min_ttc_curved_vehicle_s']}"
         moving = safety["conflicts_ttc_below_1_5s"] - safety["conflicts_standing"]
-        assert cells[9] == f"{moving} / {safety['conflicts_standing']}"
-        assert cells[12] == f"{safety['time_stopped_after_calibration_s']:.1f}"
-        assert cells[13] == ("arrived" if block["completed"] else block["stop_reason"])
+        assert cells[7] == f"{moving} / {safety['conflicts_standing']}"
+        assert cells[10] == f"{safety['time_stopped_after_calibration_s']:.1f}"
+        assert cells[11] == ("arrived" if block["completed"] else block["stop_reason"])
 
 
 @pytest.mark.skipif(CHROMIUM is None, reason="needs Debian's chromium (apt install chromium)")

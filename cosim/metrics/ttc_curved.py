@@ -5,11 +5,12 @@ headings. In a bend that is wrong both ways: a cybercar turning past a standing 
 predicted to drive into it, and a bicycle following it round the bend is predicted to
 leave the road. Here each vehicle (the cybercar, cars, bicycles) drives on a circular arc
 at its speed and yaw rate (the constant turn rate and velocity model of automotive
-tracking), for at most a quarter turn (`MAX_TURN_RAD`; a street turn is no longer, and a
-yaw rate read in one bend must not make a vehicle circle for the whole horizon), then
-straight on. Pedestrians walk straight: they change direction on the spot rather than
-along arcs (on the demo 94 % of their 10 Hz samples show no change of heading at all, the
-rest jumps of up to 16 rad/s), so a yaw rate read from them predicts nothing.
+tracking), until it has turned a quarter turn (`MAX_TURN_RAD`) counting what it turned
+over the last `TURN_HISTORY_S` (a street turn is no longer, and a yaw rate read in one bend
+must not make a vehicle circle for the whole horizon), then straight on. Pedestrians walk
+straight: they change direction on the spot rather than along arcs (on the demo 94 % of
+the 10 Hz samples of those around cc0 show no change of heading at all, the rest jumps of
+up to 16 rad/s), so a yaw rate read from them predicts nothing.
 
 How each body turns. The cybercar turns about the middle of its rear axle, which moves
 along its heading (the kinematic bicycle); a SUMO vehicle about its footprint centre (SUMO
@@ -25,10 +26,16 @@ steps are skipped by conservative advancement while the circles that hold the fo
 are apart (no contact can come sooner than their gap over the largest closing speed). A
 pair that does not turn is one step: its TTC equals the straight-line one to rounding.
 
-Yaw rates. A road user's is its heading change over the last `YAW_WINDOW_S` of its
-recorded samples (SUMO's headings kink at the vertices of lane shapes; half a second
-smooths a kink into the turn it belongs to); the cybercar's is its true one, the change
-over one sample of its 30 Hz track.
+Yaw rates. A road user's is a turn it held over the last two windows of `YAW_WINDOW_S`
+of its recorded samples, the smaller of the two rates when they agree in sign, else none:
+SUMO's headings kink at the vertices of lane shapes, and a kink turns a vehicle in one
+window, not in two. The cybercar's is its true one, the change over one sample of its 30
+Hz track.
+
+Where it falls short: a yaw rate says nothing of where the road goes next. A car in a
+bend that straightens is predicted to keep turning, into a cybercar standing beside the
+straight (`benchmarks/ssm_comparison.py` measures this against SUMO, which follows the
+lanes); the conflicts therefore use the straight-line TTC.
 
 Frames and units: net coordinates [m], headings [rad], yaw rates [rad/s], times [s].
 """

@@ -229,13 +229,13 @@ _CAR_COLUMNS = (
 """How each cybercar drove and localised itself (its safety is in `safety_table`)."""
 
 
-_SAFETY_COLUMNS = (
+_SAFETY_COLUMNS: tuple[tuple[str, str | tuple[str, str], int], ...] = (
     ("closest pedestrian m", "min_distance_pedestrian_m", 2),
     ("closest vehicle m", "min_distance_vehicle_m", 2),
-    ("least TTC pedestrians s", "min_ttc_pedestrian_s", 2),
-    ("least TTC vehicles s", "min_ttc_vehicle_s", 2),
-    ("least TTC pedestrians, curved s", "min_ttc_curved_pedestrian_s", 2),
-    ("least TTC vehicles, curved s", "min_ttc_curved_vehicle_s", 2),
+    ("least TTC pedestrians s (straight / curved)",
+     ("min_ttc_pedestrian_s", "min_ttc_curved_pedestrian_s"), 2),
+    ("least TTC vehicles s (straight / curved)",
+     ("min_ttc_vehicle_s", "min_ttc_curved_vehicle_s"), 2),
     ("least PET pedestrians s", "post_encroachment_time_pedestrian_min_s", 2),
     ("least PET vehicles s", "post_encroachment_time_vehicle_min_s", 2),
 )
@@ -253,11 +253,12 @@ def safety_table(summary: dict[str, Any]) -> str:
     for car, block in summary.get("cybercars", {}).items():
         safety = block.get("safety", {})
         row = [_esc(car)]
-        for _, key, digits in _SAFETY_COLUMNS:
-            value = safety.get(key)
-            cell = _fmt(value, digits) if value is not None else "none"
-            close = key.startswith("min_distance") and isinstance(value, int | float) and (
-                value < 0.5)
+        for _, keys, digits in _SAFETY_COLUMNS:
+            cell = " / ".join(_fmt(safety.get(key), digits) if safety.get(key) is not None
+                              else "none" for key in ((keys,) if isinstance(keys, str) else keys))
+            value = safety.get(keys) if isinstance(keys, str) else None
+            close = (isinstance(keys, str) and keys.startswith("min_distance")
+                     and isinstance(value, int | float) and value < 0.5)
             row.append(f'<span class="bad">{cell}</span>' if close else cell)
         conflicts, standing = safety.get("conflicts_ttc_below_1_5s"), safety.get(
             "conflicts_standing")
@@ -273,10 +274,10 @@ def safety_table(summary: dict[str, Any]) -> str:
         row.append("arrived" if block.get("completed") else
                    f'<span class="bad">{_esc(reason or "did not arrive")}</span>')
         rows.append(row)
-    note = ("<p>Closest: footprint to footprint. TTC: both keeping their velocity; curved: "
-            "the vehicles, the cybercar among them, keeping their yaw rates too (for a "
-            "quarter turn at most); PET: at the crossings of the two paths; a conflict is a "
-            "stretch of (straight-line) TTC below 1.5 s, "
+    note = ("<p>Closest: footprint to footprint. TTC: both keeping their velocity "
+            "(straight), or the vehicles, the cybercar among them, keeping their yaw rates "
+            "too for what is left of a quarter turn (curved); PET: at the crossings of the "
+            "two paths; a conflict is a stretch of straight-line TTC below 1.5 s, "
             "standing when the cybercar stood (below 0.1 m/s). Time stopped leaves out the "
             "calibration standstill at the departure. Under 0.5 m in red.</p>")
     return _table(header, rows) + note
