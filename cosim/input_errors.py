@@ -105,11 +105,22 @@ def _parse_path(text: str) -> list[int | str]:
 
 
 def field_path(loc: Sequence[int | str]) -> str:
-    """A location as a scenario writer names it: `cybercars[0].route.edges`."""
+    """A location as a scenario writer names it: `cybercars[0].route.edges`; a key that is
+    not a name is quoted (`cybercars[0]['\\n']`), so that the message stays on one line and
+    says which key."""
     out = ""
     for key in loc:
-        out += f"[{key}]" if isinstance(key, int) else (f".{key}" if out else str(key))
+        if isinstance(key, int):
+            out += f"[{key}]"
+        elif not _NAME.fullmatch(str(key)):
+            out += f"[{str(key)!r}]"
+        else:
+            out += f".{key}" if out else str(key)
     return out
+
+
+_NAME = re.compile(r"[A-Za-z_][\w\-]*")
+"""A key written as it is in a field's path."""
 
 
 def _best_members(root: type[BaseModel], errors: Sequence[Any]) -> list[Any]:
