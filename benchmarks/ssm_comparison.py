@@ -74,9 +74,10 @@ def ssm_options(ssm_file: Path, cybercars: list[str]) -> list[str]:
             "--device.ssm.file", str(ssm_file)]
 
 
-def read_ssm(path: Path, egos: set[str]) -> dict[tuple[str, str], dict[int, tuple[float, int]]]:
+def read_ssm(path: Path, egos: set[str], step_s: float
+             ) -> dict[tuple[str, str], dict[int, tuple[float, int]]]:
     """SUMO's TTC of each (cybercar, foe) at each step it logged, keyed by cosim's step
-    number (time x 10, `SSM_LAG_STEPS` on): (TTC or inf, encounter type)."""
+    number (time / `step_s`, `SSM_LAG_STEPS` on): (TTC or inf, encounter type)."""
     out: dict[tuple[str, str], dict[int, tuple[float, int]]] = defaultdict(dict)
     for conflict in ET.parse(path).getroot().iter("conflict"):
         ego, foe = conflict.get("ego", ""), conflict.get("foe", "")
@@ -87,7 +88,7 @@ def read_ssm(path: Path, egos: set[str]) -> dict[tuple[str, str], dict[int, tupl
         types = _values(conflict, "typeSpan")
         for t, ttc, kind in zip(times, ttcs, types, strict=True):
             value = float(ttc) if ttc != "NA" else np.inf
-            step = round(float(t) * 10) + SSM_LAG_STEPS
+            step = round(float(t) / step_s) + SSM_LAG_STEPS
             known = out[(ego, foe)].get(step)
             if known is None or value < known[0]:
                 out[(ego, foe)][step] = (value, int(kind))
@@ -101,7 +102,10 @@ def _values(conflict: ET.Element, tag: str) -> list[str]:
 
 def cosim_ttcs(run_dir: Path) -> dict[tuple[str, str], dict[int, tuple[float, float, float]]]:
     """cosim's straight and curved TTC of each (cybercar, vehicle) at each neighbour
-    sample, and the true gap between their footprints, keyed by step number."""
+    sample, and the true gap between their footprints, keyed by step number (time over
+    the run's step length)."""
+    step_s = float(json.loads((run_dir / "scenario.json").read_text(encoding="utf-8"))
+                   ["step_length_s"])
     specs = [CybercarSpec.model_validate(car) for car in json.loads(
         (run_dir / "scenario.json").read_text(encoding="utf-8"))["cybercars"]]
     trajectories = pq.read_table(run_dir / "trajectories.parquet")
@@ -120,14 +124,14 @@ def cosim_ttcs(run_dir: Path) -> dict[tuple[str, str], dict[int, tuple[float, fl
         gaps = footprint_gaps(ego.sample(users.t).footprints(), users.footprints)
         vehicles = np.flatnonzero(users.kind != PEDESTRIAN)
         for i in vehicles:
-            out[(spec.id, str(users.other[i]))][round(float(users.t[i]) * 10)] = (
+            out[(spec.id, str(users.other[i]))][round(float(users.t[i]) / step_s)] = (
                 float(straight.ttc[i]), float(curved.ttc[i]), float(gaps[i]))
     return out
 
 
 def compare(ssm: dict[tuple[str, str], dict[int, tuple[float, int]]],
-            ours: dict[tuple[str, str], dict[int, tuple[float, float, float]]]
-            ) -> dict[str, Any]:
+            ours: dict[tuple[str, str], dict[int, tuple[float, float, float]]],
+            step_s: float) -> dict[str, Any]:
     """Per pair: the least TTC of each, and how far cosim's are from SUMO's at the steps
     where both have one."""
     pairs = []
@@ -144,9 +148,10 @@ def compare(ssm: dict[tuple[str, str], dict[int, tuple[float, int]]],
                         if np.isfinite(v)})
         row: dict[str, Any] = {
             "cybercar": key[0], "vehicle": key[1],
-            "sumo_min_ttc_s": _least(sumo, steps), "straight_min_ttc_s": _least(straight, steps),
-            "curved_min_ttc_s": _least(curved, steps), "sumo_encounter": kinds,
-            "closest_m": _least(gap, steps),
+            "sumo_min_ttc_s": _least(sumo, steps, step_s),
+            "straight_min_ttc_s": _least(straight, steps, step_s),
+            "curved_min_ttc_s": _least(curved, steps, step_s), "sumo_encounter": kinds,
+            "closest_m": _least(gap, steps, step_s),
         }
         both = np.isfinite(sumo)
         for name, values in (("straight", straight), ("curved", curved)):
@@ -163,15 +168,17 @@ def _sample_totals(ssm: dict[tuple[str, str], dict[int, tuple[float, int]]],
                    ours: dict[tuple[str, str], dict[int, tuple[float, float, float]]]
                    ) -> dict[str, Any]:
     """At every step where SUMO's TTC is below `LOW_S`: how far each of cosim's is from it
-    (median, 90th percentile), and how often cosim has none."""
+    (median, 90th percentile), and how often cosim has none: of those, how often it did not
+    read the vehicle at all (beyond the radius the vehicles are read within)."""
     out: dict[str, Any] = {}
     for k, name in enumerate(("straight", "curved")):
-        diffs, missing = [], 0
+        diffs, missing, unread = [], 0, 0
         for key, theirs in ssm.items():
             mine = ours.get(key, {})
             for step, (value, _) in theirs.items():
                 if value >= LOW_S:
                     continue
+                unread += step not in mine
                 ttc = mine.get(step, (np.inf, np.inf, np.inf))[k]
                 if np.isfinite(ttc):
                     diffs.append(abs(ttc - value))
@@ -179,6 +186,7 @@ def _sample_totals(ssm: dict[tuple[str, str], dict[int, tuple[float, int]]],
                     missing += 1
         out[f"{name}_steps_sumo_below_3s"] = len(diffs) + missing
         out[f"{name}_steps_none"] = missing
+        out[f"{name}_steps_not_read"] = unread
         out[f"{name}_step_diff_median_s"] = (round(float(np.median(diffs)), 3)
                                              if diffs else None)
         out[f"{name}_step_diff_p90_s"] = (round(float(np.percentile(diffs, 90)), 3)
@@ -186,12 +194,12 @@ def _sample_totals(ssm: dict[tuple[str, str], dict[int, tuple[float, int]]],
     return out
 
 
-def _least(values: np.ndarray, steps: list[int]) -> list[float] | None:
+def _least(values: np.ndarray, steps: list[int], step_s: float) -> list[float] | None:
     """[least TTC, when] (rounded), or None when never finite."""
     if not np.isfinite(values).any():
         return None
     k = int(np.argmin(values))
-    return [round(float(values[k]), 3), round(steps[k] / 10, 1)]
+    return [round(float(values[k]), 3), round(steps[k] * step_s, 3)]
 
 
 def _totals(pairs: list[dict[str, Any]]) -> dict[str, Any]:
@@ -250,8 +258,8 @@ def main(argv: list[str] | None = None) -> int:
         print(f"running {args.scenario} with SUMO's SSM device ...", file=sys.stderr)
         Simulation(scenario, run_dir, source=args.scenario,
                    sumo_args=ssm_options(ssm_file, [c.id for c in scenario.cybercars])).run()
-        ssm = read_ssm(ssm_file, {c.id for c in scenario.cybercars})
-        result = compare(ssm, cosim_ttcs(run_dir))
+        ssm = read_ssm(ssm_file, {c.id for c in scenario.cybercars}, scenario.step_length_s)
+        result = compare(ssm, cosim_ttcs(run_dir), scenario.step_length_s)
     result = {"scenario": str(args.scenario.resolve().relative_to(ROOT))
               if args.scenario.resolve().is_relative_to(ROOT) else str(args.scenario),
               "overrides": overrides, "seed": scenario.seed, "horizon_s": HORIZON_S,

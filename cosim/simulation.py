@@ -200,6 +200,8 @@ class LiveViewWatch:
         self.last_step_s = last_step_s
         self.order = {car: k for k, car in enumerate(order)}
         """Each cybercar's place in the scenario, which gives it its colour."""
+        self.shot_taken = False
+        """Whether the screenshot was asked of sumo-gui in this run."""
         self._known: set[str] = set()
 
     def after_ticks(self, t_s: float, cars: Sequence[CybercarAgent]) -> None:
@@ -215,6 +217,7 @@ class LiveViewWatch:
                 self.view.departed(car.id, self.order[car.id], (path.x_m, path.y_m))
         if self.gui.screenshot is not None and abs(t_s - self.last_step_s) < 1e-9:
             self.view.screenshot(self.gui.screenshot, self.gui.window)
+            self.shot_taken = True
 
 
 class ProgressWatch:
@@ -352,13 +355,12 @@ class Simulation:
             pass  # recorded in stops: what was done is measured below
         finally:
             self.bridge.close()
-            if self.gui is not None and self.gui.screenshot is not None:
-                stamp_legend(self.gui.screenshot, [c.id for c in scenario.cybercars])
             if sumo_log.exists() and sumo_log.stat().st_size:
                 finish(sumo_log, self.run_dir / "sumo.log")
             else:
                 sumo_log.unlink(missing_ok=True)
             close_all(self.trajectories, self.neighbours, self.log)
+            self._stamp_screenshot()
         sim_time = done * scenario.step_length_s
         wall = time.perf_counter() - wall_start
         self._announce(MEASURING)
@@ -391,6 +393,16 @@ class Simulation:
         else:
             where = f"while {phase}, before the first step"
         return f"interrupted by {stops.signal} {where}", phase
+
+    def _stamp_screenshot(self) -> None:
+        """The live view's legend on the screenshot this run took (a PNG: sumo-gui writes
+        other formats too, which are left as they are)."""
+        shot = self.gui.screenshot if self.gui is not None else None
+        taken = any(isinstance(o, LiveViewWatch) and o.shot_taken for o in self.observers)
+        if shot is None or not taken or shot.suffix.lower() != ".png":
+            return
+        with contextlib.suppress(OSError):  # not there (sumo-gui gone), or not a picture
+            stamp_legend(shot, [c.id for c in self.scenario.cybercars])
 
     def _start(self, routes: list[Path], steps: int, sumo_log: Path) -> None:
         """SUMO started with the demand, the scripted actors in it, the observers on."""

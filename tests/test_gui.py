@@ -85,6 +85,16 @@ def test_the_live_view_draws_the_beliefs_and_follows_the_cybercar(
     assert np.allclose(with_gui["x"].to_numpy(), plain["x"].to_numpy(), atol=1e-6)
 
 
+def test_a_screenshot_in_another_format_is_left_as_sumo_gui_writes_it(
+        display: str, tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setenv("DISPLAY", display)
+    shot = tmp_path / "view.svg"
+    assert cli.main(["run", str(scenario(tmp_path)), "--out", str(tmp_path / "run"),
+                     "--quiet", "--gui", "--duration", "3", "--screenshot", str(shot)]) == 0
+    assert '"complete": true' in (tmp_path / "run" / "summary.json").read_text()
+    assert shot.read_bytes().lstrip()[:5] in (b"<?xml", b"<svg ")  # no PNG legend on it
+
+
 def test_without_a_display_it_says_so_in_one_line(
         tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
         capsys: pytest.CaptureFixture[str]) -> None:

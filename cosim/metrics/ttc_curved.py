@@ -97,6 +97,7 @@ def road_user_turns(users: NeighbourArrays, window_s: float = YAW_WINDOW_S,
     step[1:] = np.angle(np.exp(1j * np.diff(users.footprints.heading)))
     step[starts] = 0.0
     turned = np.cumsum(step)  # the heading unwrapped: differences within a run are turns
+    turned -= turned[run_start]  # from the run's first sample, not the table's
     # the runs laid end to end on one time axis, each shifted past the one before by more
     # than any reach back, so that a search back in time stays within its run
     run = np.cumsum(new_run) - 1
@@ -159,7 +160,7 @@ def time_to_collision_curved_many(ego: Footprints, ego_yaw_rate: ArrayLike,
         ego_yaw_rate, other_yaw_rate: yaw rates [rad/s] (scalars or (N,)).
         ego_pivot_m: how far behind its footprint centre the ego turns about [m] (the
             cybercar's `Outline.centre_offset_m`); road users turn about their centre.
-        horizon_s: contacts later than this are not looked for [s].
+        horizon_s: contacts later than this are not looked for [s] (inf: none is left out).
         ego_turn_left_rad, other_turn_left_rad: how much more each turns before it drives
             straight on [rad] (scalars or (N,); `turns_left`).
         tolerance_m: how close to the arcs the footprints are moved [m].
@@ -167,6 +168,9 @@ def time_to_collision_curved_many(ego: Footprints, ego_yaw_rate: ArrayLike,
     Returns:
         The first time the footprints touch, 0 where they already do, inf where they do
         not within `horizon_s`.
+
+    Raises:
+        ValueError: an input is not finite, or the horizon is negative.
     """
     n = len(ego)
     if len(other) != n:
@@ -176,6 +180,15 @@ def time_to_collision_curved_many(ego: Footprints, ego_yaw_rate: ArrayLike,
 
     def full(value: ArrayLike) -> FloatArray:
         return np.ascontiguousarray(np.broadcast_to(np.asarray(value, dtype=np.float64), (n,)))
+
+    inputs = [ego.x, ego.y, ego.heading, ego.speed, ego.length, ego.width, other.x, other.y,
+              other.heading, other.speed, other.length, other.width, full(ego_yaw_rate),
+              full(ego_pivot_m), full(other_yaw_rate), full(ego_turn_left_rad),
+              full(other_turn_left_rad)]
+    if not all(np.isfinite(values).all() for values in inputs):
+        raise ValueError("the footprints, speeds, yaw rates and turns must be finite")
+    if math.isnan(horizon_s) or horizon_s < 0.0:
+        raise ValueError(f"the horizon must be 0 or more (got {horizon_s})")
 
     return np.asarray(_curved_kernel(
         ego.x, ego.y, ego.heading, ego.speed, ego.length, ego.width, ego.circle,
@@ -209,15 +222,14 @@ def _pose(x: float, y: float, heading: float, speed: float, rate: float, pivot: 
     arc at `rate` for `turn_s`, then straight on."""
     px = x - pivot * math.cos(heading)
     py = y - pivot * math.sin(heading)
-    arc = min(t, turn_s)
-    if rate != 0.0 and arc > 0.0:
-        h = heading + rate * arc
-        px += speed * (math.sin(h) - math.sin(heading)) / rate
-        py += speed * (math.cos(heading) - math.cos(h)) / rate
-    else:
-        h = heading
-        px += speed * arc * math.cos(h)
-        py += speed * arc * math.sin(h)
+    arc = min(t, turn_s) if rate != 0.0 else 0.0
+    half = 0.5 * rate * arc
+    h = heading + 2.0 * half
+    # the chord of the arc, 2 (v / w) sin(w t / 2), written so that it holds for w -> 0
+    shrink = math.sin(half) / half if abs(half) > 1e-8 else 1.0 - half * half / 6.0
+    chord = speed * arc * shrink
+    px += chord * math.cos(heading + half)
+    py += chord * math.sin(heading + half)
     rest = t - arc
     if rest > 0.0:
         px += speed * rest * math.cos(h)
@@ -352,13 +364,22 @@ def _pair(ax: float, ay: float, ah: float, av: float, al: float, aw: float, acir
     ca_v = math.hypot(av, arate * apivot)
     cb_v = math.hypot(bv, brate * bpivot)
     closing = ca_v + cb_v
+    # touching now, with the headings they have now
+    if _swept(ax, ay, ah, al, aw, acirc, bx, by, bh, bl, bw, bcirc, 0.0, 0.0, 0.0) == 0.0:
+        return 0.0
     t = 0.0
     while t < horizon:
-        x0, y0, _ = _pose(ax, ay, ah, av, arate, apivot, a_turn, t)
-        x1, y1, _ = _pose(bx, by, bh, bv, brate, bpivot, b_turn, t)
-        gap = math.hypot(x1 - x0, y1 - y0) - ra - rb
+        x0, y0, h0 = _pose(ax, ay, ah, av, arate, apivot, a_turn, t)
+        x1, y1, h1 = _pose(bx, by, bh, bv, brate, bpivot, b_turn, t)
         wa = arate if t < a_turn else 0.0
         wb = brate if t < b_turn else 0.0
+        if wa == 0.0 and wb == 0.0:  # both straight on from here: one exact step
+            wx = bv * math.cos(h1) - av * math.cos(h0)
+            wy = bv * math.sin(h1) - av * math.sin(h0)
+            hit = _swept(x0, y0, h0, al, aw, acirc, x1, y1, h1, bl, bw, bcirc, wx, wy,
+                         horizon - t)
+            return t + hit if t + hit <= horizon else math.inf
+        gap = math.hypot(x1 - x0, y1 - y0) - ra - rb
         span = min(_step_s(ra, ca_v, wa, rb, cb_v, wb, tolerance), horizon - t)
         if wa != 0.0:
             span = min(span, a_turn - t)

@@ -241,10 +241,10 @@ def _gaussian_smooth(values: FloatArray, sigma_samples: float, closed: bool) -> 
 
 def _ahead_min(values: FloatArray, poses: int, loop: bool) -> FloatArray:
     """At each pose, the least of `values` there and at the next `poses` poses (round the
-    loop on a closed path)."""
+    loop on a closed path, whose last pose is its first again)."""
     if poses <= 0 or len(values) < 2:
         return values.copy()
-    padded = (np.concatenate([values, values[:poses]]) if loop
+    padded = (np.concatenate([values, np.resize(values[1:], poses)]) if loop
               else np.concatenate([values, np.full(poses, values[-1])]))
     windows = np.lib.stride_tricks.sliding_window_view(padded, poses + 1)
     return np.asarray(windows.min(axis=1)[:len(values)], dtype=np.float64)

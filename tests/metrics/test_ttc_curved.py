@@ -211,3 +211,25 @@ def test_ego_yaw_rate_and_the_samples_of_a_run() -> None:
     samples = curved_ttc_samples(ego, rows)
     assert samples.ttc[0] == math.inf
     assert samples.ego_speed[0] == pytest.approx(speed)
+
+
+def test_edge_cases_a_yaw_rate_of_almost_nothing_an_endless_horizon_touching_now() -> None:
+    ego = one(0.0, 0.0, 1.0, 10.0)
+    car = one(60.0 * math.cos(1.0), 60.0 * math.sin(1.0), 1.0, 0.0)
+    straight = time_to_collision_many(ego, car)[0]
+    for rate in (1e-9, 1e-13, 1e-17, 1e-300):  # no cancellation in the arc's chord
+        assert time_to_collision_curved_many(ego, rate, 0.0, car, 0.0)[0] == pytest.approx(
+            straight, abs=1e-6)
+    oncoming = one(30.0, 0.0, math.pi, 10.0)
+    ahead = one(0.0, 0.0, 0.0, 15.0)
+    assert time_to_collision_curved_many(ahead, 0.2, 0.0, oncoming, 0.0, math.inf)[0] < 2.0
+    assert time_to_collision_curved_many(ahead, 0.0, 0.0, oncoming, 0.0, math.inf)[0] == (
+        pytest.approx(time_to_collision_many(ahead, oncoming, math.inf)[0], abs=1e-9))
+    # a corner 2 mm inside a standing car, while spinning: touching now is 0
+    spinning = one(0.0, 0.0, 0.0, 0.0, 4.0, 2.0)
+    beside = one(0.0, 1.0 + 0.9 - 0.002, 0.0, 0.0, 4.0, 1.8)
+    assert footprint_gaps(spinning, beside)[0] == 0.0
+    assert time_to_collision_curved_many(spinning, 1.0, 0.0, beside, 0.0)[0] == 0.0
+    assert time_to_collision_curved_many(spinning, 1.0, 0.0, beside, 0.0, 0.0)[0] == 0.0
+    with pytest.raises(ValueError, match="finite"):
+        time_to_collision_curved_many(ego, math.nan, 0.0, car, 0.0)

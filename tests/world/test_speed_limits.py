@@ -8,6 +8,7 @@ from pathlib import Path
 
 import numpy as np
 import pyarrow.parquet as pq
+import pytest
 
 import cosim
 from cosim.metrics.safety import speed_limits_along
@@ -60,3 +61,20 @@ def test_a_cybercar_cruising_above_the_limit_never_drives_above_it(tmp_path: Pat
     assert track.speed.to_numpy()[in_zone].max() > 0.9 * 4.17
     assert json.loads((tmp_path / "run" / "summary.json").read_text())["cybercars"]["cc0"][
         "safety"]["speed_limit_excess_max_mps"] == 0.0
+
+
+def test_a_loop_keeps_the_headroom_round_its_join() -> None:
+    spec = CybercarSpec.model_validate({"id": "cc", "route": {
+                                            "edges": ["n2p", "p2q", "q2r", "r2n"],
+                                            "loop": True},
+                                        "cruise_speed_mps": 6.0,
+                                        "vehicle": {"max_speed_mps": 6.5}})
+    network = load_network(TINY_NET)
+    planned = plan_path(spec, network)
+    path = planned.message
+    legal = np.array([network.net.getLane(planned.lane_ids[k]).getSpeed()
+                      for k in planned.lane_index])
+    assert len(path.speed_mps) == len(path.x_m)
+    assert np.all(path.speed_mps <= legal * (1.0 - SPEED_LIMIT_HEADROOM) + 1e-9)
+    # the join: the last pose is the first again, at the same speed
+    assert path.speed_mps[-1] == pytest.approx(path.speed_mps[0])
