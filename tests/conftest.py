@@ -17,6 +17,18 @@ LOOP = "{edges: [n2p, p2q, q2r, r2n], loop: true}"
 """A route of the tiny network: round its block, for ever."""
 
 
+def colour_shares(picture: Path) -> dict[str, float]:
+    """The share of a picture's pixels of each colour ('#rrggbb')."""
+    import numpy as np
+    from PIL import Image
+
+    with Image.open(picture) as opened:
+        pixels = np.asarray(opened.convert("RGB")).reshape(-1, 3)
+    colours, counts = np.unique(pixels, axis=0, return_counts=True)
+    return {"#" + "".join(f"{v:02x}" for v in c): n / len(pixels)
+            for c, n in zip(colours, counts, strict=True)}
+
+
 def write_tiny_scenario(directory: Path, *, duration_s: float = 30.0, seed: int = 1,
                         demand: str = "pedestrians_per_hour: 300",
                         cybercars: tuple[tuple[str, str, float], ...] = (

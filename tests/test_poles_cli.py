@@ -10,7 +10,7 @@ import pytest
 from cosim.prepare import plan_cybercars
 from cosim.scenario import load_scenario
 from cosim.world.network import load_network
-from tests.conftest import NETWORKS, OLD_TOWN_NET, SCENARIOS, STRAIGHT_NET
+from tests.conftest import NETWORKS, OLD_TOWN_NET, SCENARIOS, STRAIGHT_NET, colour_shares
 from tests.test_cli import cosim, one_error_line
 
 PLAIN_STRAIGHT = Path(__file__).parent / "poles_gis" / "data" / "straight.net.xml"
@@ -105,15 +105,9 @@ def test_coverage_of_the_demo_routes_with_a_map(tmp_path: Path) -> None:
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert not list(png.parent.glob("*.tmp"))
     # drawn over the streets of the run maps: the town, its roads and sidewalks
-    from PIL import Image
-
     from cosim.results.network_map import BACKGROUND, LANE_COLOURS
 
-    with Image.open(png) as picture:
-        pixels = np.asarray(picture.convert("RGB")).reshape(-1, 3)
-    colours, counts = np.unique(pixels, axis=0, return_counts=True)
-    share = {"#" + "".join(f"{v:02x}" for v in c): n / len(pixels)
-             for c, n in zip(colours, counts, strict=True)}
+    share = colour_shares(png)
     assert share.get(BACKGROUND, 0.0) > 0.2
     assert share.get(LANE_COLOURS["sidewalk"], 0.0) > 0.005
 

@@ -12,7 +12,7 @@ from cosim.results.network_map import network_polygons, recorded_network
 from cosim.results.replay import ReplayOptions, Scene, read_run, replay
 from cosim.scenario import load_scenario
 from cosim.simulation import run_scenario
-from tests.conftest import CROSSING, LOOP, write_tiny_scenario
+from tests.conftest import CROSSING, LOOP, colour_shares, write_tiny_scenario
 
 
 @pytest.fixture(scope="module")
@@ -135,15 +135,9 @@ def test_the_whole_map_frames_the_whole_network_with_its_streets(run_dir: Path,
 
 
 def test_the_run_map_shows_the_streets_and_each_cybercar_in_its_colour(run_dir: Path) -> None:
-    from PIL import Image
-
     from cosim.results.network_map import BACKGROUND, LANE_COLOURS
 
-    with Image.open(run_dir / "map.png") as picture:
-        pixels = np.asarray(picture.convert("RGB")).reshape(-1, 3)
-    colours, counts = np.unique(pixels, axis=0, return_counts=True)
-    share = {"#" + "".join(f"{v:02x}" for v in c): n / len(pixels)
-             for c, n in zip(colours, counts, strict=True)}
+    share = colour_shares(run_dir / "map.png")
     # the town between the streets, the roads, the sidewalks and the pedestrian zone
     assert share.get(BACKGROUND, 0.0) > 0.2
     assert share.get(LANE_COLOURS["lane"], 0.0) > 0.01

@@ -11,6 +11,7 @@ import pyarrow.parquet as pq
 import pytest
 
 import cosim
+from cosim.messages import PathMessage
 from cosim.metrics.safety import speed_limits_along
 from cosim.scenario import CybercarSpec
 from cosim.world.central import SPEED_LIMIT_HEADROOM, SPEED_LIMIT_LEAD_S, plan_path
@@ -21,19 +22,24 @@ from tests.conftest import NETWORKS, TINY_NET
 ZONE_ROUTE = ["x2e", "e2zs", "zone", "zn2p", "p2q"]
 
 
-def test_the_path_keeps_headroom_under_each_limit_and_meets_a_lower_one_early() -> None:
-    spec = CybercarSpec.model_validate({"id": "cc", "route": {"edges": ZONE_ROUTE},
-                                        "cruise_speed_mps": 6.0,
+def planned_at_6_mps(route: dict[str, object]) -> tuple[PathMessage, np.ndarray]:
+    """The path of a cybercar told to cruise at 6 m/s along `route` of the tiny network,
+    and the legal limit at each of its poses [m/s]."""
+    spec = CybercarSpec.model_validate({"id": "cc", "route": route, "cruise_speed_mps": 6.0,
                                         "vehicle": {"max_speed_mps": 6.5}})
     network = load_network(TINY_NET)
     planned = plan_path(spec, network)
-    path = planned.message
     legal = np.array([network.net.getLane(planned.lane_ids[k]).getSpeed()
                       for k in planned.lane_index])
+    return planned.message, legal
+
+
+def test_the_path_keeps_headroom_under_each_limit_and_meets_a_lower_one_early() -> None:
+    path, legal = planned_at_6_mps({"edges": ZONE_ROUTE})
     assert np.all(path.speed_mps <= legal * (1.0 - SPEED_LIMIT_HEADROOM) + 1e-9)
     # the zone's 4.17 m/s holds from SPEED_LIMIT_LEAD_S at the cruise speed before it
     zone = np.flatnonzero(legal < 4.2)
-    lead = SPEED_LIMIT_LEAD_S * spec.cruise_speed_mps
+    lead = SPEED_LIMIT_LEAD_S * 6.0
     before = (path.s_m >= path.s_m[zone[0]] - lead + 0.5) & (path.s_m < path.s_m[zone[0]])
     assert before.sum() >= 10
     assert np.all(path.speed_mps[before] <= 4.17 * (1.0 - SPEED_LIMIT_HEADROOM) + 1e-9)
@@ -64,16 +70,7 @@ def test_a_cybercar_cruising_above_the_limit_never_drives_above_it(tmp_path: Pat
 
 
 def test_a_loop_keeps_the_headroom_round_its_join() -> None:
-    spec = CybercarSpec.model_validate({"id": "cc", "route": {
-                                            "edges": ["n2p", "p2q", "q2r", "r2n"],
-                                            "loop": True},
-                                        "cruise_speed_mps": 6.0,
-                                        "vehicle": {"max_speed_mps": 6.5}})
-    network = load_network(TINY_NET)
-    planned = plan_path(spec, network)
-    path = planned.message
-    legal = np.array([network.net.getLane(planned.lane_ids[k]).getSpeed()
-                      for k in planned.lane_index])
+    path, legal = planned_at_6_mps({"edges": ["n2p", "p2q", "q2r", "r2n"], "loop": True})
     assert len(path.speed_mps) == len(path.x_m)
     assert np.all(path.speed_mps <= legal * (1.0 - SPEED_LIMIT_HEADROOM) + 1e-9)
     # the join: the last pose is the first again, at the same speed
