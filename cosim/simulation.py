@@ -246,7 +246,7 @@ class Simulation:
 
         `sumo_args` are more options for SUMO, for what observes the traffic without
         changing it: an output device such as SUMO's surrogate safety measures
-        (``--device.ssm.probability 1 --device.ssm.file ssm.xml``,
+        (``--device.ssm.explicit cc0,cc1 --device.ssm.file ssm.xml``,
         `benchmarks/ssm_comparison.py`). An option that changes the traffic changes the
         run without the summary saying so.
 
