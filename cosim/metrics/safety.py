@@ -239,7 +239,7 @@ def safety_metrics(ego: EgoTrack, neighbours: object, contacts: Iterable[Mapping
     users = as_neighbour_arrays(neighbours)
     ped, veh = minimum_distances(trip, users)
     samples = ttc_samples(trip, users, horizon_s)
-    curved = curved_ttc_samples(trip, users, horizon_s).ttc
+    curved = curved_ttc_samples(trip, samples.users, horizon_s).ttc  # the same rows
     pets = post_encroachment_times(trip, users)
     episodes = conflicts(trip, users, ttc_threshold_s, samples=samples)
     distance = float(np.sum(np.diff(trip.t) * 0.5 * (trip.speed[:-1] + trip.speed[1:])))

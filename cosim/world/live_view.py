@@ -132,11 +132,11 @@ class LiveView:
     def paint_road_users(self) -> None:
         """Pedestrians purple and vehicles grey, by their types (once more whenever SUMO has
         loaded a new type)."""
-        types = self.api.vehicletype.getIDList()
-        if len(types) == self._types:
+        count = self.api.vehicletype.getIDCount()  # a number per step, not every id
+        if count == self._types:
             return
-        self._types = len(types)
-        for type_id in types:
+        self._types = count
+        for type_id in self.api.vehicletype.getIDList():
             if type_id == self.skip_type:
                 continue
             pedestrian = self.api.vehicletype.getVehicleClass(type_id) == "pedestrian"
